@@ -1,0 +1,58 @@
+cmake_minimum_required(VERSION 3.18)
+project(ecpd VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# --- Optimised, but never -DNDEBUG ------------------------------------------------------
+# Debian's Simbody 3.7 was built without NDEBUG and its headers change class layout under it
+# (SimTKcommon/internal/StateImpl.h): a translation unit that includes Simbody and defines
+# NDEBUG segfaults in realizeTopology(). CMake's Release/RelWithDebInfo/MinSizeRel add -DNDEBUG,
+# so strip it from every configuration. model/simbody_guard.h turns a regression into a compile
+# error, and tests/test_simbody_build.cpp into a failing test.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+foreach(cfg RELEASE RELWITHDEBINFO MINSIZEREL)
+  string(REPLACE "-DNDEBUG" "" CMAKE_CXX_FLAGS_${cfg} "${CMAKE_CXX_FLAGS_${cfg}}")
+endforeach()
+string(REPLACE "-O3" "-O2" CMAKE_CXX_FLAGS_RELEASE "${CMAKE_CXX_FLAGS_RELEASE}")
+
+add_compile_options(-Wall -Wextra)
+option(ECPD_WERROR "Treat warnings as errors" ON)
+if(ECPD_WERROR)
+  add_compile_options(-Werror)
+endif()
+
+# --- Dependencies: Debian 12 packages (scripts/install-deps.sh) ---------------------------
+find_package(Simbody 3.7 REQUIRED CONFIG)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(urdfdom REQUIRED CONFIG)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED CONFIG)
+find_package(fmt REQUIRED)
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+
+# Version and git revision, for provenance in every output.
+execute_process(COMMAND git -C ${CMAKE_SOURCE_DIR} rev-parse --short=12 HEAD
+                OUTPUT_VARIABLE ECPD_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE
+                ERROR_QUIET RESULT_VARIABLE git_rc)
+if(NOT git_rc EQUAL 0 OR ECPD_GIT_REVISION STREQUAL "")
+  set(ECPD_GIT_REVISION "unknown")
+endif()
+configure_file(cmake/version.h.in ${CMAKE_BINARY_DIR}/generated/ecpd/version.h @ONLY)
+
+# Where the bundled data lives (the program also looks beside itself; see model/paths.cpp).
+set(ECPD_SOURCE_DIR "${CMAKE_SOURCE_DIR}")
+
+add_subdirectory(model)
+add_subdirectory(verification)
+add_subdirectory(reports)
+add_subdirectory(apps)
+
+enable_testing()
+add_subdirectory(tests)
+add_subdirectory(bench)

@@ -1,0 +1,97 @@
+// ecpd: the command line (CONTRACT.md). Each subcommand parses its flags and calls the library.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <iostream>
+
+#include "apps/cli_values.h"
+#include "ecpd/version.h"
+#include "model/errors.h"
+#include "model/paths.h"
+#include "model/robot_model.h"
+#include "model/urdf_chain.h"
+#include "reports/model_report.h"
+
+namespace {
+
+struct ModelArgs {
+  std::string urdf;
+  std::string base = "torso_2_link";
+  std::string tip = "arm_right_7_link";
+  std::string q;
+  std::string qd;
+  std::string gravity = "0,0,-9.81";
+  bool json = false;
+  bool repair_inertia = false;
+};
+
+void addModelCommand(CLI::App& app, ModelArgs& args) {
+  CLI::App* cmd = app.add_subcommand(
+      "model", "Load a URDF chain and evaluate its dynamics (M, G, C, Coriolis) at (q, qd)");
+  cmd->add_option("--urdf", args.urdf, "URDF file (default: the bundled TALOS right arm)");
+  cmd->add_option("--base", args.base, "base link, fixed to the world")->capture_default_str();
+  cmd->add_option("--tip", args.tip, "tip link; links rigidly below it ride on it")
+      ->capture_default_str();
+  cmd->add_option("--q", args.q, "joint positions, comma-separated (rad or m; default 0)");
+  cmd->add_option("--qd", args.qd, "joint velocities, comma-separated (default 0)");
+  cmd->add_option("--gravity", args.gravity, "gravity in the base frame, m/s²")
+      ->capture_default_str();
+  cmd->add_flag("--json", args.json, "print JSON (joints, M, G, coriolis, C, ...)");
+  cmd->add_flag("--repair-inertia", args.repair_inertia,
+                "replace an unphysical composite inertia by the nearest physical one");
+}
+
+int runModel(const ModelArgs& args) {
+  using namespace ecpd;
+  model::ChainOptions options;
+  options.base = args.base;
+  options.tip = args.tip;
+  options.repair_inertia = args.repair_inertia;
+  const Eigen::VectorXd g = apps::parseCsvVector(args.gravity, "--gravity");
+  if (g.size() != 3)
+    throw InputError(fmt::format("--gravity: {} values, expected 3 (x,y,z in m/s²)", g.size()));
+  options.gravity = g;
+  const std::string urdf = args.urdf.empty() ? bundledFile(kBundledUrdf) : args.urdf;
+  const auto robot = model::loadRobotModel(urdf, options);
+  const int n = robot->dof();
+  const Eigen::VectorXd q = args.q.empty() ? Eigen::VectorXd::Zero(n)
+                                           : apps::parseCsvVector(args.q, "--q");
+  const Eigen::VectorXd qd = args.qd.empty() ? Eigen::VectorXd::Zero(n)
+                                             : apps::parseCsvVector(args.qd, "--qd");
+  robot->checkJointVector(q, "--q");
+  robot->checkJointVector(qd, "--qd");
+  if (args.json)
+    std::cout << reports::modelReportJson(*robot, q, qd).dump(2) << "\n";
+  else
+    std::cout << reports::modelReportText(*robot, q, qd);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"ecpd: verification, tuning and reports for energy-limiting adaptive PD control"};
+  app.set_version_flag("--version", fmt::format("ecpd {} ({})", ecpd::kVersion, ecpd::kGitRevision));
+  app.require_subcommand(1);
+  ModelArgs model_args;
+  addModelCommand(app, model_args);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);  // prints help / version / the usage error
+    return rc == 0 ? 0 : 2;
+  }
+  try {
+    if (app.got_subcommand("model")) return runModel(model_args);
+  } catch (const ecpd::InputError& e) {
+    std::cerr << "ecpd: " << e.what() << "\n";
+    return 2;
+  } catch (const ecpd::NumericalError& e) {
+    std::cerr << "ecpd: numerical failure: " << e.what() << "\n";
+    return 3;
+  } catch (const std::exception& e) {
+    std::cerr << "ecpd: internal error: " << e.what() << "\n";
+    return 3;
+  }
+  return 2;
+}

@@ -1,0 +1,292 @@
+#include "model/robot_model.h"
+
+#include <fmt/format.h>
+
+#include <Eigen/Cholesky>
+#include <cmath>
+
+#include "model/errors.h"
+#include "model/simbody_system.h"
+#include "model/spatial.h"
+#include "model/urdf_chain.h"
+
+namespace ecpd::model {
+namespace {
+
+SimTK::Transform toSimTK(const Eigen::Isometry3d& X) {
+  SimTK::Mat33 R;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) R(r, c) = X.linear()(r, c);
+  const auto& p = X.translation();
+  return SimTK::Transform(SimTK::Rotation(R, true), SimTK::Vec3(p.x(), p.y(), p.z()));
+}
+
+SimTK::Vec3 toVec3(const Eigen::Vector3d& v) { return SimTK::Vec3(v.x(), v.y(), v.z()); }
+
+Eigen::Vector3d toEigen3(const SimTK::Vec3& v) { return Eigen::Vector3d(v[0], v[1], v[2]); }
+
+Eigen::Matrix3d toEigen33(const SimTK::Mat33& m) {
+  Eigen::Matrix3d out;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) out(r, c) = m(r, c);
+  return out;
+}
+
+SimTK::MassProperties toSimTK(const MassProperties& mp) {
+  const Eigen::Matrix3d I = mp.inertiaAboutOrigin();
+  // Simbody wants the inertia about the body origin, in the body frame.
+  const SimTK::Inertia inertia(I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2));
+  return SimTK::MassProperties(mp.mass, toVec3(mp.com), inertia);
+}
+
+}  // namespace
+
+SimTK::Vector toSimTK(const Eigen::VectorXd& v) {
+  SimTK::Vector out(static_cast<int>(v.size()));
+  for (int i = 0; i < v.size(); ++i) out[i] = v[i];
+  return out;
+}
+
+Eigen::VectorXd toEigen(const SimTK::Vector& v) {
+  Eigen::VectorXd out(v.size());
+  for (int i = 0; i < v.size(); ++i) out[i] = v[i];
+  return out;
+}
+
+RobotModel::Impl::Impl(const Chain& chain)
+    : matter(system), forces(system), gravity(toVec3(chain.gravity)) {
+  for (const ChainJoint& joint : chain.joints) {
+    const int k = static_cast<int>(bodies.size());
+    const ChainBody& body = chain.bodies[k];
+    SimTK::MobilizedBody& parent =
+        joint.parent_body < 0 ? matter.updGround() : bodies[joint.parent_body];
+    // Simbody's Pin turns about the mobilizer frames' z axis and its Slider slides along x:
+    // align that axis with the URDF joint axis in both the inboard frame F (on the parent)
+    // and the outboard frame M (on this body), so that q = 0 is the URDF's zero pose.
+    const SimTK::Rotation R_joint_M =
+        joint.type == JointType::Prismatic
+            ? SimTK::Rotation(SimTK::UnitVec3(toVec3(joint.axis)), SimTK::XAxis)
+            : SimTK::Rotation(SimTK::UnitVec3(toVec3(joint.axis)), SimTK::ZAxis);
+    const SimTK::Transform X_BM(R_joint_M, SimTK::Vec3(0));
+    const SimTK::Transform X_PF = toSimTK(joint.X_parentbody_joint) * X_BM;
+    const SimTK::Body::Rigid rigid(toSimTK(body.mass));
+    if (joint.type == JointType::Prismatic)
+      bodies.push_back(SimTK::MobilizedBody::Slider(parent, X_PF, rigid, X_BM));
+    else
+      bodies.push_back(SimTK::MobilizedBody::Pin(parent, X_PF, rigid, X_BM));
+    mass_.push_back(body.mass.mass);
+    mass_times_com_.push_back(body.mass.mass * toVec3(body.mass.com));
+  }
+  system.setUseUniformBackground(true);
+  state = system.realizeTopology();
+  system.realizeModel(state);
+}
+
+SimTK::MobilizedBodyIndex RobotModel::Impl::bodyIndexOf(int chain_body) const {
+  return chain_body < 0 ? SimTK::GroundIndex : bodies[chain_body].getMobilizedBodyIndex();
+}
+
+void RobotModel::Impl::setPosition(const Eigen::VectorXd& q) {
+  for (int i = 0; i < q.size(); ++i) state.updQ()[i] = q[i];
+  system.realize(state, SimTK::Stage::Position);
+}
+
+void RobotModel::Impl::setPositionAndVelocity(const Eigen::VectorXd& q,
+                                               const Eigen::VectorXd& qd) {
+  for (int i = 0; i < q.size(); ++i) state.updQ()[i] = q[i];
+  for (int i = 0; i < qd.size(); ++i) state.updU()[i] = qd[i];
+  system.realize(state, SimTK::Stage::Velocity);
+}
+
+void RobotModel::Impl::gravityForces(const SimTK::State& s,
+                                     SimTK::Vector_<SimTK::SpatialVec>& forces_G) const {
+  forces_G.resize(matter.getNumBodies());
+  forces_G[0] = SimTK::SpatialVec(SimTK::Vec3(0), SimTK::Vec3(0));
+  for (std::size_t k = 0; k < bodies.size(); ++k) {
+    const SimTK::Rotation& R_GB = bodies[k].getBodyRotation(s);
+    // m g at the centre of mass c: moment about the body origin is (R c) × m g.
+    const SimTK::Vec3 moment = (R_GB * mass_times_com_[k]) % gravity;
+    forces_G[bodies[k].getMobilizedBodyIndex()] = SimTK::SpatialVec(moment, mass_[k] * gravity);
+  }
+}
+
+RobotModel::RobotModel(Chain chain) : chain_(std::move(chain)) {
+  try {
+    impl_ = std::make_unique<Impl>(chain_);
+  } catch (const std::exception& e) {
+    throw InputError(fmt::format("{}: Simbody cannot build the chain: {}", chain_.source,
+                                 e.what()));
+  }
+  // A massless or inertia-free end of the chain leaves M singular: refuse it now, naming
+  // the joint, rather than fail later inside an integrator. Checked at the middle of the
+  // joint range (0 where unlimited), where no alignment of axes is special.
+  Eigen::VectorXd q(dof());
+  for (int i = 0; i < dof(); ++i) {
+    const auto& lim = chain_.joints[i].limits;
+    q[i] = std::isfinite(lim.lower) && std::isfinite(lim.upper) ? 0.5 * (lim.lower + lim.upper)
+                                                                : 0.0;
+  }
+  const Eigen::MatrixXd M = massMatrix(q);
+  for (int i = 0; i < dof(); ++i)
+    if (!(M(i, i) > 1e-12 * M.diagonal().maxCoeff()))
+      throw InputError(fmt::format(
+          "{}: joint '{}' moves no mass or inertia (M[{}][{}] = {} at the middle of the joint "
+          "ranges): the mass matrix is singular",
+          chain_.source, chain_.joints[i].name, i, i, M(i, i)));
+  if (Eigen::LLT<Eigen::MatrixXd>(M).info() != Eigen::Success)
+    throw InputError(fmt::format("{}: the mass matrix is not positive definite at the middle "
+                                 "of the joint ranges",
+                                 chain_.source));
+}
+
+RobotModel::~RobotModel() = default;
+
+void RobotModel::checkJointVector(const Eigen::VectorXd& v, const char* what) const {
+  if (v.size() != dof()) {
+    std::string names;
+    for (const auto& j : chain_.joints) names += (names.empty() ? "" : ", ") + j.name;
+    throw InputError(fmt::format("{} has {} value(s), expected {} (one per joint: {})", what,
+                                 v.size(), dof(), names));
+  }
+  for (int i = 0; i < v.size(); ++i)
+    if (!std::isfinite(v[i]))
+      throw InputError(fmt::format("{}[{}] ({}) is {}, expected a finite number", what, i,
+                                   chain_.joints[i].name, v[i]));
+}
+
+Eigen::MatrixXd RobotModel::massMatrix(const Eigen::VectorXd& q) const {
+  checkJointVector(q, "q");
+  impl_->setPosition(q);
+  SimTK::Matrix M;
+  impl_->matter.calcM(impl_->state, M);
+  Eigen::MatrixXd out(dof(), dof());
+  for (int r = 0; r < dof(); ++r)
+    for (int c = 0; c < dof(); ++c) out(r, c) = M(r, c);
+  return out;
+}
+
+Eigen::VectorXd RobotModel::gravity(const Eigen::VectorXd& q) const {
+  checkJointVector(q, "q");
+  impl_->setPosition(q);
+  SimTK::Vector_<SimTK::SpatialVec> forces_G;
+  impl_->gravityForces(impl_->state, forces_G);
+  SimTK::Vector f;
+  impl_->matter.multiplyBySystemJacobianTranspose(impl_->state, forces_G, f);
+  // Jᵀ F is gravity's generalized force; G(q) on the left-hand side is its negative
+  // (+ 0.0 so that a joint gravity cannot turn prints as 0, not -0).
+  return (-toEigen(f)).array() + 0.0;
+}
+
+double RobotModel::kineticEnergy(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const {
+  checkJointVector(q, "q");
+  checkJointVector(qd, "qd");
+  impl_->setPositionAndVelocity(q, qd);
+  return impl_->matter.calcKineticEnergy(impl_->state);
+}
+
+Eigen::VectorXd RobotModel::coriolis(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const {
+  checkJointVector(q, "q");
+  checkJointVector(qd, "qd");
+  impl_->setPositionAndVelocity(q, qd);
+  SimTK::Vector residual;
+  // With no applied force and q̈ = 0 the residual of M q̈ + c − f is c(q, q̇) itself.
+  impl_->matter.calcResidualForceIgnoringConstraints(
+      impl_->state, SimTK::Vector(), SimTK::Vector_<SimTK::SpatialVec>(), SimTK::Vector(),
+      residual);
+  return toEigen(residual);
+}
+
+std::vector<Eigen::MatrixXd> RobotModel::massMatrixPartials(const Eigen::VectorXd& q) const {
+  checkJointVector(q, "q");
+  impl_->setPosition(q);
+  const int n = dof();
+  std::vector<Motion> screw(n);          // S_k, the joint's unit screw at the world origin
+  std::vector<SpatialInertia> body(n);   // body k's spatial inertia at the world origin
+  for (int k = 0; k < n; ++k) {
+    const SimTK::Transform& X_GB = impl_->bodies[k].getBodyTransform(impl_->state);
+    const Eigen::Matrix3d R = toEigen33(X_GB.R().asMat33());
+    const Eigen::Vector3d p = toEigen3(X_GB.p());
+    // The joint axis is fixed in the child body's frame and passes through its origin.
+    const Eigen::Vector3d a = R * chain_.joints[k].axis;
+    screw[k] = chain_.joints[k].type == JointType::Prismatic ? prismaticScrew(a)
+                                                             : revoluteScrew(a, p);
+    const MassProperties& mp = chain_.bodies[k].mass;
+    body[k] = spatialInertia(mp.mass, p + R * mp.com, R * mp.inertia_about_com * R.transpose());
+  }
+  return massMatrixPartialsOfSerialChain(screw, body);
+}
+
+Eigen::MatrixXd RobotModel::massMatrixDerivative(const Eigen::VectorXd& q,
+                                                 const Eigen::VectorXd& qd) const {
+  checkJointVector(qd, "qd");
+  const auto dM = massMatrixPartials(q);
+  Eigen::MatrixXd Mdot = Eigen::MatrixXd::Zero(dof(), dof());
+  for (int k = 0; k < dof(); ++k) Mdot += dM[k] * qd[k];
+  return Mdot;
+}
+
+Eigen::MatrixXd RobotModel::coriolisMatrix(const Eigen::VectorXd& q,
+                                           const Eigen::VectorXd& qd) const {
+  checkJointVector(qd, "qd");
+  return christoffelCoriolisMatrix(massMatrixPartials(q), qd);
+}
+
+Eigen::VectorXd RobotModel::forwardDynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                            const Eigen::VectorXd& tau) const {
+  checkJointVector(q, "q");
+  checkJointVector(qd, "qd");
+  checkJointVector(tau, "tau");
+  impl_->setPositionAndVelocity(q, qd);
+  impl_->system.realize(impl_->state, SimTK::Stage::Dynamics);  // the operator requires it
+  SimTK::Vector_<SimTK::SpatialVec> forces_G;
+  impl_->gravityForces(impl_->state, forces_G);
+  SimTK::Vector udot;
+  SimTK::Vector_<SimTK::SpatialVec> A_GB;
+  impl_->matter.calcAccelerationIgnoringConstraints(impl_->state, toSimTK(tau), forces_G, udot,
+                                                    A_GB);
+  return toEigen(udot);
+}
+
+namespace {
+const LinkPlacement& placementOf(const Chain& chain, const std::string& link) {
+  const auto it = chain.links.find(link);
+  if (it == chain.links.end())
+    throw InputError(fmt::format("unknown link '{}': not on the chain from '{}' to '{}' nor "
+                                 "rigidly attached to it",
+                                 link, chain.base, chain.tip));
+  return it->second;
+}
+}  // namespace
+
+Eigen::MatrixXd RobotModel::pointJacobian(const Eigen::VectorXd& q, const std::string& link,
+                                          const Eigen::Vector3d& point_in_link) const {
+  checkJointVector(q, "q");
+  const LinkPlacement& at = placementOf(chain_, link);
+  if (at.body < 0) return Eigen::MatrixXd::Zero(3, dof());  // on the fixed base
+  impl_->setPosition(q);
+  SimTK::Matrix JS;
+  impl_->matter.calcStationJacobian(impl_->state, impl_->bodyIndexOf(at.body),
+                                    toVec3(at.X_body_link * point_in_link), JS);
+  Eigen::MatrixXd out(3, dof());
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < dof(); ++c) out(r, c) = JS(r, c);
+  return out;
+}
+
+Eigen::Vector3d RobotModel::pointPosition(const Eigen::VectorXd& q, const std::string& link,
+                                          const Eigen::Vector3d& point_in_link) const {
+  checkJointVector(q, "q");
+  const LinkPlacement& at = placementOf(chain_, link);
+  const Eigen::Vector3d in_body = at.X_body_link * point_in_link;
+  if (at.body < 0) return in_body;
+  impl_->setPosition(q);
+  return toEigen3(impl_->bodies[at.body].findStationLocationInGround(impl_->state,
+                                                                      toVec3(in_body)));
+}
+
+std::unique_ptr<RobotModel> loadRobotModel(const std::string& urdf_path,
+                                           const ChainOptions& options) {
+  return std::make_unique<RobotModel>(loadUrdfChain(urdf_path, options));
+}
+
+}  // namespace ecpd::model

@@ -1,0 +1,70 @@
+#pragma once
+// A Chain as a Simbody multibody system, and every dynamics query ecpd needs from it.
+// Simbody stays behind this header (pimpl): only model/*.cpp include it.
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "model/chain.h"
+#include "model/dynamics.h"
+
+namespace ecpd::model {
+
+class RobotModel : public Dynamics {
+ public:
+  // Throws InputError when the chain cannot be a valid plant (e.g. a singular mass matrix).
+  explicit RobotModel(Chain chain);
+  ~RobotModel() override;
+  RobotModel(const RobotModel&) = delete;
+  RobotModel& operator=(const RobotModel&) = delete;
+
+  const Chain& chain() const { return chain_; }
+  int dof() const override { return chain_.dof(); }
+
+  // --- the Dynamics interface --------------------------------------------------------------
+  Eigen::MatrixXd massMatrix(const Eigen::VectorXd& q) const override;
+  Eigen::VectorXd gravity(const Eigen::VectorXd& q) const override;
+  double kineticEnergy(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const override;
+
+  // --- the rest of the rigid-body dynamics ------------------------------------------------
+  // c(q, q̇) = C(q, q̇) q̇: Coriolis and centrifugal torques, from Simbody's inverse dynamics.
+  Eigen::VectorXd coriolis(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const;
+  // ∂M/∂q_k for k = 0..n−1, from spatial-vector algebra on Simbody's kinematics (exact, not
+  // finite differences): M_ij = S_iᵀ I^c_max(i,j) S_j with S the world-frame joint screws and
+  // I^c the composite spatial inertias.
+  std::vector<Eigen::MatrixXd> massMatrixPartials(const Eigen::VectorXd& q) const;
+  // Ṁ = Σ_k ∂M/∂q_k q̇_k.
+  Eigen::MatrixXd massMatrixDerivative(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const;
+  // The Christoffel-consistent C(q, q̇) (thesis eq. 2.5 form):
+  //   C_kj = Σ_i ½ (∂M_kj/∂q_i + ∂M_ki/∂q_j − ∂M_ij/∂q_k) q̇_i,
+  // the choice for which Ṁ − 2C is skew symmetric (thesis section 2.1.2).
+  Eigen::MatrixXd coriolisMatrix(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const;
+  // q̈ from τ at (q, q̇), with gravity and no other force: Simbody's articulated-body operator.
+  Eigen::VectorXd forwardDynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                  const Eigen::VectorXd& tau) const;
+  // The 3×n Jacobian of a point fixed on a link (point in the link frame, m): world velocity
+  // of the point = J q̇; a world force f there is worth τ = Jᵀ f at the joints.
+  Eigen::MatrixXd pointJacobian(const Eigen::VectorXd& q, const std::string& link,
+                                const Eigen::Vector3d& point_in_link) const;
+  // The point's world position (m).
+  Eigen::Vector3d pointPosition(const Eigen::VectorXd& q, const std::string& link,
+                                const Eigen::Vector3d& point_in_link) const;
+
+  // Throws InputError unless v has dof() finite entries; `what` names it ("q", "qd").
+  void checkJointVector(const Eigen::VectorXd& v, const char* what) const;
+
+  struct Impl;  // the Simbody system (model/simbody_system.h)
+  Impl& impl() const { return *impl_; }
+
+ private:
+  Chain chain_;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Loads a URDF chain and builds its model (the usual entry point).
+struct ChainOptions;
+std::unique_ptr<RobotModel> loadRobotModel(const std::string& urdf_path,
+                                           const ChainOptions& options);
+
+}  // namespace ecpd::model

@@ -1,0 +1,88 @@
+#include "model/spatial.h"
+
+#include <Eigen/Geometry>
+
+namespace ecpd::model {
+namespace {
+
+Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d S;
+  S << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return S;
+}
+
+}  // namespace
+
+Motion revoluteScrew(const Eigen::Vector3d& a, const Eigen::Vector3d& p) {
+  Motion S;
+  // The world origin, rigidly carried, moves at ω × (0 − p) = p × a per unit joint rate.
+  S << a, p.cross(a);
+  return S;
+}
+
+Motion prismaticScrew(const Eigen::Vector3d& a) {
+  Motion S;
+  S << Eigen::Vector3d::Zero(), a;
+  return S;
+}
+
+SpatialInertia spatialInertia(double m, const Eigen::Vector3d& c, const Eigen::Matrix3d& Ic) {
+  const Eigen::Matrix3d cx = skew(c);
+  SpatialInertia I;
+  I.topLeftCorner<3, 3>() = Ic + m * cx * cx.transpose();
+  I.topRightCorner<3, 3>() = m * cx;
+  I.bottomLeftCorner<3, 3>() = m * cx.transpose();
+  I.bottomRightCorner<3, 3>() = m * Eigen::Matrix3d::Identity();
+  return I;
+}
+
+Eigen::Matrix<double, 6, 6> motionCross(const Motion& v) {
+  Eigen::Matrix<double, 6, 6> X = Eigen::Matrix<double, 6, 6>::Zero();
+  const Eigen::Matrix3d wx = skew(v.head<3>());
+  X.topLeftCorner<3, 3>() = wx;
+  X.bottomLeftCorner<3, 3>() = skew(v.tail<3>());
+  X.bottomRightCorner<3, 3>() = wx;
+  return X;
+}
+
+Eigen::Matrix<double, 6, 6> forceCross(const Motion& v) { return -motionCross(v).transpose(); }
+
+std::vector<Eigen::MatrixXd> massMatrixPartialsOfSerialChain(
+    const std::vector<Motion>& S, const std::vector<SpatialInertia>& bodies) {
+  const int n = static_cast<int>(S.size());
+  std::vector<SpatialInertia> Ic(n);  // composite inertia of bodies k..n−1
+  for (int k = n - 1; k >= 0; --k) Ic[k] = bodies[k] + (k + 1 < n ? Ic[k + 1] : SpatialInertia::Zero());
+
+  std::vector<Eigen::MatrixXd> dM(n, Eigen::MatrixXd::Zero(n, n));
+  for (int k = 0; k < n; ++k) {
+    const auto Sk_x = motionCross(S[k]);
+    const auto Sk_xstar = forceCross(S[k]);
+    std::vector<Motion> dS(n, Motion::Zero());
+    for (int i = k + 1; i < n; ++i) dS[i] = Sk_x * S[i];
+    for (int i = 0; i < n; ++i) {
+      for (int j = i; j < n; ++j) {
+        const int m = j;  // max(i, j)
+        const int l = std::max(m, k);
+        const SpatialInertia dIc = Sk_xstar * Ic[l] - Ic[l] * Sk_x;
+        const double value = dS[i].dot(Ic[m] * S[j]) + S[i].dot(dIc * S[j]) +
+                             S[i].dot(Ic[m] * dS[j]);
+        dM[k](i, j) = value;
+        dM[k](j, i) = value;
+      }
+    }
+  }
+  return dM;
+}
+
+Eigen::MatrixXd christoffelCoriolisMatrix(const std::vector<Eigen::MatrixXd>& dM,
+                                          const Eigen::VectorXd& qd) {
+  const int n = static_cast<int>(qd.size());
+  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(n, n);
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i)
+        C(k, j) += 0.5 * (dM[i](k, j) + dM[j](k, i) - dM[k](i, j)) * qd[i];
+  return C;
+}
+
+}  // namespace ecpd::model

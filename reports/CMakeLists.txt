@@ -1,0 +1,2 @@
+add_library(ecpd_reports model_report.cpp)
+target_link_libraries(ecpd_reports PUBLIC ecpd_model nlohmann_json::nlohmann_json PRIVATE fmt::fmt)

@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages ecpd builds against, only those that are missing.
+# Used by both set-up commands (demo.sh, test.sh). Idempotent; uses sudo when not root.
+set -euo pipefail
+
+packages=(
+  build-essential cmake pkg-config
+  libsimbody-dev        # Simbody 3.7: the multibody plant
+  libsundials-dev       # SUNDIALS 6.4: CVODE / ARKODE (static archives are linked privately)
+  libeigen3-dev         # Eigen 3.4: the controller's and verification's linear algebra
+  liburdfdom-dev        # urdfdom 3.0: URDF parsing
+  coinor-libipopt-dev   # Ipopt 3.11: auto-tuning
+  libgtest-dev libbenchmark-dev
+  libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev
+  libssl-dev            # SHA-256 of input files (report provenance)
+  gnuplot-nox           # the report's plots
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "[deps] all ${#packages[@]} Debian packages present"
+  exit 0
+fi
+
+sudo=""
+if [ "$(id -u)" -ne 0 ]; then
+  command -v sudo >/dev/null || { echo "[deps] need root or sudo to install: ${missing[*]}" >&2; exit 2; }
+  sudo="sudo"
+fi
+echo "[deps] installing: ${missing[*]}"
+$sudo apt-get update -qq
+DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+echo "[deps] done"

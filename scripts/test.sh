@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# Set-up command 2 (CONTRACT.md): installs what is missing, builds, runs the whole test suite.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+"$root/scripts/setup.sh"
+cd "$root/build"
+echo "[test] ctest on $(nproc) cores"
+ctest --output-on-failure -j"$(nproc)" --timeout 1200
