@@ -43,10 +43,9 @@ execute_process(COMMAND git -C ${CMAKE_SOURCE_DIR} rev-parse --short=12 HEAD
 if(NOT git_rc EQUAL 0 OR ECPD_GIT_REVISION STREQUAL "")
   set(ECPD_GIT_REVISION "unknown")
 endif()
-configure_file(cmake/version.h.in ${CMAKE_BINARY_DIR}/generated/ecpd/version.h @ONLY)
-
 # Where the bundled data lives (the program also looks beside itself; see model/paths.cpp).
 set(ECPD_SOURCE_DIR "${CMAKE_SOURCE_DIR}")
+configure_file(cmake/version.h.in ${CMAKE_BINARY_DIR}/generated/ecpd/version.h @ONLY)
 
 add_subdirectory(model)
 add_subdirectory(verification)

@@ -53,8 +53,8 @@ Eigen::VectorXd toEigen(const SimTK::Vector& v) {
   return out;
 }
 
-RobotModel::Impl::Impl(const Chain& chain)
-    : matter(system), forces(system), gravity(toVec3(chain.gravity)) {
+RobotModel::Impl::Impl(const Chain& chain_)
+    : chain(chain_), matter(system), forces(system), gravity(toVec3(chain_.gravity)) {
   for (const ChainJoint& joint : chain.joints) {
     const int k = static_cast<int>(bodies.size());
     const ChainBody& body = chain.bodies[k];
@@ -79,28 +79,31 @@ RobotModel::Impl::Impl(const Chain& chain)
   }
   system.setUseUniformBackground(true);
   state = system.realizeTopology();
-  system.realizeModel(state);
+  system.realize(state, SimTK::Stage::Instance);
 }
 
 SimTK::MobilizedBodyIndex RobotModel::Impl::bodyIndexOf(int chain_body) const {
   return chain_body < 0 ? SimTK::GroundIndex : bodies[chain_body].getMobilizedBodyIndex();
 }
 
-void RobotModel::Impl::setPosition(const Eigen::VectorXd& q) {
-  for (int i = 0; i < q.size(); ++i) state.updQ()[i] = q[i];
-  system.realize(state, SimTK::Stage::Position);
+void RobotModel::Impl::setPosition(const Eigen::VectorXd& q, SimTK::Stage stage) {
+  SimTK::Vector& Q = state.updQ();
+  for (int i = 0; i < q.size(); ++i) Q[i] = q[i];
+  system.realize(state, stage);
 }
 
 void RobotModel::Impl::setPositionAndVelocity(const Eigen::VectorXd& q,
-                                               const Eigen::VectorXd& qd) {
-  for (int i = 0; i < q.size(); ++i) state.updQ()[i] = q[i];
-  for (int i = 0; i < qd.size(); ++i) state.updU()[i] = qd[i];
-  system.realize(state, SimTK::Stage::Velocity);
+                                               const Eigen::VectorXd& qd, SimTK::Stage stage) {
+  SimTK::Vector& Q = state.updQ();
+  for (int i = 0; i < q.size(); ++i) Q[i] = q[i];
+  SimTK::Vector& U = state.updU();
+  for (int i = 0; i < qd.size(); ++i) U[i] = qd[i];
+  system.realize(state, stage);
 }
 
 void RobotModel::Impl::gravityForces(const SimTK::State& s,
                                      SimTK::Vector_<SimTK::SpatialVec>& forces_G) const {
-  forces_G.resize(matter.getNumBodies());
+  if (forces_G.size() != matter.getNumBodies()) forces_G.resize(matter.getNumBodies());
   forces_G[0] = SimTK::SpatialVec(SimTK::Vec3(0), SimTK::Vec3(0));
   for (std::size_t k = 0; k < bodies.size(); ++k) {
     const SimTK::Rotation& R_GB = bodies[k].getBodyRotation(s);
@@ -108,6 +111,46 @@ void RobotModel::Impl::gravityForces(const SimTK::State& s,
     const SimTK::Vec3 moment = (R_GB * mass_times_com_[k]) % gravity;
     forces_G[bodies[k].getMobilizedBodyIndex()] = SimTK::SpatialVec(moment, mass_[k] * gravity);
   }
+}
+
+void RobotModel::Impl::setPositionKinematics(const Eigen::VectorXd& q) {
+  SimTK::Vector& Q = state.updQ();
+  for (int i = 0; i < q.size(); ++i) Q[i] = q[i];
+  // Setting q leaves Instance valid; it is only missing on a fresh state.
+  if (state.getSystemStage() < SimTK::Stage::Instance) system.realize(state, SimTK::Stage::Instance);
+  matter.realizePositionKinematics(state);
+}
+
+void RobotModel::Impl::spatialChain(std::vector<Motion>& S, std::vector<SpatialInertia>& I) const {
+  const int n = static_cast<int>(bodies.size());
+  S.resize(n);
+  I.resize(n);
+  for (int k = 0; k < n; ++k) {
+    const SimTK::Transform& X_GB = bodies[k].getBodyTransform(state);
+    const Eigen::Matrix3d R = toEigen33(X_GB.R().asMat33());
+    const Eigen::Vector3d p = toEigen3(X_GB.p());
+    // The joint axis is fixed in the child body's frame and passes through its origin.
+    const Eigen::Vector3d a = R * chain.joints[k].axis;
+    S[k] = chain.joints[k].type == JointType::Prismatic ? prismaticScrew(a) : revoluteScrew(a, p);
+    const MassProperties& mp = chain.bodies[k].mass;
+    I[k] = spatialInertia(mp.mass, p + R * mp.com, R * mp.inertia_about_com * R.transpose());
+  }
+}
+
+const SimTK::Vector& RobotModel::Impl::accelerations(const Eigen::VectorXd& qd,
+                                                     const Eigen::VectorXd& tau) {
+  // Measured on TALOS (callgrind; bench/model_bench has the times): realize(Dynamics) and
+  // calcAccelerationIgnoringConstraints cost ~116k instructions; position and velocity
+  // kinematics, Simbody's residual and multiplyByMInv ~92k; this path, position kinematics
+  // (25k), our Newton–Euler bias and multiplyByMInv (articulated-body inertias 20k + 8k)
+  // less again. tests/test_forward_dynamics.cpp holds it to Simbody's full realization.
+  spatialChain(screws, inertias);
+  const Eigen::VectorXd rhs =
+      tau - biasTorquesOfSerialChain(screws, inertias, qd, toEigen3(gravity));
+  mobility_forces.resize(static_cast<int>(rhs.size()));
+  for (int i = 0; i < rhs.size(); ++i) mobility_forces[i] = rhs[i];
+  matter.multiplyByMInv(state, mobility_forces, udot);
+  return udot;
 }
 
 RobotModel::RobotModel(Chain chain) : chain_(std::move(chain)) {
@@ -198,22 +241,11 @@ Eigen::VectorXd RobotModel::coriolis(const Eigen::VectorXd& q, const Eigen::Vect
 
 std::vector<Eigen::MatrixXd> RobotModel::massMatrixPartials(const Eigen::VectorXd& q) const {
   checkJointVector(q, "q");
-  impl_->setPosition(q);
-  const int n = dof();
-  std::vector<Motion> screw(n);          // S_k, the joint's unit screw at the world origin
-  std::vector<SpatialInertia> body(n);   // body k's spatial inertia at the world origin
-  for (int k = 0; k < n; ++k) {
-    const SimTK::Transform& X_GB = impl_->bodies[k].getBodyTransform(impl_->state);
-    const Eigen::Matrix3d R = toEigen33(X_GB.R().asMat33());
-    const Eigen::Vector3d p = toEigen3(X_GB.p());
-    // The joint axis is fixed in the child body's frame and passes through its origin.
-    const Eigen::Vector3d a = R * chain_.joints[k].axis;
-    screw[k] = chain_.joints[k].type == JointType::Prismatic ? prismaticScrew(a)
-                                                             : revoluteScrew(a, p);
-    const MassProperties& mp = chain_.bodies[k].mass;
-    body[k] = spatialInertia(mp.mass, p + R * mp.com, R * mp.inertia_about_com * R.transpose());
-  }
-  return massMatrixPartialsOfSerialChain(screw, body);
+  impl_->setPositionKinematics(q);
+  std::vector<Motion> screws;
+  std::vector<SpatialInertia> inertias;
+  impl_->spatialChain(screws, inertias);
+  return massMatrixPartialsOfSerialChain(screws, inertias);
 }
 
 Eigen::MatrixXd RobotModel::massMatrixDerivative(const Eigen::VectorXd& q,
@@ -236,15 +268,8 @@ Eigen::VectorXd RobotModel::forwardDynamics(const Eigen::VectorXd& q, const Eige
   checkJointVector(q, "q");
   checkJointVector(qd, "qd");
   checkJointVector(tau, "tau");
-  impl_->setPositionAndVelocity(q, qd);
-  impl_->system.realize(impl_->state, SimTK::Stage::Dynamics);  // the operator requires it
-  SimTK::Vector_<SimTK::SpatialVec> forces_G;
-  impl_->gravityForces(impl_->state, forces_G);
-  SimTK::Vector udot;
-  SimTK::Vector_<SimTK::SpatialVec> A_GB;
-  impl_->matter.calcAccelerationIgnoringConstraints(impl_->state, toSimTK(tau), forces_G, udot,
-                                                    A_GB);
-  return toEigen(udot);
+  impl_->setPositionKinematics(q);
+  return toEigen(impl_->accelerations(qd, tau));
 }
 
 namespace {

@@ -6,11 +6,13 @@
 
 #include "model/robot_model.h"
 #include "model/simbody_guard.h"
+#include "model/spatial.h"
 
 namespace ecpd::model {
 
 struct RobotModel::Impl {
   explicit Impl(const Chain& chain);
+  const Chain& chain;
 
   SimTK::MultibodySystem system;
   SimTK::SimbodyMatterSubsystem matter;
@@ -20,9 +22,26 @@ struct RobotModel::Impl {
   // A scratch state for queries; RobotModel is therefore not thread-safe (one per thread).
   SimTK::State state;
 
-  // Sets q (and q̇) and realizes exactly the stage asked for.
-  void setPosition(const Eigen::VectorXd& q);
-  void setPositionAndVelocity(const Eigen::VectorXd& q, const Eigen::VectorXd& qd);
+  // Sets q (and q̇) and realizes exactly the stage asked for. Each updQ()/updU() call
+  // invalidates the state's stages, so they are taken once per call, not once per joint.
+  void setPosition(const Eigen::VectorXd& q, SimTK::Stage stage = SimTK::Stage::Position);
+  void setPositionAndVelocity(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                              SimTK::Stage stage = SimTK::Stage::Velocity);
+  // Sets q and realizes only Simbody's position kinematics (a lazily evaluated cache), not
+  // the system's stages: all that spatialChain() and accelerations() need.
+  void setPositionKinematics(const Eigen::VectorXd& q);
+  // The world-frame joint screws S_k and body spatial inertias I_k at the world origin, from
+  // the realized position kinematics (model/spatial.h).
+  void spatialChain(std::vector<Motion>& screws, std::vector<SpatialInertia>& inertias) const;
+  // q̈ = M⁻¹(τ − c(q, q̇) − G(q)) at the q set by setPositionKinematics(): the bias c + G by
+  // recursive Newton–Euler on Simbody's kinematics, then Simbody's articulated-body M⁻¹.
+  const SimTK::Vector& accelerations(const Eigen::VectorXd& qd, const Eigen::VectorXd& tau);
+
+  // Scratch space reused by the queries (sized on first use).
+  SimTK::Vector_<SimTK::SpatialVec> body_forces;
+  SimTK::Vector mobility_forces, udot;
+  std::vector<Motion> screws;
+  std::vector<SpatialInertia> inertias;
   // Gravity on every body, as spatial forces at body origins in Ground (state ≥ Position).
   void gravityForces(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& forces_G) const;
   SimTK::MobilizedBodyIndex bodyIndexOf(int chain_body) const;

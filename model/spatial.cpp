@@ -47,6 +47,20 @@ Eigen::Matrix<double, 6, 6> motionCross(const Motion& v) {
 
 Eigen::Matrix<double, 6, 6> forceCross(const Motion& v) { return -motionCross(v).transpose(); }
 
+Motion crossMotion(const Motion& v, const Motion& m) {
+  const Eigen::Vector3d w = v.head<3>(), u = v.tail<3>();
+  Motion out;
+  out << w.cross(m.head<3>()), w.cross(m.tail<3>()) + u.cross(m.head<3>());
+  return out;
+}
+
+Motion crossForce(const Motion& v, const Motion& f) {
+  const Eigen::Vector3d w = v.head<3>(), u = v.tail<3>();
+  Motion out;
+  out << w.cross(f.head<3>()) + u.cross(f.tail<3>()), w.cross(f.tail<3>());
+  return out;
+}
+
 std::vector<Eigen::MatrixXd> massMatrixPartialsOfSerialChain(
     const std::vector<Motion>& S, const std::vector<SpatialInertia>& bodies) {
   const int n = static_cast<int>(S.size());
@@ -54,24 +68,49 @@ std::vector<Eigen::MatrixXd> massMatrixPartialsOfSerialChain(
   for (int k = n - 1; k >= 0; --k) Ic[k] = bodies[k] + (k + 1 < n ? Ic[k + 1] : SpatialInertia::Zero());
 
   std::vector<Eigen::MatrixXd> dM(n, Eigen::MatrixXd::Zero(n, n));
+  std::vector<SpatialInertia> dIc(n);  // ∂I^c_l/∂q_k for l ≥ k (l < k: that of l = k)
+  std::vector<Motion> dS(n);
   for (int k = 0; k < n; ++k) {
     const auto Sk_x = motionCross(S[k]);
     const auto Sk_xstar = forceCross(S[k]);
-    std::vector<Motion> dS(n, Motion::Zero());
-    for (int i = k + 1; i < n; ++i) dS[i] = Sk_x * S[i];
-    for (int i = 0; i < n; ++i) {
-      for (int j = i; j < n; ++j) {
-        const int m = j;  // max(i, j)
-        const int l = std::max(m, k);
-        const SpatialInertia dIc = Sk_xstar * Ic[l] - Ic[l] * Sk_x;
-        const double value = dS[i].dot(Ic[m] * S[j]) + S[i].dot(dIc * S[j]) +
-                             S[i].dot(Ic[m] * dS[j]);
+    for (int l = k; l < n; ++l) dIc[l] = Sk_xstar * Ic[l] - Ic[l] * Sk_x;
+    for (int i = 0; i < n; ++i) dS[i] = i > k ? crossMotion(S[k], S[i]) : Motion::Zero();
+    for (int j = 0; j < n; ++j) {
+      const int m = j;  // rows i ≤ j: max(i, j) = j
+      const int l = std::max(m, k);
+      const Motion Ic_S = Ic[m] * S[j];
+      const Motion dIc_S = dIc[l] * S[j];
+      const Motion Ic_dS = Ic[m] * dS[j];
+      for (int i = 0; i <= j; ++i) {
+        const double value = dS[i].dot(Ic_S) + S[i].dot(dIc_S) + S[i].dot(Ic_dS);
         dM[k](i, j) = value;
         dM[k](j, i) = value;
       }
     }
   }
   return dM;
+}
+
+Eigen::VectorXd biasTorquesOfSerialChain(const std::vector<Motion>& S,
+                                         const std::vector<SpatialInertia>& bodies,
+                                         const Eigen::VectorXd& qd,
+                                         const Eigen::Vector3d& gravity) {
+  const int n = static_cast<int>(S.size());
+  Motion v = Motion::Zero(), a;
+  a << Eigen::Vector3d::Zero(), -gravity;
+  std::vector<Motion> f(n);
+  for (int i = 0; i < n; ++i) {
+    v += S[i] * qd[i];
+    a += crossMotion(v, S[i]) * qd[i];
+    f[i] = bodies[i] * a + crossForce(v, bodies[i] * v);  // I a + v ×* (I v)
+  }
+  Eigen::VectorXd tau(n);
+  Motion total = Motion::Zero();
+  for (int i = n - 1; i >= 0; --i) {
+    total += f[i];
+    tau[i] = S[i].dot(total);
+  }
+  return tau;
 }
 
 Eigen::MatrixXd christoffelCoriolisMatrix(const std::vector<Eigen::MatrixXd>& dM,

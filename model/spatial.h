@@ -19,6 +19,9 @@ SpatialInertia spatialInertia(double m, const Eigen::Vector3d& c, const Eigen::M
 // and its force dual v×* = −(v×)ᵀ.
 Eigen::Matrix<double, 6, 6> motionCross(const Motion& v);
 Eigen::Matrix<double, 6, 6> forceCross(const Motion& v);
+// The same products applied to a vector, without forming the matrices: v× m and v×* f.
+Motion crossMotion(const Motion& v, const Motion& m);
+Motion crossForce(const Motion& v, const Motion& f);
 
 // ∂M/∂q_k (k = 0..n−1) of a serial chain whose joint k moves bodies k..n−1, given the joint
 // screws S_k and body inertias I_b at the current q. With I^c_k = Σ_{b≥k} I_b,
@@ -27,6 +30,15 @@ Eigen::Matrix<double, 6, 6> forceCross(const Motion& v);
 //   ∂I^c_m/∂q_k = S_k×* I^c_l − I^c_l S_k×, l = max(m, k) (only bodies moved by joint k turn).
 std::vector<Eigen::MatrixXd> massMatrixPartialsOfSerialChain(
     const std::vector<Motion>& screws, const std::vector<SpatialInertia>& bodies);
+
+// The bias torques c(q, q̇) + G(q) of a serial chain by the recursive Newton–Euler algorithm
+// (Featherstone §5.3) at q̈ = 0, with gravity as an acceleration of the base: outward,
+// v_i = v_{i−1} + S_i q̇_i and a_i = a_{i−1} + v_i× S_i q̇_i (a_base = [0; −g]); inward,
+// f_i = I_i a_i + v_i×* I_i v_i accumulated from the tip, τ_i = S_iᵀ f_i.
+Eigen::VectorXd biasTorquesOfSerialChain(const std::vector<Motion>& screws,
+                                         const std::vector<SpatialInertia>& bodies,
+                                         const Eigen::VectorXd& qd,
+                                         const Eigen::Vector3d& gravity);
 
 // The Christoffel-consistent Coriolis matrix from the partials ∂M/∂q_i:
 //   C_kj = Σ_i Γ_kji q̇_i,  Γ_kji = ½ (∂M_kj/∂q_i + ∂M_ki/∂q_j − ∂M_ij/∂q_k)

@@ -1,0 +1,157 @@
+// Dynamics queries on the bundled TALOS right arm (7 joints), each at a new state per call
+// (a realize cache never helps across iterations). Figures go in the issue notes; nothing here
+// is asserted. Run: build/bench/model_bench [--benchmark_repetitions=5]
+#include <benchmark/benchmark.h>
+
+#include <random>
+
+#include "model/paths.h"
+#include "model/robot_model.h"
+#include "model/simbody_system.h"
+#include "model/urdf_chain.h"
+
+namespace {
+
+using ecpd::model::RobotModel;
+
+struct Fixture {
+  Fixture() : robot(ecpd::model::loadUrdfChain(ecpd::bundledFile(ecpd::kBundledUrdf), {})) {
+    std::mt19937 rng(1);
+    for (int s = 0; s < kStates; ++s) {
+      Eigen::VectorXd q(7), qd(7), tau(7);
+      for (int i = 0; i < 7; ++i) {
+        const auto& lim = robot.chain().joints[i].limits;
+        q[i] = std::uniform_real_distribution<double>(lim.lower, lim.upper)(rng);
+        qd[i] = std::uniform_real_distribution<double>(-1.5, 1.5)(rng);
+        tau[i] = std::uniform_real_distribution<double>(-5, 5)(rng);
+      }
+      qs.push_back(q);
+      qds.push_back(qd);
+      taus.push_back(tau);
+    }
+  }
+  static constexpr int kStates = 64;
+  RobotModel robot;
+  std::vector<Eigen::VectorXd> qs, qds, taus;
+};
+
+Fixture& fixture() {
+  static Fixture f;
+  return f;
+}
+
+void BM_ForwardDynamics(benchmark::State& st) {
+  auto& f = fixture();
+  int i = 0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(f.robot.forwardDynamics(f.qs[i], f.qds[i], f.taus[i]));
+    i = (i + 1) % Fixture::kStates;
+  }
+}
+BENCHMARK(BM_ForwardDynamics);
+
+void BM_MassMatrix(benchmark::State& st) {
+  auto& f = fixture();
+  int i = 0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(f.robot.massMatrix(f.qs[i]));
+    i = (i + 1) % Fixture::kStates;
+  }
+}
+BENCHMARK(BM_MassMatrix);
+
+void BM_Gravity(benchmark::State& st) {
+  auto& f = fixture();
+  int i = 0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(f.robot.gravity(f.qs[i]));
+    i = (i + 1) % Fixture::kStates;
+  }
+}
+BENCHMARK(BM_Gravity);
+
+void BM_CoriolisVector(benchmark::State& st) {
+  auto& f = fixture();
+  int i = 0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(f.robot.coriolis(f.qs[i], f.qds[i]));
+    i = (i + 1) % Fixture::kStates;
+  }
+}
+BENCHMARK(BM_CoriolisVector);
+
+void BM_CoriolisMatrix(benchmark::State& st) {
+  auto& f = fixture();
+  int i = 0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(f.robot.coriolisMatrix(f.qs[i], f.qds[i]));
+    i = (i + 1) % Fixture::kStates;
+  }
+}
+BENCHMARK(BM_CoriolisMatrix);
+
+void BM_KineticEnergy(benchmark::State& st) {
+  auto& f = fixture();
+  int i = 0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(f.robot.kineticEnergy(f.qs[i], f.qds[i]));
+    i = (i + 1) % Fixture::kStates;
+  }
+}
+BENCHMARK(BM_KineticEnergy);
+
+// What bounds forward dynamics: Simbody's stages one at a time, on the model's own system.
+void BM_Simbody_RealizeToStage(benchmark::State& st) {
+  auto& f = fixture();
+  auto& impl = f.robot.impl();
+  const auto stage = SimTK::Stage(static_cast<int>(st.range(0)));
+  st.SetLabel(stage.getName());
+  int i = 0;
+  for (auto _ : st) {
+    for (int k = 0; k < 7; ++k) impl.state.updQ()[k] = f.qs[i][k];
+    for (int k = 0; k < 7; ++k) impl.state.updU()[k] = f.qds[i][k];
+    impl.system.realize(impl.state, stage);
+    i = (i + 1) % Fixture::kStates;
+  }
+}
+BENCHMARK(BM_Simbody_RealizeToStage)
+    ->Arg(SimTK::Stage::Position)
+    ->Arg(SimTK::Stage::Velocity)
+    ->Arg(SimTK::Stage::Dynamics)
+    ->Arg(SimTK::Stage::Acceleration);
+
+// The alternative forward-dynamics path: realize the system to Dynamics, then Simbody's
+// articulated-body operator (what calcAcceleration requires).
+void BM_ForwardDynamics_ViaRealizeDynamics(benchmark::State& st) {
+  auto& f = fixture();
+  auto& impl = f.robot.impl();
+  SimTK::Vector tau(7), udot;
+  SimTK::Vector_<SimTK::SpatialVec> A_GB;
+  int i = 0;
+  for (auto _ : st) {
+    impl.setPositionAndVelocity(f.qs[i], f.qds[i], SimTK::Stage::Dynamics);
+    for (int k = 0; k < 7; ++k) tau[k] = f.taus[i][k];
+    impl.gravityForces(impl.state, impl.body_forces);
+    impl.matter.calcAccelerationIgnoringConstraints(impl.state, tau, impl.body_forces, udot, A_GB);
+    benchmark::DoNotOptimize(udot);
+    i = (i + 1) % Fixture::kStates;
+  }
+}
+BENCHMARK(BM_ForwardDynamics_ViaRealizeDynamics);
+
+// The floor of the chosen path: Simbody's position kinematics alone.
+void BM_Simbody_PositionKinematicsOnly(benchmark::State& st) {
+  auto& f = fixture();
+  auto& impl = f.robot.impl();
+  int i = 0;
+  for (auto _ : st) {
+    impl.setPositionKinematics(f.qs[i]);
+    i = (i + 1) % Fixture::kStates;
+  }
+}
+BENCHMARK(BM_Simbody_PositionKinematicsOnly);
+
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,88 @@
+// RobotModel::forwardDynamics takes a short path through Simbody (kinematics only, residual,
+// M⁻¹ operator) instead of realizing the system's stages. Here it is held to Simbody's full
+// realization to Stage::Acceleration of the same system with gravity and the same joint
+// torques as force elements, and to the equation of motion M q̈ + c + G = τ assembled from the
+// model's other queries.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "model/robot_model.h"
+#include "model/simbody_system.h"
+#include "model/urdf_chain.h"
+#include "tests/random_chain.h"
+#include "verification/dynamics_properties.h"
+
+namespace ecpd {
+namespace {
+
+using verification::relativeDifference;
+
+// q̈ from Simbody's own full realization: gravity and τ become force elements of the system.
+class FullRealization {
+ public:
+  explicit FullRealization(model::RobotModel& robot)
+      : impl_(robot.impl()),
+        gravity_(impl_.forces, impl_.matter, impl_.gravity),
+        torques_(impl_.forces, impl_.matter) {
+    impl_.state = impl_.system.realizeTopology();
+  }
+  Eigen::VectorXd accelerations(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                const Eigen::VectorXd& tau) {
+    SimTK::State& s = impl_.state;
+    s.updQ() = model::toSimTK(q);
+    s.updU() = model::toSimTK(qd);
+    torques_.setAllMobilityForces(s, model::toSimTK(tau));
+    impl_.system.realize(s, SimTK::Stage::Acceleration);
+    return model::toEigen(s.getUDot());
+  }
+
+ private:
+  model::RobotModel::Impl& impl_;
+  SimTK::Force::UniformGravity gravity_;
+  SimTK::Force::DiscreteForces torques_;
+};
+
+void expectAgreement(model::RobotModel& robot, std::mt19937& rng, int states) {
+  std::uniform_real_distribution<double> angle(-M_PI, M_PI), rate(-2.0, 2.0), torque(-5, 5);
+  const int n = robot.dof();
+  FullRealization full(robot);
+  for (int s = 0; s < states; ++s) {
+    Eigen::VectorXd q(n), qd(n), tau(n);
+    for (int i = 0; i < n; ++i) {
+      q[i] = angle(rng);
+      qd[i] = rate(rng);
+      tau[i] = torque(rng);
+    }
+    const Eigen::VectorXd qdd = robot.forwardDynamics(q, qd, tau);
+    EXPECT_LT(relativeDifference(qdd, full.accelerations(q, qd, tau)), 1e-11) << "state " << s;
+    const Eigen::VectorXd lhs = robot.massMatrix(q) * qdd + robot.coriolis(q, qd) + robot.gravity(q);
+    EXPECT_LT(relativeDifference(lhs, tau), 1e-10) << "state " << s;
+    // Negative twin: the accelerations of another torque do not satisfy this equation.
+    const Eigen::VectorXd other = robot.forwardDynamics(q, qd, tau + Eigen::VectorXd::Ones(n));
+    EXPECT_GT(relativeDifference(robot.massMatrix(q) * other + robot.coriolis(q, qd) + robot.gravity(q), tau), 1e-3);
+  }
+}
+
+TEST(ForwardDynamics, AgreesWithSimbodysFullRealizationOnTalos) {
+  model::RobotModel robot(model::loadUrdfChain(std::string(ECPD_SOURCE_DIR) + "/model/talos/talos_right_arm.urdf", {}));
+  std::mt19937 rng(3);
+  expectAgreement(robot, rng, 100);
+}
+
+TEST(ForwardDynamics, AgreesWithSimbodysFullRealizationOnRandomChains) {
+  std::mt19937 rng(11);
+  for (int c = 0; c < 16; ++c) {
+    const auto chain = testing::randomChain(rng, 2 + c % 8);
+    model::ChainOptions options;
+    options.base = "base";
+    options.tip = chain.tip;
+    options.gravity = Eigen::Vector3d(1.0, -2.0, -9.0);  // not along an axis
+    model::RobotModel robot(model::parseUrdfChain(chain.urdf, "random", options));
+    SCOPED_TRACE(::testing::Message() << "chain " << c);
+    expectAgreement(robot, rng, 10);
+  }
+}
+
+}  // namespace
+}  // namespace ecpd
