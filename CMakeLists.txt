@@ -48,6 +48,8 @@ set(ECPD_SOURCE_DIR "${CMAKE_SOURCE_DIR}")
 configure_file(cmake/version.h.in ${CMAKE_BINARY_DIR}/generated/ecpd/version.h @ONLY)
 
 add_subdirectory(model)
+add_subdirectory(integrators)
+add_subdirectory(controller)
 add_subdirectory(verification)
 add_subdirectory(reports)
 add_subdirectory(apps)

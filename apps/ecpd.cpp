@@ -10,7 +10,11 @@
 #include "model/paths.h"
 #include "model/robot_model.h"
 #include "model/urdf_chain.h"
+#include "reports/atomic_file.h"
 #include "reports/model_report.h"
+#include "reports/simulation_output.h"
+#include "verification/closed_loop.h"
+#include "verification/scenario.h"
 
 namespace {
 
@@ -67,6 +71,40 @@ int runModel(const ModelArgs& args) {
   return 0;
 }
 
+struct SimulateArgs {
+  std::string scenario;
+  std::string out = "out/simulate";
+  std::vector<std::string> set;
+};
+
+void addSimulateCommand(CLI::App& app, SimulateArgs& args) {
+  CLI::App* cmd = app.add_subcommand("simulate", "Run one closed-loop scenario; write trace.csv and summary.json");
+  cmd->add_option("scenario", args.scenario, "scenario file (YAML)")->required();
+  cmd->add_option("--out", args.out, "output folder")->capture_default_str();
+  cmd->add_option("--set", args.set, "override a scenario field: dotted.path=VALUE (repeatable)");
+}
+
+int runSimulate(const SimulateArgs& args) {
+  using namespace ecpd;
+  const verification::Scenario scenario = verification::loadScenario(args.scenario, args.set);
+  reports::prepareOutputDirectory(args.out);
+  const verification::RunResult run = verification::runScenario(scenario);
+  reports::writeSimulation(args.out, scenario, run);
+  const auto& s = run.summary;
+  std::cout << fmt::format("{}: peak L {:.4f} J (limit {:g} J), time over limit {:.3f} s, settle {}\n",
+                           scenario.name, s.peak_energy_J, scenario.energy_limit, s.time_over_limit_s,
+                           s.settle_time_s ? fmt::format("{:.3f} s", *s.settle_time_s) : "never");
+  std::cout << fmt::format("{}: {} steps, {} RHS evaluations, {:.3f} s wall; wrote {}/trace.csv and {}/summary.json\n",
+                           integrators::toString(scenario.method), s.integrator.steps,
+                           s.integrator.rhs_evaluations, s.wall_s, args.out, args.out);
+  if (!s.failure.empty()) {
+    std::cerr << "ecpd: numerical failure: " << s.failure << " (the trace up to t = "
+              << run.trace.back().t << " s is kept)\n";
+    return 3;
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -75,6 +113,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   ModelArgs model_args;
   addModelCommand(app, model_args);
+  SimulateArgs simulate_args;
+  addSimulateCommand(app, simulate_args);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -83,6 +123,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (app.got_subcommand("model")) return runModel(model_args);
+    if (app.got_subcommand("simulate")) return runSimulate(simulate_args);
   } catch (const ecpd::InputError& e) {
     std::cerr << "ecpd: " << e.what() << "\n";
     return 2;

@@ -39,6 +39,41 @@ SimTK::MassProperties toSimTK(const MassProperties& mp) {
   return SimTK::MassProperties(mp.mass, toVec3(mp.com), inertia);
 }
 
+// Gravity and RobotModel::Impl::applied_forces as a Simbody force element, for Simbody's own
+// integrators (which realize the whole system).
+class AppliedForceElement : public SimTK::Force::Custom::Implementation {
+ public:
+  explicit AppliedForceElement(const RobotModel::Impl& impl) : impl_(impl) {}
+  void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& body_forces,
+                 SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector& mobility_forces) const override {
+    SimTK::Vector_<SimTK::SpatialVec> gravity;
+    impl_.gravityForces(s, gravity);
+    body_forces += gravity;
+    if (!impl_.applied_forces) return;
+    const int n = static_cast<int>(impl_.bodies.size());
+    Eigen::VectorXd q(n), qd(n), tau = Eigen::VectorXd::Zero(n);
+    for (int i = 0; i < n; ++i) {
+      q[i] = s.getQ()[i];
+      qd[i] = s.getU()[i];
+    }
+    std::vector<PointForce> forces;
+    impl_.applied_forces(s.getTime(), q, qd, tau, forces);
+    for (int i = 0; i < n; ++i) mobility_forces[i] += tau[i];
+    for (const PointForce& f : forces) {
+      if (f.body < 0) continue;
+      const SimTK::MobilizedBody& b = impl_.bodies[f.body];
+      const SimTK::Vec3 r_G = b.getBodyRotation(s) * toVec3(f.point_in_body);
+      const SimTK::Vec3 F = toVec3(f.force_world);
+      body_forces[b.getMobilizedBodyIndex()] += SimTK::SpatialVec(r_G % F, F);
+    }
+  }
+  SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
+  bool dependsOnlyOnPositions() const override { return false; }
+
+ private:
+  const RobotModel::Impl& impl_;
+};
+
 }  // namespace
 
 SimTK::Vector toSimTK(const Eigen::VectorXd& v) {
@@ -77,6 +112,7 @@ RobotModel::Impl::Impl(const Chain& chain_)
     mass_.push_back(body.mass.mass);
     mass_times_com_.push_back(body.mass.mass * toVec3(body.mass.com));
   }
+  SimTK::Force::Custom(forces, new AppliedForceElement(*this));
   system.setUseUniformBackground(true);
   state = system.realizeTopology();
   system.realize(state, SimTK::Stage::Instance);
@@ -137,16 +173,33 @@ void RobotModel::Impl::spatialChain(std::vector<Motion>& S, std::vector<SpatialI
   }
 }
 
+void RobotModel::Impl::externalSpatialForces(const std::vector<PointForce>& forces,
+                                             std::vector<Motion>& per_body) const {
+  per_body.assign(bodies.size(), Motion::Zero());
+  for (const PointForce& f : forces) {
+    if (f.body < 0) continue;  // on the fixed base
+    const SimTK::Transform& X_GB = bodies[f.body].getBodyTransform(state);
+    const Eigen::Vector3d p =
+        toEigen3(X_GB.p()) + toEigen33(X_GB.R().asMat33()) * f.point_in_body;
+    Motion F;
+    F << p.cross(f.force_world), f.force_world;  // moment about the world origin; force
+    per_body[f.body] += F;
+  }
+}
+
 const SimTK::Vector& RobotModel::Impl::accelerations(const Eigen::VectorXd& qd,
-                                                     const Eigen::VectorXd& tau) {
+                                                     const Eigen::VectorXd& tau,
+                                                     const std::vector<PointForce>& forces) {
   // Measured on TALOS (callgrind; bench/model_bench has the times): realize(Dynamics) and
   // calcAccelerationIgnoringConstraints cost ~116k instructions; position and velocity
   // kinematics, Simbody's residual and multiplyByMInv ~92k; this path, position kinematics
   // (25k), our Newton–Euler bias and multiplyByMInv (articulated-body inertias 20k + 8k)
   // less again. tests/test_forward_dynamics.cpp holds it to Simbody's full realization.
   spatialChain(screws, inertias);
+  if (!forces.empty()) externalSpatialForces(forces, external);
   const Eigen::VectorXd rhs =
-      tau - biasTorquesOfSerialChain(screws, inertias, qd, toEigen3(gravity));
+      tau - biasTorquesOfSerialChain(screws, inertias, qd, toEigen3(gravity),
+                                     forces.empty() ? std::vector<Motion>{} : external);
   mobility_forces.resize(static_cast<int>(rhs.size()));
   for (int i = 0; i < rhs.size(); ++i) mobility_forces[i] = rhs[i];
   matter.multiplyByMInv(state, mobility_forces, udot);
@@ -264,12 +317,13 @@ Eigen::MatrixXd RobotModel::coriolisMatrix(const Eigen::VectorXd& q,
 }
 
 Eigen::VectorXd RobotModel::forwardDynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                                            const Eigen::VectorXd& tau) const {
+                                            const Eigen::VectorXd& tau,
+                                            const std::vector<PointForce>& forces) const {
   checkJointVector(q, "q");
   checkJointVector(qd, "qd");
   checkJointVector(tau, "tau");
   impl_->setPositionKinematics(q);
-  return toEigen(impl_->accelerations(qd, tau));
+  return toEigen(impl_->accelerations(qd, tau, forces));
 }
 
 namespace {
@@ -307,6 +361,27 @@ Eigen::Vector3d RobotModel::pointPosition(const Eigen::VectorXd& q, const std::s
   impl_->setPosition(q);
   return toEigen3(impl_->bodies[at.body].findStationLocationInGround(impl_->state,
                                                                       toVec3(in_body)));
+}
+
+PointForce RobotModel::pointOnBody(const std::string& link,
+                                   const Eigen::Vector3d& point_in_link) const {
+  const LinkPlacement& at = placementOf(chain_, link);
+  PointForce f;
+  f.body = at.body;
+  f.point_in_body = at.X_body_link * point_in_link;
+  return f;
+}
+
+Eigen::VectorXd RobotModel::generalizedForce(const Eigen::VectorXd& q,
+                                             const std::vector<PointForce>& forces) const {
+  checkJointVector(q, "q");
+  impl_->setPositionKinematics(q);
+  std::vector<Motion> screws;
+  std::vector<SpatialInertia> inertias;
+  impl_->spatialChain(screws, inertias);
+  std::vector<Motion> external;
+  impl_->externalSpatialForces(forces, external);
+  return jointTorquesOfSpatialForces(screws, external);
 }
 
 std::unique_ptr<RobotModel> loadRobotModel(const std::string& urdf_path,

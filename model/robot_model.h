@@ -11,6 +11,14 @@
 
 namespace ecpd::model {
 
+// A force fixed to a point of a link: the point in the link's body frame (see
+// pointOnBody), the force in world axes (N).
+struct PointForce {
+  int body = -1;  // chain body index (LinkPlacement::body); -1, the base, takes no effect
+  Eigen::Vector3d point_in_body = Eigen::Vector3d::Zero();
+  Eigen::Vector3d force_world = Eigen::Vector3d::Zero();
+};
+
 class RobotModel : public Dynamics {
  public:
   // Throws InputError when the chain cannot be a valid plant (e.g. a singular mass matrix).
@@ -40,9 +48,16 @@ class RobotModel : public Dynamics {
   //   C_kj = Σ_i ½ (∂M_kj/∂q_i + ∂M_ki/∂q_j − ∂M_ij/∂q_k) q̇_i,
   // the choice for which Ṁ − 2C is skew symmetric (thesis section 2.1.2).
   Eigen::MatrixXd coriolisMatrix(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const;
-  // q̈ from τ at (q, q̇), with gravity and no other force: Simbody's articulated-body operator.
+  // q̈ from joint torques τ at (q, q̇), with gravity and the given point forces: Simbody's
+  // position kinematics, the bias by Newton–Euler, Simbody's articulated-body M⁻¹.
   Eigen::VectorXd forwardDynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                                  const Eigen::VectorXd& tau) const;
+                                  const Eigen::VectorXd& tau,
+                                  const std::vector<PointForce>& forces = {}) const;
+  // The joint torques equivalent to point forces, Σ J_pᵀ f (N·m).
+  Eigen::VectorXd generalizedForce(const Eigen::VectorXd& q,
+                                   const std::vector<PointForce>& forces) const;
+  // A link's point expressed in its body's frame, and that body (for PointForce).
+  PointForce pointOnBody(const std::string& link, const Eigen::Vector3d& point_in_link) const;
   // The 3×n Jacobian of a point fixed on a link (point in the link frame, m): world velocity
   // of the point = J q̇; a world force f there is worth τ = Jᵀ f at the joints.
   Eigen::MatrixXd pointJacobian(const Eigen::VectorXd& q, const std::string& link,

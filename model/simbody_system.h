@@ -2,6 +2,7 @@
 // The Simbody side of RobotModel, for the stages that drive the system directly (the
 // integrators). Everything else uses model/robot_model.h.
 #include <Eigen/Core>
+#include <functional>
 #include <vector>
 
 #include "model/robot_model.h"
@@ -35,13 +36,26 @@ struct RobotModel::Impl {
   void spatialChain(std::vector<Motion>& screws, std::vector<SpatialInertia>& inertias) const;
   // q̈ = M⁻¹(τ − c(q, q̇) − G(q)) at the q set by setPositionKinematics(): the bias c + G by
   // recursive Newton–Euler on Simbody's kinematics, then Simbody's articulated-body M⁻¹.
-  const SimTK::Vector& accelerations(const Eigen::VectorXd& qd, const Eigen::VectorXd& tau);
+  const SimTK::Vector& accelerations(const Eigen::VectorXd& qd, const Eigen::VectorXd& tau,
+                                     const std::vector<PointForce>& forces);
+  // Point forces as spatial forces at the world origin on each body (after spatialChain).
+  void externalSpatialForces(const std::vector<PointForce>& forces,
+                             std::vector<Motion>& per_body) const;
+
+  // The forces Simbody's own integrators see when they realize the system to Acceleration:
+  // gravity always, plus whatever this function adds (joint torques τ and point forces) at
+  // (t, q, q̇). Empty: gravity alone. The model's queries never realize that far and ignore it.
+  using AppliedForces = std::function<void(double t, const Eigen::VectorXd& q,
+                                           const Eigen::VectorXd& qd, Eigen::VectorXd& tau,
+                                           std::vector<PointForce>& forces)>;
+  AppliedForces applied_forces;
 
   // Scratch space reused by the queries (sized on first use).
   SimTK::Vector_<SimTK::SpatialVec> body_forces;
   SimTK::Vector mobility_forces, udot;
   std::vector<Motion> screws;
   std::vector<SpatialInertia> inertias;
+  std::vector<Motion> external;
   // Gravity on every body, as spatial forces at body origins in Ground (state ≥ Position).
   void gravityForces(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& forces_G) const;
   SimTK::MobilizedBodyIndex bodyIndexOf(int chain_body) const;

@@ -94,7 +94,8 @@ std::vector<Eigen::MatrixXd> massMatrixPartialsOfSerialChain(
 Eigen::VectorXd biasTorquesOfSerialChain(const std::vector<Motion>& S,
                                          const std::vector<SpatialInertia>& bodies,
                                          const Eigen::VectorXd& qd,
-                                         const Eigen::Vector3d& gravity) {
+                                         const Eigen::Vector3d& gravity,
+                                         const std::vector<Motion>& external) {
   const int n = static_cast<int>(S.size());
   Motion v = Motion::Zero(), a;
   a << Eigen::Vector3d::Zero(), -gravity;
@@ -103,11 +104,24 @@ Eigen::VectorXd biasTorquesOfSerialChain(const std::vector<Motion>& S,
     v += S[i] * qd[i];
     a += crossMotion(v, S[i]) * qd[i];
     f[i] = bodies[i] * a + crossForce(v, bodies[i] * v);  // I a + v ×* (I v)
+    if (!external.empty()) f[i] -= external[i];
   }
   Eigen::VectorXd tau(n);
   Motion total = Motion::Zero();
   for (int i = n - 1; i >= 0; --i) {
     total += f[i];
+    tau[i] = S[i].dot(total);
+  }
+  return tau;
+}
+
+Eigen::VectorXd jointTorquesOfSpatialForces(const std::vector<Motion>& S,
+                                            const std::vector<Motion>& external) {
+  const int n = static_cast<int>(S.size());
+  Eigen::VectorXd tau(n);
+  Motion total = Motion::Zero();
+  for (int i = n - 1; i >= 0; --i) {
+    total += external[i];
     tau[i] = S[i].dot(total);
   }
   return tau;

@@ -35,10 +35,16 @@ std::vector<Eigen::MatrixXd> massMatrixPartialsOfSerialChain(
 // (Featherstone §5.3) at q̈ = 0, with gravity as an acceleration of the base: outward,
 // v_i = v_{i−1} + S_i q̇_i and a_i = a_{i−1} + v_i× S_i q̇_i (a_base = [0; −g]); inward,
 // f_i = I_i a_i + v_i×* I_i v_i accumulated from the tip, τ_i = S_iᵀ f_i.
+// External spatial forces f_ext,i ([moment about the world origin; force]) are subtracted in
+// the inward pass (empty: none).
 Eigen::VectorXd biasTorquesOfSerialChain(const std::vector<Motion>& screws,
                                          const std::vector<SpatialInertia>& bodies,
                                          const Eigen::VectorXd& qd,
-                                         const Eigen::Vector3d& gravity);
+                                         const Eigen::Vector3d& gravity,
+                                         const std::vector<Motion>& external = {});
+// τ_k = S_kᵀ Σ_{i ≥ k} f_ext,i: joint torques equivalent to external spatial forces.
+Eigen::VectorXd jointTorquesOfSpatialForces(const std::vector<Motion>& screws,
+                                            const std::vector<Motion>& external);
 
 // The Christoffel-consistent Coriolis matrix from the partials ∂M/∂q_i:
 //   C_kj = Σ_i Γ_kji q̇_i,  Γ_kji = ½ (∂M_kj/∂q_i + ∂M_ki/∂q_j − ∂M_ij/∂q_k)

@@ -18,13 +18,12 @@ namespace {
 
 using verification::relativeDifference;
 
-// q̈ from Simbody's own full realization: gravity and τ become force elements of the system.
+// q̈ from Simbody's own full realization: τ becomes a force element of the system, whose
+// gravity element (RobotModel::Impl's, for Simbody's integrators) is already there.
 class FullRealization {
  public:
   explicit FullRealization(model::RobotModel& robot)
-      : impl_(robot.impl()),
-        gravity_(impl_.forces, impl_.matter, impl_.gravity),
-        torques_(impl_.forces, impl_.matter) {
+      : impl_(robot.impl()), torques_(impl_.forces, impl_.matter) {
     impl_.state = impl_.system.realizeTopology();
   }
   Eigen::VectorXd accelerations(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
@@ -39,7 +38,6 @@ class FullRealization {
 
  private:
   model::RobotModel::Impl& impl_;
-  SimTK::Force::UniformGravity gravity_;
   SimTK::Force::DiscreteForces torques_;
 };
 
@@ -81,6 +79,36 @@ TEST(ForwardDynamics, AgreesWithSimbodysFullRealizationOnRandomChains) {
     model::RobotModel robot(model::parseUrdfChain(chain.urdf, "random", options));
     SCOPED_TRACE(::testing::Message() << "chain " << c);
     expectAgreement(robot, rng, 10);
+  }
+}
+
+}  // namespace
+}  // namespace ecpd
+
+namespace ecpd {
+namespace {
+
+TEST(PointForces, AreWorthJTransposeFAndEnterTheDynamicsAsSuch) {
+  model::RobotModel robot(model::loadUrdfChain(std::string(ECPD_SOURCE_DIR) + "/model/talos/talos_right_arm.urdf", {}));
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> angle(-1.5, 1.5), unit(-1, 1);
+  for (int s = 0; s < 20; ++s) {
+    Eigen::VectorXd q(7), qd(7);
+    for (int i = 0; i < 7; ++i) { q[i] = angle(rng); qd[i] = unit(rng); }
+    const Eigen::Vector3d point(0.02, -0.03, 0.1), force(30 * unit(rng), 30 * unit(rng), 30 * unit(rng));
+    for (const std::string link : {"arm_right_5_link", "gripper_right_fingertip_1_link", "arm_right_2_link"}) {
+      model::PointForce f = robot.pointOnBody(link, point);
+      f.force_world = force;
+      // Independent: Simbody's station Jacobian.
+      const Eigen::VectorXd expected = robot.pointJacobian(q, link, point).transpose() * force;
+      EXPECT_LT(verification::relativeDifference(robot.generalizedForce(q, {f}), expected), 1e-12) << link;
+      const Eigen::VectorXd tau = Eigen::VectorXd::Constant(7, 0.5);
+      EXPECT_LT(verification::relativeDifference(robot.forwardDynamics(q, qd, tau, {f}),
+                                                 robot.forwardDynamics(q, qd, tau + expected)), 1e-11);
+      // Negative twin: the same force at the link's origin is worth other torques.
+      EXPECT_GT(verification::relativeDifference(
+                    robot.pointJacobian(q, link, Eigen::Vector3d::Zero()).transpose() * force, expected), 1e-4);
+    }
   }
 }
 

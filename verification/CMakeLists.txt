@@ -1,2 +1,5 @@
-add_library(ecpd_verification dynamics_properties.cpp)
-target_link_libraries(ecpd_verification PUBLIC ecpd_model Eigen3::Eigen)
+find_package(yaml-cpp REQUIRED)
+add_library(ecpd_verification dynamics_properties.cpp scenario.cpp closed_loop.cpp)
+target_link_libraries(ecpd_verification
+  PUBLIC ecpd_model ecpd_controller ecpd_integrators Eigen3::Eigen
+  PRIVATE yaml-cpp fmt::fmt)

@@ -1,0 +1,151 @@
+#include "controller/controller.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "model/errors.h"
+
+namespace ecpd::controller {
+
+Controller::Controller(ControllerConfig config, const model::Dynamics& dynamics)
+    : config_(std::move(config)), dynamics_(dynamics) {
+  const int n = dynamics_.dof();
+  const auto need = [n](const Eigen::VectorXd& v, const char* what) {
+    if (v.size() != n)
+      throw InputError(fmt::format("controller.{}: {} value(s), expected {} (one per joint)",
+                                   what, v.size(), n));
+  };
+  need(config_.law.kp0, "kp0");
+  need(config_.law.kd0, "kd0");
+  if (config_.type == ControllerType::Adaptive) need(config_.law.kd_max, "kd_max");
+  const Eigen::VectorXd inf = Eigen::VectorXd::Constant(n, INFINITY);
+  if (config_.effort_limit.size() == 0) config_.effort_limit = inf;
+  if (config_.lower.size() == 0) config_.lower = -inf;
+  if (config_.upper.size() == 0) config_.upper = inf;
+  if (config_.wraps.empty()) config_.wraps.assign(n, false);
+  need(config_.effort_limit, "effort limits");
+  need(config_.lower, "lower limits");
+  need(config_.upper, "upper limits");
+  kp_previous_ = config_.law.kp0;
+  qe_previous_ = Eigen::VectorXd::Zero(n);
+}
+
+Eigen::VectorXd Controller::clampReference(const Eigen::VectorXd& q_ref) const {
+  return q_ref.cwiseMax(config_.lower).cwiseMin(config_.upper);
+}
+
+Eigen::VectorXd Controller::positionError(const Eigen::VectorXd& q,
+                                          const Eigen::VectorXd& q_ref) const {
+  Eigen::VectorXd qe = q - clampReference(q_ref);
+  for (int i = 0; i < qe.size(); ++i)
+    if (config_.wraps[i]) qe[i] = std::remainder(qe[i], 2.0 * M_PI);
+  return qe;
+}
+
+void Controller::reset(const Eigen::VectorXd& q, const Eigen::VectorXd& q_ref) {
+  kp_previous_ = config_.law.kp0;
+  qe_previous_ = positionError(q, q_ref);
+}
+
+double Controller::consistentEnergy(double T, const Eigen::VectorXd& qe,
+                                    const Eigen::VectorXd& qd) const {
+  // f(L) = T + ½ q_eᵀ K_pc(L) q_e − L: f(T) ≥ 0 and f(T + U_max) ≤ 0 with U_max bounding U
+  // over all r ∈ [0, 1]; bisection to a relative 1e-14 (the law is smooth in L).
+  const auto U_of = [&](double L) {
+    const LawTerms t = adaptiveGains(config_.law, L, T, qe, qd);
+    return 0.5 * qe.dot(t.kpc.cwiseProduct(qe));
+  };
+  const double n = static_cast<double>(qe.size());
+  const Eigen::VectorXd kp_bound =
+      config_.law.kp0.cwiseMax(Eigen::VectorXd::Constant(qe.size(), config_.law.energy_limit / n));
+  double lo = T, hi = T + 0.5 * qe.dot(kp_bound.cwiseProduct(qe));
+  for (int it = 0; it < 200 && hi - lo > 1e-14 * std::max(1.0, hi); ++it) {
+    const double mid = 0.5 * (lo + hi);
+    if (T + U_of(mid) - mid > 0.0) lo = mid;
+    else hi = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+void Controller::finish(ControlUpdate& u, const Eigen::VectorXd& qd,
+                        const Eigen::VectorXd& G) const {
+  u.U = 0.5 * u.qe.dot(u.kp.cwiseProduct(u.qe));
+  u.L = u.T + u.U;
+  // Eq. 2.16 / A.1.3: τ = −K_p q_e − K_d q̇_e + G(q). The reference is a step (q̇_r = 0 between
+  // steps), so q̇_e = q̇.
+  u.tau_cmd = -u.kp.cwiseProduct(u.qe) - u.kd.cwiseProduct(qd) + G;
+  u.tau = config_.torque_limits
+              ? Eigen::VectorXd(u.tau_cmd.cwiseMax(-config_.effort_limit).cwiseMin(config_.effort_limit))
+              : u.tau_cmd;
+}
+
+ControlUpdate Controller::tick(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                               const Eigen::VectorXd& q_ref) {
+  if (!sampled()) return evaluate(q, qd, q_ref);
+  ControlUpdate u;
+  u.q_ref = clampReference(q_ref);
+  u.qe = positionError(q, q_ref);
+  u.T = dynamics_.kineticEnergy(q, qd);
+  const Eigen::VectorXd G = dynamics_.gravity(q);
+  if (config_.type == ControllerType::Pd) {
+    u.kp = config_.law.kp0;
+    u.kd = config_.law.kd0;
+    finish(u, qd, G);
+    u.L_ctrl = u.L;
+    return u;
+  }
+  u.L_ctrl = config_.energy_feedback == EnergyFeedback::Previous
+                 ? u.T + 0.5 * u.qe.dot(kp_previous_.cwiseProduct(u.qe))
+                 : consistentEnergy(u.T, u.qe, qd);
+  const LawTerms law = adaptiveGains(config_.law, u.L_ctrl, u.T, u.qe, qd);
+  u.r = law.r;
+  u.r_T = law.r_T;
+  StabilityInput in{law.kpc, kp_previous_, law.kdc, u.qe, qd, period()};
+  StabilityOutcome out;
+  switch (config_.stability) {
+    case Stability::Thesis: out = enforceAlgorithm1(in, config_.eta); break;
+    case Stability::Ros:
+      // The robot code's q̇_e is the finite difference of the error over the tick (B.2 line 2).
+      in.qe_dot = (u.qe - qe_previous_) / period();
+      out = enforceRobotCode(in, config_.gain_rise_rate);
+      break;
+    case Stability::None: out = enforceNothing(in); break;
+  }
+  u.a = out.a;
+  u.b = out.b;
+  u.s = out.s;
+  u.enforcement_modified = out.modified;
+  u.kp = out.kp;
+  u.kd = law.kdc;
+  finish(u, qd, G);
+  kp_previous_ = u.kp;
+  qe_previous_ = u.qe;
+  return u;
+}
+
+ControlUpdate Controller::evaluate(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                   const Eigen::VectorXd& q_ref) const {
+  ControlUpdate u;
+  u.q_ref = clampReference(q_ref);
+  u.qe = positionError(q, q_ref);
+  u.T = dynamics_.kineticEnergy(q, qd);
+  const Eigen::VectorXd G = dynamics_.gravity(q);
+  if (config_.type == ControllerType::Pd) {
+    u.kp = config_.law.kp0;
+    u.kd = config_.law.kd0;
+  } else {
+    u.L_ctrl = consistentEnergy(u.T, u.qe, qd);
+    const LawTerms law = adaptiveGains(config_.law, u.L_ctrl, u.T, u.qe, qd);
+    u.r = law.r;
+    u.r_T = law.r_T;
+    u.kp = law.kpc;
+    u.kd = law.kdc;
+    u.a = qd.dot(u.kd.cwiseProduct(qd));
+  }
+  finish(u, qd, G);
+  if (config_.type == ControllerType::Pd) u.L_ctrl = u.L;
+  return u;
+}
+
+}  // namespace ecpd::controller

@@ -1,0 +1,43 @@
+#pragma once
+// What the integrators integrate: dy/dt = f(t, y) with optional event functions g(t, y) whose
+// zero crossings are located (root finding). The closed loop's plant implements it; the
+// integrators know nothing of robots.
+#include <string>
+#include <vector>
+
+namespace ecpd::integrators {
+
+class OdeSystem {
+ public:
+  virtual ~OdeSystem() = default;
+  virtual int size() const = 0;
+  // ydot = f(t, y); arrays of size(). Must not keep the pointers.
+  virtual void derivative(double t, const double* y, double* ydot) = 0;
+  // Number of event functions (0: no root finding) and their values g_i(t, y).
+  virtual int eventCount() const { return 0; }
+  virtual void events(double /*t*/, const double* /*y*/, double* /*g*/) {}
+};
+
+// Error control: the local error of each component i is kept below rtol·|y_i| + atol.
+struct Tolerances {
+  double rtol = 1e-8;
+  double atol = 1e-10;
+};
+
+// Work done since the integrator was created (summed over restarts).
+struct Statistics {
+  long steps = 0;               // accepted internal steps
+  long rhs_evaluations = 0;     // calls of OdeSystem::derivative
+  long error_test_failures = 0; // rejected steps
+  long solver_failures = 0;     // nonlinear-solver convergence failures (implicit methods)
+  long restarts = 0;            // calls of reset()
+};
+
+// A located zero crossing of event function `index`: direction +1 rising, −1 falling.
+struct EventCrossing {
+  double t = 0.0;
+  int index = 0;
+  int direction = 0;
+};
+
+}  // namespace ecpd::integrators

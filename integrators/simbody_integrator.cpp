@@ -1,0 +1,117 @@
+#include "integrators/simbody_integrator.h"
+
+#include <fmt/format.h>
+
+#include "model/simbody_system.h"
+
+namespace ecpd::integrators {
+namespace {
+
+class SimbodyIntegrator : public Integrator {
+ public:
+  SimbodyIntegrator(Method method, model::RobotModel& plant, OdeSystem& events,
+                    const Tolerances& tol)
+      : method_(method), impl_(plant.impl()), events_(events), n_(plant.dof()) {
+    if (method == Method::SimbodyRkm)
+      integ_ = std::make_unique<SimTK::RungeKuttaMersonIntegrator>(impl_.system);
+    else
+      integ_ = std::make_unique<SimTK::CPodesIntegrator>(impl_.system, SimTK::CPodes::BDF,
+                                                         SimTK::CPodes::Newton);
+    integ_->setAccuracy(tol.rtol);
+    integ_->setReturnEveryInternalStep(true);  // to watch the event functions step by step
+  }
+
+  Method method() const override { return method_; }
+
+  void reset(double t0, const std::vector<double>& y0) override {
+    accumulate();
+    SimTK::State s = impl_.state;
+    s.setTime(t0);
+    SimTK::Vector& q = s.updQ();
+    SimTK::Vector& u = s.updU();
+    for (int i = 0; i < n_; ++i) {
+      q[i] = y0[i];
+      u[i] = y0[n_ + i];
+    }
+    integ_->initialize(s);
+    integ_->resetAllStatistics();
+    initialized_ = true;
+    t_ = t0;
+    y_ = y0;
+    g_.assign(events_.eventCount(), 0.0);
+    if (!g_.empty()) events_.events(t_, y_.data(), g_.data());
+    ++restarts_;
+  }
+
+  std::vector<double> advanceTo(double t_end, std::vector<EventCrossing>* crossings) override {
+    std::vector<double> g_new(g_.size());
+    while (t_ < t_end) {
+      SimTK::Integrator::SuccessfulStepStatus status;
+      try {
+        status = integ_->stepTo(t_end, t_end);
+      } catch (const std::exception& e) {
+        throw IntegrationFailure(fmt::format("{}: integration failed at t = {}: {}", toString(method_), t_, e.what()));
+      }
+      if (status == SimTK::Integrator::EndOfSimulation)
+        throw IntegrationFailure(fmt::format("{}: integration ended at t = {}: {}", toString(method_), t_,
+                                             SimTK::Integrator::getTerminationReasonString(integ_->getTerminationReason())));
+      const SimTK::State& s = integ_->getState();
+      std::vector<double> y(2 * n_);
+      for (int i = 0; i < n_; ++i) {
+        y[i] = s.getQ()[i];
+        y[n_ + i] = s.getU()[i];
+      }
+      const double t = s.getTime();
+      if (!g_.empty()) {
+        events_.events(t, y.data(), g_new.data());
+        for (std::size_t k = 0; k < g_.size(); ++k)
+          if ((g_[k] < 0.0) != (g_new[k] < 0.0) && crossings) {
+            const double w = g_[k] / (g_[k] - g_new[k]);  // linear interpolation of g
+            crossings->push_back({t_ + w * (t - t_), static_cast<int>(k), g_new[k] > g_[k] ? 1 : -1});
+          }
+        g_ = g_new;
+      }
+      t_ = t;
+      y_ = y;
+    }
+    return y_;
+  }
+
+  Statistics statistics() const override {
+    Statistics s = total_;
+    s.restarts = restarts_;
+    if (!initialized_) return s;  // Simbody asserts on statistics before initialize()
+    s.steps += integ_->getNumStepsTaken();
+    s.rhs_evaluations += integ_->getNumRealizations();
+    s.error_test_failures += integ_->getNumErrorTestFailures();
+    s.solver_failures += integ_->getNumConvergenceTestFailures();
+    return s;
+  }
+
+ private:
+  void accumulate() {
+    const Statistics now = statistics();
+    total_ = now;
+    total_.restarts = 0;
+  }
+
+  Method method_;
+  model::RobotModel::Impl& impl_;
+  OdeSystem& events_;
+  int n_;
+  std::unique_ptr<SimTK::Integrator> integ_;
+  double t_ = 0.0;
+  std::vector<double> y_, g_;
+  Statistics total_;
+  long restarts_ = 0;
+  bool initialized_ = false;
+};
+
+}  // namespace
+
+std::unique_ptr<Integrator> makeSimbodyIntegrator(Method method, model::RobotModel& plant,
+                                                  OdeSystem& events, const Tolerances& tolerances) {
+  return std::make_unique<SimbodyIntegrator>(method, plant, events, tolerances);
+}
+
+}  // namespace ecpd::integrators

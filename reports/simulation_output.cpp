@@ -1,0 +1,74 @@
+#include "reports/simulation_output.h"
+
+#include <fmt/format.h>
+
+#include "reports/atomic_file.h"
+
+namespace ecpd::reports {
+namespace {
+
+nlohmann::json vec(const Eigen::VectorXd& v) {
+  return nlohmann::json(std::vector<double>(v.data(), v.data() + v.size()));
+}
+
+template <class T>
+nlohmann::json optional(const std::optional<T>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+
+}  // namespace
+
+std::string traceCsv(const verification::RunResult& run) {
+  std::string out = "t";
+  for (const char* prefix : {"q_", "qd_", "qref_", "tau_", "kp_", "kd_"})
+    for (const auto& j : run.joints) out += std::string(",") + prefix + j;
+  out += ",T,U,L,L_ctrl,r,r_T,a,b,s,V,Vdot_formula,Vdot_measured,P_ext\n";
+  fmt::memory_buffer b;
+  for (const auto& row : run.trace) {
+    fmt::format_to(std::back_inserter(b), "{:.10g}", row.t);
+    for (const Eigen::VectorXd* v : {&row.q, &row.qd, &row.q_ref, &row.tau, &row.kp, &row.kd})
+      for (int i = 0; i < v->size(); ++i) fmt::format_to(std::back_inserter(b), ",{:.10g}", (*v)[i]);
+    for (double x : {row.T, row.U, row.L, row.L_ctrl, row.r, row.r_T, row.a, row.b, row.s, row.V,
+                     row.Vdot_formula, row.Vdot_measured, row.P_ext})
+      fmt::format_to(std::back_inserter(b), ",{:.10g}", x);
+    b.push_back('\n');
+  }
+  return out + fmt::to_string(b);
+}
+
+nlohmann::json summaryJson(const verification::Scenario& sc, const verification::RunResult& run) {
+  const auto& s = run.summary;
+  nlohmann::json j;
+  j["scenario"] = sc.name;
+  j["joints"] = run.joints;
+  j["energy_limit_J"] = sc.energy_limit;
+  j["peak_energy_J"] = s.peak_energy_J;
+  j["peak_kinetic_J"] = s.peak_kinetic_J;
+  j["peak_potential_J"] = s.peak_potential_J;
+  j["time_over_limit_s"] = s.time_over_limit_s;
+  j["first_limit_crossing_s"] = optional(s.first_limit_crossing_s);
+  j["max_abs_error_rad"] = vec(s.max_abs_error_rad);
+  j["settle_time_s"] = optional(s.settle_time_s);
+  j["peak_torque_Nm"] = vec(s.peak_torque_Nm);
+  j["peak_stop_energy_J"] = s.peak_stop_energy_J;
+  j["limit_crossings_s"] = s.limit_crossings_s;
+  j["integrator"] = {{"method", integrators::toString(sc.method)},
+                     {"rtol", sc.tolerances.rtol},
+                     {"atol", sc.tolerances.atol},
+                     {"steps", s.integrator.steps},
+                     {"rhs_evals", s.integrator.rhs_evaluations},
+                     {"error_test_failures", s.integrator.error_test_failures},
+                     {"solver_failures", s.integrator.solver_failures},
+                     {"restarts", s.integrator.restarts},
+                     {"wall_s", s.wall_s}};
+  if (!s.failure.empty()) j["failure"] = s.failure;
+  return j;
+}
+
+void writeSimulation(const std::string& dir, const verification::Scenario& sc,
+                     const verification::RunResult& run) {
+  writeFileAtomically(dir + "/trace.csv", traceCsv(run));
+  writeFileAtomically(dir + "/summary.json", summaryJson(sc, run).dump(2) + "\n");
+}
+
+}  // namespace ecpd::reports

@@ -1,0 +1,16 @@
+# Thesis 6.2.3: PD baseline, gradual push (thesis: crosses 0.15 J at 6.02 s, peak torque 1.37 N·m).
+# Hardware-like: a person pushed link 1 against joint 1; here a force at the point of
+# arm_right_1_link where arm_right_2_joint sits (0.137 m from joint 1's axis), tangent to
+# arm_right_1_joint, negative direction. Magnitude and timing are estimates (the thesis gives
+# neither); URDF friction on.
+name: hw-pd-gradual
+role: baseline
+controller: {type: pd, kp0: 5, kd0: 0}
+initial: {q: [-0.25, 0, 0, 0, 0, 0, 0]}
+model: {joint_friction: urdf}
+disturbances:
+  - {type: force, link: arm_right_1_link, point: [0.00493, -0.1365, 0.04673], direction: {tangent_of: arm_right_1_joint},
+     magnitude: -12, start: 2.8, end: 6.3, profile: ramp}
+duration: 12.0
+settle: {joint: arm_right_1_joint, band: 0.05, relative_to: reference}
+integrator: {method: cvode-bdf, rtol: 1.0e-8, atol: 1.0e-10}

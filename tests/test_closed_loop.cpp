@@ -1,0 +1,102 @@
+// The closed loop end to end: integrators agree with each other on a thesis scenario; a free
+// arm under exact gravity compensation conserves its kinetic energy; the tick structure and
+// the energy crossings behave as CONTRACT.md says.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "model/paths.h"
+#include "verification/closed_loop.h"
+#include "verification/scenario.h"
+
+namespace ecpd::verification {
+namespace {
+
+std::string bundled(const std::string& f) { return std::string(ECPD_SOURCE_DIR) + "/" + f; }
+
+double maxJointDifference(const RunResult& a, const RunResult& b) {
+  double worst = 0.0;
+  EXPECT_EQ(a.trace.size(), b.trace.size());
+  for (std::size_t i = 0; i < std::min(a.trace.size(), b.trace.size()); ++i)
+    worst = std::max(worst, (a.trace[i].q - b.trace[i].q).cwiseAbs().maxCoeff());
+  return worst;
+}
+
+// On the continuous-time law: at 1 kHz the thesis gains put arm_right_5_joint beyond the
+// zero-order-hold stability bound (kd·dt·λmax(M⁻¹) ≈ 3.2 > 2), and the resulting saturated
+// chatter amplifies differences of 1e-10 between methods into centiradians (measured: 0.017
+// rad between cvode-bdf and cvode-adams over 2 s), which says nothing about the integrators.
+TEST(ClosedLoop, ErrorControlledMethodsAgreeOnTheThesis30NScenario) {
+  const std::vector<std::string> common{"duration=2.0", "integrator.rtol=1e-10", "integrator.atol=1e-12",
+                                        "controller.rate_hz=0"};
+  auto run = [&](const std::string& method) {
+    auto o = common;
+    o.push_back("integrator.method=" + method);
+    return runScenario(loadScenario(bundled("scenarios/sim-elbow-adaptive-30N.yaml"), o));
+  };
+  const RunResult bdf = run("cvode-bdf");
+  ASSERT_TRUE(bdf.summary.failure.empty()) << bdf.summary.failure;
+  for (const std::string m : {"cvode-adams", "arkode-erk", "simbody-rkm", "simbody-cpodes"}) {
+    const RunResult other = run(m);
+    ASSERT_TRUE(other.summary.failure.empty()) << other.summary.failure;
+    EXPECT_LT(maxJointDifference(bdf, other), 1e-6) << m;
+  }
+  // Negative twin: a loose tolerance does not reproduce the tight run to 1e-6 rad.
+  auto loose = common;
+  loose[1] = "integrator.rtol=1e-3";
+  loose[2] = "integrator.atol=1e-3";
+  loose.push_back("integrator.method=cvode-bdf");  // measured: 4.5e-4 rad off
+  EXPECT_GT(maxJointDifference(bdf, runScenario(loadScenario(bundled("scenarios/sim-elbow-adaptive-30N.yaml"), loose))), 1e-6);
+}
+
+// Kinetic energy of a free arm (τ = G(q) exactly, no friction, no stops): constant.
+const char* kFreeArm = R"(
+name: free-arm
+controller: {type: pd, kp0: 0, kd0: 0, rate_hz: 0, torque_limits: none}
+model: {joint_stops: none, joint_friction: none}
+initial: {q: [0.3, -0.8, 0.2, -1.0, 0.4, 0.1, 0.2], qd: [0.4, -0.3, 0.5, 0.2, -0.6, 0.3, 0.2]}
+duration: 5.0
+integrator: {method: cvode-bdf, rtol: 1.0e-11, atol: 1.0e-13}
+)";
+
+double relativeKineticEnergyDrift(const RunResult& run) {
+  const double T0 = run.trace.front().T;
+  double worst = 0.0;
+  for (const auto& row : run.trace) worst = std::max(worst, std::abs(row.T - T0) / T0);
+  return worst;
+}
+
+TEST(ClosedLoop, ExactGravityCompensationConservesKineticEnergy) {
+  const RunResult run = runScenario(parseScenario(kFreeArm, "free-arm.yaml"));
+  ASSERT_TRUE(run.summary.failure.empty()) << run.summary.failure;
+  ASSERT_GT(run.trace.front().T, 0.01);
+  EXPECT_LT(relativeKineticEnergyDrift(run), 1e-8);
+  // Negative twin: the same compensation sampled at 1 kHz (held over each tick) is not exact.
+  const RunResult sampled = runScenario(parseScenario(kFreeArm, "free-arm.yaml", {"controller.rate_hz=1000"}));
+  EXPECT_GT(relativeKineticEnergyDrift(sampled), 1e-6);
+}
+
+TEST(ClosedLoop, OneRowPerTickAndTheTorqueIsHeldOverTheTick) {
+  const RunResult run = runScenario(loadScenario(bundled("scenarios/sim-elbow-pd-15N.yaml"), {"duration=0.05"}));
+  ASSERT_EQ(run.trace.size(), 51u);  // t = 0, 1, ..., 50 ms
+  EXPECT_DOUBLE_EQ(run.trace[10].t, 0.010);
+  EXPECT_GE(run.summary.integrator.restarts, 50);
+}
+
+TEST(ClosedLoop, EnergyCrossingsOfThePdBaselineAreLocated) {
+  // PD at 30 N at the link-5 point: the thesis reports it crossing 0.8 J.
+  const RunResult run = runScenario(loadScenario(bundled("scenarios/sim-pd-30N.yaml"), {"duration=3.0"}));
+  ASSERT_TRUE(run.summary.failure.empty()) << run.summary.failure;
+  ASSERT_TRUE(run.summary.first_limit_crossing_s.has_value());
+  const double tc = *run.summary.first_limit_crossing_s;
+  EXPECT_GT(tc, 1.0);  // after the push began
+  // Between the rows around the crossing, L goes from below to above the limit.
+  const auto& rows = run.trace;
+  const std::size_t k = static_cast<std::size_t>(std::floor(tc * 1000.0));
+  EXPECT_LE(rows[k].L, 0.8 + 1e-9);
+  EXPECT_GE(rows[k + 1].L, 0.8 - 1e-9);
+  EXPECT_GT(run.summary.time_over_limit_s, 0.0);
+}
+
+}  // namespace
+}  // namespace ecpd::verification

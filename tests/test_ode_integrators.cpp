@@ -1,0 +1,566 @@
+// The integrators over a plain OdeSystem (integrators/integrator.h): accuracy against closed
+// forms, restarts as the closed loop does them, RK4's order, root finding, landing exactly on
+// t_end, failures, names. Each property check has a twin built to break it, showing that the
+// check discriminates. The binary also links Simbody (through ecpd_model) and runs its CPodes
+// integrator beside CVODE: the clash of Simbody's bundled old SUNDIALS with SUNDIALS 6.4
+// (ARCHITECTURE.md, pitfall 2) would break one of them here.
+#include <gtest/gtest.h>
+
+#include <dlfcn.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "integrators/integrator.h"
+#include "model/errors.h"
+#include "model/simbody_guard.h"
+
+namespace {
+
+using ecpd::integrators::EventCrossing;
+using ecpd::integrators::IntegrationFailure;
+using ecpd::integrators::Integrator;
+using ecpd::integrators::makeOdeIntegrator;
+using ecpd::integrators::Method;
+using ecpd::integrators::OdeSystem;
+using ecpd::integrators::Statistics;
+using ecpd::integrators::Tolerances;
+using ecpd::integrators::toString;
+
+const double kPi = std::acos(-1.0);
+const std::vector<Method> kAdaptive = {Method::CvodeBdf, Method::CvodeAdams, Method::ArkodeErk};
+const std::vector<Method> kAll = {Method::CvodeBdf, Method::CvodeAdams, Method::ArkodeErk,
+                                  Method::Rk4};
+
+std::string nameOf(const testing::TestParamInfo<Method>& info) {
+  std::string s = toString(info.param);
+  std::replace(s.begin(), s.end(), '-', '_');
+  return s;
+}
+
+// x'' = −ω² x − 2ζω x', y = (x, x'); optionally g₀ = x and g₁ = x + 2 (never 0 for |x| < 2).
+// Records how often and how far in time derivative() was called.
+class Oscillator : public OdeSystem {
+ public:
+  Oscillator(double omega, double zeta, int events = 0)
+      : omega_(omega), zeta_(zeta), events_(events) {}
+  int size() const override { return 2; }
+  void derivative(double t, const double* y, double* ydot) override {
+    ++calls;
+    max_t = std::max(max_t, t);
+    ydot[0] = y[1];
+    ydot[1] = -omega_ * omega_ * y[0] - 2.0 * zeta_ * omega_ * y[1];
+  }
+  int eventCount() const override { return events_; }
+  void events(double, const double* y, double* g) override {
+    if (events_ > 0) g[0] = y[0];
+    if (events_ > 1) g[1] = y[0] + 2.0;
+  }
+  // The closed form for ζ < 1 from (x0, v0) at t = 0.
+  std::vector<double> exact(double t, double x0, double v0) const {
+    const double wd = omega_ * std::sqrt(1.0 - zeta_ * zeta_);
+    const double a = x0, b = (v0 + zeta_ * omega_ * x0) / wd;
+    const double e = std::exp(-zeta_ * omega_ * t), c = std::cos(wd * t), s = std::sin(wd * t);
+    const double x = e * (a * c + b * s);
+    const double v = -zeta_ * omega_ * x + e * (-a * wd * s + b * wd * c);
+    return {x, v};
+  }
+  long calls = 0;
+  double max_t = -std::numeric_limits<double>::infinity();
+
+ private:
+  double omega_, zeta_;
+  int events_;
+};
+
+const double kOmega = 2.0 * kPi;  // 1 Hz
+const double kZeta = 0.1;
+const std::vector<double> kY0 = {1.0, 0.0};
+
+std::unique_ptr<Integrator> make(Method m, OdeSystem& system, double rtol, double atol,
+                                 double h = 1e-3) {
+  Tolerances tol;
+  tol.rtol = rtol;
+  tol.atol = atol;
+  return makeOdeIntegrator(m, system, tol, h);
+}
+
+double maxAbsDiff(const std::vector<double>& a, const std::vector<double>& b) {
+  double d = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) d = std::max(d, std::abs(a[i] - b[i]));
+  return d;
+}
+
+// Max error against the closed form at t = 0.25, 0.5, ..., 5.
+double maxErrorToFive(Method m, double rtol, double atol, double h = 1e-3) {
+  Oscillator osc(kOmega, kZeta);
+  auto integ = make(m, osc, rtol, atol, h);
+  integ->reset(0.0, kY0);
+  double err = 0.0;
+  for (int k = 1; k <= 20; ++k) {
+    const double t = 0.25 * k;
+    err = std::max(err, maxAbsDiff(integ->advanceTo(t, nullptr), osc.exact(t, 1.0, 0.0)));
+  }
+  return err;
+}
+
+// ---------------------------------------------------------------------------------------
+// 1. Accuracy
+
+class Adaptive : public testing::TestWithParam<Method> {};
+INSTANTIATE_TEST_SUITE_P(Methods, Adaptive, testing::ValuesIn(kAdaptive), nameOf);
+
+class AnyMethod : public testing::TestWithParam<Method> {};
+INSTANTIATE_TEST_SUITE_P(Methods, AnyMethod, testing::ValuesIn(kAll), nameOf);
+
+TEST_P(Adaptive, DampedOscillatorAtTightToleranceMatchesTheClosedForm) {
+  EXPECT_LE(maxErrorToFive(GetParam(), 1e-10, 1e-12), 1e-7);
+}
+
+TEST_P(Adaptive, LooseToleranceFailsTheTightErrorBound) {
+  // The twin: at rtol 1e-3 the same comparison is far above 1e-7.
+  EXPECT_GT(maxErrorToFive(GetParam(), 1e-3, 1e-6), 1e-5);
+}
+
+TEST(Accuracy, MethodsAgreeWithEachOtherAndWithRk4) {
+  std::vector<std::vector<double>> finals;
+  for (Method m : kAll) {
+    Oscillator osc(kOmega, kZeta);
+    auto integ = make(m, osc, 1e-10, 1e-12, 1e-3);
+    integ->reset(0.0, kY0);
+    finals.push_back(integ->advanceTo(5.0, nullptr));
+  }
+  for (std::size_t i = 1; i < finals.size(); ++i) {
+    EXPECT_LE(maxAbsDiff(finals[0], finals[i]), 2e-7) << toString(kAll[i]);
+  }
+  EXPECT_LE(maxErrorToFive(Method::Rk4, 0, 0, 1e-3), 1e-7);
+}
+
+// ---------------------------------------------------------------------------------------
+// 2. Restarts, as the closed loop does them: reset at every 1 ms tick with the state fed back.
+
+std::vector<double> advanceWithRestarts(Integrator& integ, double t_end, double dt,
+                                        bool through_float = false) {
+  std::vector<double> y = kY0;
+  integ.reset(0.0, y);
+  const int n = static_cast<int>(std::lround(t_end / dt));
+  for (int k = 1; k <= n; ++k) {
+    y = integ.advanceTo(k * dt, nullptr);
+    if (through_float) {
+      for (double& v : y) v = static_cast<float>(v);
+    }
+    integ.reset(k * dt, y);
+  }
+  return y;
+}
+
+// Tolerances are per step, and every restart sends CVODE back to order 1 with small steps:
+// measured to t = 0.5 at rtol 1e-10, one advance errs by 2e-9 (BDF) / 1e-10 (Adams), 500
+// restarts by 2.5e-7 / 1.6e-8 (ERK: 3e-11 / 8e-12). At rtol 1e-12 the restarted errors are
+// 8e-10 / 1e-10 / 3e-13, hence the tolerances and the bound here.
+constexpr double kRestartRtol = 1e-12, kRestartAtol = 1e-14, kRestartBound = 5e-9;
+
+TEST_P(AnyMethod, RestartsEvery1msGiveTheSameSolutionAsOneAdvance) {
+  Oscillator a(kOmega, kZeta), b(kOmega, kZeta);
+  auto one = make(GetParam(), a, kRestartRtol, kRestartAtol);
+  auto many = make(GetParam(), b, kRestartRtol, kRestartAtol);
+  one->reset(0.0, kY0);
+  const std::vector<double> y_one = one->advanceTo(0.5, nullptr);
+  const std::vector<double> y_many = advanceWithRestarts(*many, 0.5, 1e-3);
+  EXPECT_LE(maxAbsDiff(y_one, y_many), kRestartBound);
+  EXPECT_LE(maxAbsDiff(y_many, a.exact(0.5, 1.0, 0.0)), kRestartBound);
+  EXPECT_EQ(one->statistics().restarts, 1);
+  EXPECT_EQ(many->statistics().restarts, 501);  // the first reset and one per tick
+  EXPECT_GE(many->statistics().steps, 500);
+}
+
+TEST_P(AnyMethod, StateFedBackThroughFloatBreaksTheRestartComparison) {
+  // The twin: the same comparison catches a feedback that loses the state (float: ~6e-8
+  // relative per tick).
+  Oscillator a(kOmega, kZeta), b(kOmega, kZeta);
+  auto one = make(GetParam(), a, kRestartRtol, kRestartAtol);
+  auto many = make(GetParam(), b, kRestartRtol, kRestartAtol);
+  one->reset(0.0, kY0);
+  const std::vector<double> y_one = one->advanceTo(0.5, nullptr);
+  const std::vector<double> y_many = advanceWithRestarts(*many, 0.5, 1e-3, true);
+  EXPECT_GT(maxAbsDiff(y_one, y_many), 10 * kRestartBound);
+}
+
+TEST_P(AnyMethod, StatisticsAccumulateOverRestartsAndCountEveryRhsCall) {
+  Oscillator osc(kOmega, kZeta);
+  auto integ = make(GetParam(), osc, 1e-10, 1e-12);
+  integ->reset(0.0, kY0);
+  integ->advanceTo(1e-3, nullptr);
+  const Statistics first = integ->statistics();
+  ASSERT_GT(first.steps, 0);
+  // The same interval again from the same state: the work doubles exactly if the solver's
+  // counters restart at zero and are summed (triples if they were not zeroed).
+  integ->reset(0.0, kY0);
+  integ->advanceTo(1e-3, nullptr);
+  const Statistics second = integ->statistics();
+  EXPECT_EQ(second.steps, 2 * first.steps);
+  EXPECT_EQ(second.rhs_evaluations, 2 * first.rhs_evaluations);
+  EXPECT_EQ(second.restarts, 2);
+  EXPECT_EQ(second.rhs_evaluations, osc.calls);
+  if (GetParam() == Method::Rk4) {
+    EXPECT_EQ(second.rhs_evaluations, 4 * second.steps);
+  }
+}
+
+// ---------------------------------------------------------------------------------------
+// 3. RK4's order of convergence
+
+using Stepper = std::function<std::vector<double>(double h)>;  // y(T) with step h
+
+// Observed orders log2(e(h)/e(h/2)) and log2(e(h/2)/e(h/4)).
+std::vector<double> observedOrders(const Stepper& run, double h, const std::vector<double>& ref) {
+  const double e1 = maxAbsDiff(run(h), ref), e2 = maxAbsDiff(run(h / 2), ref),
+               e3 = maxAbsDiff(run(h / 4), ref);
+  return {std::log2(e1 / e2), std::log2(e2 / e3)};
+}
+
+const double kOrderT = 2.0;
+
+std::vector<double> rk4To(double h) {
+  Oscillator osc(kOmega, kZeta);
+  auto integ = make(Method::Rk4, osc, 0, 0, h);
+  integ->reset(0.0, kY0);
+  return integ->advanceTo(kOrderT, nullptr);
+}
+
+std::vector<double> eulerTo(double h) {  // explicit Euler, first order
+  Oscillator osc(kOmega, kZeta);
+  std::vector<double> y = kY0, f(2);
+  const int n = static_cast<int>(std::lround(kOrderT / h));
+  for (int k = 0; k < n; ++k) {
+    osc.derivative(k * h, y.data(), f.data());
+    for (int i = 0; i < 2; ++i) y[i] += h * f[i];
+  }
+  return y;
+}
+
+TEST(Rk4, ObservedOrderIsFour) {
+  const Oscillator osc(kOmega, kZeta);
+  for (double p : observedOrders(rk4To, 0.01, osc.exact(kOrderT, 1.0, 0.0))) {
+    EXPECT_GE(p, 3.8);
+    EXPECT_LE(p, 4.2);
+  }
+}
+
+TEST(Rk4, TheOrderEstimatorGivesOneForExplicitEuler) {
+  // The twin: a first-order method fails the [3.8, 4.2] check and the estimator says ~1.
+  const Oscillator osc(kOmega, kZeta);
+  for (double p : observedOrders(eulerTo, 1e-4, osc.exact(kOrderT, 1.0, 0.0))) {
+    EXPECT_GE(p, 0.9);
+    EXPECT_LE(p, 1.1);
+    EXPECT_FALSE(p >= 3.8 && p <= 4.2);
+  }
+}
+
+// ---------------------------------------------------------------------------------------
+// 4. Root finding: undamped, x = cos ωt crosses 0 at π/(2ω) + kπ/ω, falling for even k.
+
+// With restarts, the tighter tolerances of the restart tests (see above).
+std::vector<EventCrossing> crossingsTo(Method m, double t_end, int events, double restart_dt) {
+  Oscillator osc(kOmega, 0.0, events);
+  auto integ = restart_dt > 0 ? make(m, osc, kRestartRtol, kRestartAtol, 1e-4)
+                              : make(m, osc, 1e-10, 1e-12, 1e-4);
+  std::vector<EventCrossing> crossings;
+  if (restart_dt <= 0) {
+    integ->reset(0.0, kY0);
+    integ->advanceTo(t_end, &crossings);
+  } else {
+    std::vector<double> y = kY0;
+    integ->reset(0.0, y);
+    const int n = static_cast<int>(std::lround(t_end / restart_dt));
+    for (int k = 1; k <= n; ++k) {
+      y = integ->advanceTo(k * restart_dt, &crossings);
+      integ->reset(k * restart_dt, y);
+    }
+  }
+  return crossings;
+}
+
+void expectCosineZeros(Method m, const std::vector<EventCrossing>& crossings) {
+  const double tol = m == Method::Rk4 ? 1e-6 : 1e-8;
+  ASSERT_EQ(crossings.size(), 4u) << toString(m);  // zeros at 0.25, 0.75, 1.25, 1.75
+  for (std::size_t k = 0; k < crossings.size(); ++k) {
+    EXPECT_NEAR(crossings[k].t, kPi / (2 * kOmega) + k * kPi / kOmega, tol) << k;
+    EXPECT_EQ(crossings[k].index, 0);  // g₁ = x + 2 never crosses
+    EXPECT_EQ(crossings[k].direction, k % 2 == 0 ? -1 : +1) << k;
+  }
+}
+
+TEST_P(AnyMethod, LocatesTheZerosOfCosineWithDirections) {
+  expectCosineZeros(GetParam(), crossingsTo(GetParam(), 2.0, 2, 0.0));
+}
+
+TEST_P(AnyMethod, LocatesTheZerosAcrossRestartsEvery1ms) {
+  expectCosineZeros(GetParam(), crossingsTo(GetParam(), 2.0, 2, 1e-3));
+}
+
+TEST_P(AnyMethod, AnEventThatNeverCrossesGivesNoCrossing) {
+  // The twin of the above: only g₁ = x + 2, which stays in [1, 3].
+  class Shifted : public Oscillator {
+   public:
+    Shifted() : Oscillator(kOmega, 0.0, 1) {}
+    void events(double, const double* y, double* g) override { g[0] = y[0] + 2.0; }
+  } osc;
+  auto integ = make(GetParam(), osc, 1e-10, 1e-12, 1e-4);
+  std::vector<EventCrossing> crossings;
+  integ->reset(0.0, kY0);
+  integ->advanceTo(2.0, &crossings);
+  EXPECT_TRUE(crossings.empty());
+}
+
+// ---------------------------------------------------------------------------------------
+// 5. Landing exactly on t_end. The right-hand side jumps (×1000) just after t_end, as the
+// closed loop's zero-order-held torque does at a tick; a clock state τ' = 1 shows where the
+// integration ended.
+
+class JumpAfter : public OdeSystem {
+ public:
+  explicit JumpAfter(double t_jump) : t_jump_(t_jump) {}
+  int size() const override { return 2; }
+  void derivative(double t, const double*, double* ydot) override {
+    max_t = std::max(max_t, t);
+    ydot[0] = t <= t_jump_ ? 1.0 : 1000.0;
+    ydot[1] = 1.0;
+  }
+  double max_t = -std::numeric_limits<double>::infinity();
+
+ private:
+  double t_jump_;
+};
+
+TEST_P(AnyMethod, AdvanceToLandsExactlyOnTEndAndNeverEvaluatesBeyond) {
+  const double t0 = 0.1, t_end = 0.4337;  // not a multiple of rk4's step
+  JumpAfter system(t_end);
+  auto integ = make(GetParam(), system, 1e-10, 1e-12, 1e-2);
+  integ->reset(t0, {0.0, t0});
+  const std::vector<double> y = integ->advanceTo(t_end, nullptr);
+  EXPECT_LE(system.max_t, t_end + 1e-12);
+  EXPECT_NEAR(y[1], t_end, 1e-13);         // the clock says the integration ended at t_end
+  EXPECT_NEAR(y[0], t_end - t0, 1e-10);    // nothing of the jump leaked in
+}
+
+TEST(AdvanceTo, TheBeyondCheckCatchesAnIntegratorThatStepsPastAndInterpolates) {
+  // The twin: fixed Heun steps past t_end and linear interpolation back (what CV_NORMAL does
+  // without a stop time) fail both checks above.
+  const double t0 = 0.1, t_end = 0.4337, h = 1e-2;
+  JumpAfter system(t_end);
+  std::vector<double> y = {0.0, t0}, f0(2), f1(2), y_pred(2);
+  double t = t0;
+  std::vector<double> y_before;
+  while (t < t_end) {
+    y_before = y;
+    system.derivative(t, y.data(), f0.data());
+    for (int i = 0; i < 2; ++i) y_pred[i] = y[i] + h * f0[i];
+    system.derivative(t + h, y_pred.data(), f1.data());
+    for (int i = 0; i < 2; ++i) y[i] += 0.5 * h * (f0[i] + f1[i]);  // exact for the clock
+    t += h;
+  }
+  const double w = (t_end - (t - h)) / h;
+  std::vector<double> y_end = {y_before[0] + w * (y[0] - y_before[0]),
+                               y_before[1] + w * (y[1] - y_before[1])};
+  EXPECT_GT(system.max_t, t_end + 1e-12);
+  EXPECT_NEAR(y_end[1], t_end, 1e-13);          // the clock alone does not show it
+  EXPECT_GT(std::abs(y_end[0] - (t_end - t0)), 1e-10);  // the jump does
+}
+
+TEST_P(AnyMethod, AnIntervalBelowTheTimeResolutionIsAcceptedAndIntegrationContinues) {
+  // Two event times within round-off of each other give such an interval; CVODE and ARKODE
+  // refuse it as a first step (..._TOO_CLOSE).
+  Oscillator osc(kOmega, kZeta);
+  auto integ = make(GetParam(), osc, 1e-10, 1e-12, 1e-3);
+  const double t1 = 1.0;
+  const std::vector<double> y1 = osc.exact(t1, 1.0, 0.0);
+  integ->reset(t1, y1);
+  const double t2 = std::nextafter(t1, 2.0);
+  std::vector<double> y = integ->advanceTo(t2, nullptr);
+  EXPECT_LE(maxAbsDiff(y, y1), 1e-14);
+  integ->reset(t2, y);
+  y = integ->advanceTo(1.5, nullptr);
+  EXPECT_LE(maxAbsDiff(y, osc.exact(1.5, 1.0, 0.0)), 1e-8);
+}
+
+// ---------------------------------------------------------------------------------------
+// 6. Failures. An exception thrown by the system's derivative() is rethrown unchanged by
+// advanceTo (it does not unwind through SUNDIALS's C code: the callback keeps it and stops the
+// solver). A solver failure is an IntegrationFailure naming the method and the time. SUNDIALS
+// prints nothing.
+
+class ThrowsAfter : public Oscillator {
+ public:
+  explicit ThrowsAfter(double t_throw) : Oscillator(kOmega, kZeta), t_throw_(t_throw) {}
+  void derivative(double t, const double* y, double* ydot) override {
+    if (armed && t > t_throw_) {
+      ++throws;
+      throw std::runtime_error("plant failed at t > 0.5");
+    }
+    Oscillator::derivative(t, y, ydot);
+  }
+  bool armed = true;
+  int throws = 0;
+
+ private:
+  double t_throw_;
+};
+
+TEST_P(AnyMethod, AnExceptionFromDerivativeIsRethrownAndTheIntegratorRecovers) {
+  ThrowsAfter system(0.5);
+  auto integ = make(GetParam(), system, 1e-10, 1e-12);
+  integ->reset(0.0, kY0);
+  testing::internal::CaptureStderr();
+  try {
+    integ->advanceTo(1.0, nullptr);
+    ADD_FAILURE() << "no exception";
+  } catch (const IntegrationFailure& e) {
+    ADD_FAILURE() << "IntegrationFailure instead of the system's exception: " << e.what();
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "plant failed at t > 0.5");
+  }
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
+  // The first throw ends the advance: the solver does not retry with smaller steps (CVODE's
+  // fixed-point iteration would, 83000 times here, without the callbacks' guard).
+  EXPECT_EQ(system.throws, 1);
+  // Nothing is left broken: a reset integrates normally.
+  system.armed = false;
+  integ->reset(0.0, kY0);
+  EXPECT_LE(maxAbsDiff(integ->advanceTo(1.0, nullptr), system.exact(1.0, 1.0, 0.0)), 1e-8);
+}
+
+class BlowUp : public OdeSystem {  // y' = y², y(0) = 1: y = 1/(1 − t), infinite at t = 1
+ public:
+  int size() const override { return 1; }
+  void derivative(double, const double* y, double* ydot) override { ydot[0] = y[0] * y[0]; }
+};
+
+// The number after "t = " in a message, NaN if none.
+double timeIn(const std::string& message) {
+  const auto at = message.find("t = ");
+  if (at == std::string::npos) return std::nan("");
+  return std::stod(message.substr(at + 4));
+}
+
+TEST_P(AnyMethod, ABlowUpIsAnIntegrationFailureNamingMethodAndTime) {
+  BlowUp system;
+  auto integ = make(GetParam(), system, 1e-8, 1e-10, 1e-3);
+  integ->reset(0.0, {1.0});
+  testing::internal::CaptureStderr();
+  std::string message;
+  try {
+    integ->advanceTo(2.0, nullptr);
+  } catch (const IntegrationFailure& e) {
+    message = e.what();
+  }
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
+  ASSERT_FALSE(message.empty()) << "no IntegrationFailure";
+  EXPECT_NE(message.find(toString(GetParam())), std::string::npos) << message;
+  const double t = timeIn(message);
+  EXPECT_GT(t, 0.9) << message;
+  EXPECT_LT(t, 1.05) << message;
+}
+
+TEST(Failure, TheBlowUpMessageCheckRejectsAMessageWithoutTime) {
+  // The twin of the message checks: a message that names no time gives NaN, failing both
+  // bounds.
+  const double t = timeIn("cvode-bdf: integration failed");
+  EXPECT_FALSE(t > 0.9 && t < 1.05);
+}
+
+// ---------------------------------------------------------------------------------------
+// 7. Names and the factory
+
+TEST(Names, RoundTripAndErrorControl) {
+  for (Method m : {Method::CvodeBdf, Method::CvodeAdams, Method::ArkodeErk, Method::SimbodyRkm,
+                   Method::SimbodyCpodes, Method::Rk4}) {
+    EXPECT_EQ(ecpd::integrators::methodFromString(toString(m)), m);
+    EXPECT_EQ(ecpd::integrators::isErrorControlled(m), m != Method::Rk4);
+  }
+  EXPECT_EQ(toString(Method::CvodeBdf), "cvode-bdf");
+  EXPECT_EQ(toString(Method::Rk4), "rk4");
+}
+
+TEST(Names, ABadNameIsAnInputErrorListingTheValidNames) {
+  try {
+    ecpd::integrators::methodFromString("cvode");
+    FAIL() << "no InputError";
+  } catch (const ecpd::InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("'cvode'"), std::string::npos) << what;
+    for (const char* name : {"cvode-bdf", "cvode-adams", "arkode-erk", "simbody-rkm",
+                             "simbody-cpodes", "rk4"}) {
+      EXPECT_NE(what.find(name), std::string::npos) << name << " missing in: " << what;
+    }
+  }
+}
+
+TEST(Factory, SimbodyMethodsNeedThePlantAndRk4NeedsAStep) {
+  Oscillator osc(kOmega, kZeta);
+  for (Method m : {Method::SimbodyRkm, Method::SimbodyCpodes}) {
+    try {
+      make(m, osc, 1e-8, 1e-10);
+      ADD_FAILURE() << "no exception for " << toString(m);
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("plant"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW(make(Method::Rk4, osc, 1e-8, 1e-10, 0.0), std::invalid_argument);
+  EXPECT_THROW(make(Method::CvodeBdf, osc, -1.0, 1e-10), std::invalid_argument);
+  EXPECT_EQ(make(Method::CvodeAdams, osc, 1e-8, 1e-10)->method(), Method::CvodeAdams);
+}
+
+// ---------------------------------------------------------------------------------------
+// SUNDIALS 6.4 and Simbody's bundled SUNDIALS in one process.
+
+TEST(SundialsIsolation, SundialsSixSymbolsAreNotExportedByTheProcess) {
+  // Exported, the executable's N_V*/SUNContext* would interpose on libSimTKmath's old ones.
+  EXPECT_EQ(dlsym(RTLD_DEFAULT, "SUNContext_Create"), nullptr);
+  EXPECT_EQ(dlsym(RTLD_DEFAULT, "CVodeCreate"), nullptr);
+  EXPECT_EQ(dlsym(RTLD_DEFAULT, "ERKStepCreate"), nullptr);
+  // Simbody's own N_VNew_Serial is what the process exports, from libSimTKmath.
+  void* simbody_nvec = dlsym(RTLD_DEFAULT, "N_VNew_Serial");
+  ASSERT_NE(simbody_nvec, nullptr);
+  Dl_info info{};
+  ASSERT_NE(dladdr(simbody_nvec, &info), 0);
+  EXPECT_NE(std::string(info.dli_fname).find("SimTKmath"), std::string::npos) << info.dli_fname;
+}
+
+TEST(SundialsIsolation, SimbodyCpodesAndCvodeRunInOneProcess) {
+  // A pendulum through Simbody's CPodes (its bundled SUNDIALS)...
+  SimTK::MultibodySystem system;
+  SimTK::SimbodyMatterSubsystem matter(system);
+  SimTK::GeneralForceSubsystem forces(system);
+  SimTK::Force::UniformGravity gravity(forces, matter, SimTK::Vec3(0, -9.81, 0));
+  SimTK::Body::Rigid bob(SimTK::MassProperties(1.0, SimTK::Vec3(0), SimTK::Inertia(0)));
+  SimTK::MobilizedBody::Pin pendulum(matter.updGround(), SimTK::Transform(), bob,
+                                     SimTK::Transform(SimTK::Vec3(0, 1.0, 0)));
+  SimTK::State state = system.realizeTopology();
+  pendulum.setOneQ(state, 0, 0.3);
+  system.realize(state, SimTK::Stage::Dynamics);
+  const double e0 = system.calcEnergy(state);
+  SimTK::CPodesIntegrator cpodes(system, SimTK::CPodes::BDF, SimTK::CPodes::Newton);
+  cpodes.setAccuracy(1e-8);
+  SimTK::TimeStepper stepper(system, cpodes);
+  stepper.initialize(state);
+  stepper.stepTo(2.0);
+  SimTK::State end = cpodes.getState();
+  system.realize(end, SimTK::Stage::Dynamics);
+  EXPECT_DOUBLE_EQ(end.getTime(), 2.0);
+  EXPECT_NEAR(system.calcEnergy(end), e0, 1e-5);
+  // ...and the oscillator through CVODE (SUNDIALS 6.4), both variants.
+  for (Method m : {Method::CvodeBdf, Method::CvodeAdams}) {
+    Oscillator osc(kOmega, kZeta);
+    auto integ = make(m, osc, 1e-10, 1e-12);
+    integ->reset(0.0, kY0);
+    EXPECT_LE(maxAbsDiff(integ->advanceTo(1.0, nullptr), osc.exact(1.0, 1.0, 0.0)), 1e-8);
+  }
+}
+
+}  // namespace

@@ -1,0 +1,386 @@
+#include "verification/closed_loop.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <memory>
+
+#include "controller/controller.h"
+#include "integrators/simbody_integrator.h"
+#include "model/simbody_system.h"
+#include "model/errors.h"
+#include "model/robot_model.h"
+#include "model/urdf_chain.h"
+
+namespace ecpd::verification {
+namespace {
+
+// Coulomb friction is smoothed with tanh(q̇ / v_s) so that the right-hand side stays smooth
+// enough for error control; v_s = 0.01 rad/s.
+constexpr double kCoulombSmoothing = 0.01;
+
+model::Chain scaledChain(model::Chain chain, double scale) {
+  for (auto& b : chain.bodies) {
+    b.mass.mass *= scale;
+    b.mass.inertia_about_com *= scale;
+  }
+  return chain;
+}
+
+controller::ControllerConfig controllerConfig(const Scenario& sc, const model::Chain& chain) {
+  controller::ControllerConfig c;
+  c.type = sc.type;
+  c.law.kp0 = sc.kp0;
+  c.law.kd0 = sc.kd0;
+  c.law.kd_max = sc.kd_max;
+  c.law.energy_limit = sc.energy_limit;
+  c.law.alpha = sc.alpha;
+  c.law.beta = sc.beta;
+  c.stability = sc.stability;
+  c.eta = sc.eta;
+  c.gain_rise_rate = sc.gain_rise_rate;
+  c.energy_feedback = sc.energy_feedback;
+  c.rate_hz = sc.rate_hz;
+  c.torque_limits = sc.torque_limits;
+  const int n = chain.dof();
+  c.effort_limit.resize(n);
+  c.lower.resize(n);
+  c.upper.resize(n);
+  for (int i = 0; i < n; ++i) {
+    c.effort_limit[i] = chain.joints[i].limits.effort;
+    c.lower[i] = chain.joints[i].limits.lower;
+    c.upper[i] = chain.joints[i].limits.upper;
+    c.wraps.push_back(chain.joints[i].type == model::JointType::Continuous);
+  }
+  return c;
+}
+
+// The closed loop as an ODE in y = (q, q̇).
+class ClosedLoopOde : public integrators::OdeSystem {
+ public:
+  ClosedLoopOde(const Scenario& sc, const model::RobotModel& plant,
+                controller::Controller& controller, const StopModel& stops)
+      : sc_(sc), plant_(plant), controller_(controller), stops_(stops), n_(plant.dof()) {
+    for (const auto& d : sc.disturbances) {
+      Applied a;
+      a.spec = &d;
+      a.force = plant.pointOnBody(d.link, d.point);
+      a.direction = d.world_direction;
+      applied_.push_back(a);
+    }
+    tau_held_ = Eigen::VectorXd::Zero(n_);
+    kp_held_ = Eigen::VectorXd::Zero(n_);
+  }
+
+  int size() const override { return 2 * n_; }
+  int eventCount() const override { return 1; }
+
+  void derivative(double t, const double* y, double* ydot) override {
+    const Eigen::Map<const Eigen::VectorXd> q(y, n_), qd(y + n_, n_);
+    Eigen::VectorXd tau;
+    std::vector<model::PointForce> forces;
+    appliedForces(t, q, qd, tau, forces);
+    const Eigen::VectorXd qdd = plant_.forwardDynamics(q, qd, tau, forces);
+    std::copy(y + n_, y + 2 * n_, ydot);
+    std::copy(qdd.data(), qdd.data() + n_, ydot + n_);
+  }
+
+  // Everything but gravity that acts on the plant at (t, q, q̇): the controller's torque (held
+  // over the tick, or the continuous-time law's), friction, the stops, and the pushes. The
+  // one definition both the SUNDIALS right-hand side and Simbody's own integrators use.
+  void appliedForces(double t, const Eigen::Ref<const Eigen::VectorXd>& q,
+                     const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::VectorXd& tau,
+                     std::vector<model::PointForce>& forces) const {
+    tau = controller_.sampled() ? tau_held_ : controller_.evaluate(q, qd, sc_.referenceAt(t)).tau;
+    tau += passiveTorques(q, qd);
+    forces = pointForces(t);
+  }
+
+  // g = L − L_lim with the gains held over the tick (sampled) or the law's (continuous).
+  void events(double t, const double* y, double* g) override {
+    const Eigen::Map<const Eigen::VectorXd> q(y, n_), qd(y + n_, n_);
+    g[0] = energy(t, q, qd) - sc_.energy_limit;
+  }
+
+  double energy(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const {
+    if (!controller_.sampled()) {
+      const auto u = controller_.evaluate(q, qd, sc_.referenceAt(t));
+      return plant_.kineticEnergy(q, qd) + u.U;
+    }
+    const Eigen::VectorXd qe = controller_.positionError(q, sc_.referenceAt(t));
+    return plant_.kineticEnergy(q, qd) + 0.5 * qe.dot(kp_held_.cwiseProduct(qe));
+  }
+
+  // Friction (URDF <dynamics>, when enabled) and the joint-limit stops.
+  Eigen::VectorXd passiveTorques(const Eigen::Ref<const Eigen::VectorXd>& q,
+                                 const Eigen::Ref<const Eigen::VectorXd>& qd) const {
+    Eigen::VectorXd tau = Eigen::VectorXd::Zero(n_);
+    const auto& joints = plant_.chain().joints;
+    for (int i = 0; i < n_; ++i) {
+      if (sc_.joint_friction)
+        tau[i] -= joints[i].dynamics.damping * qd[i] +
+                  joints[i].dynamics.friction * std::tanh(qd[i] / kCoulombSmoothing);
+      if (sc_.joint_stops) tau[i] += stopTorque(i, q[i], qd[i]);
+    }
+    return tau;
+  }
+
+  double stopEnergy(const Eigen::VectorXd& q) const {
+    if (!sc_.joint_stops) return 0.0;
+    double e = 0.0;
+    for (int i = 0; i < n_; ++i) {
+      const double x = penetration(i, q[i]);
+      e += 0.5 * stops_.stiffness * x * x;
+    }
+    return e;
+  }
+
+  std::vector<model::PointForce> pointForces(double t) const {
+    std::vector<model::PointForce> out;
+    for (const auto& a : applied_) {
+      const double m = a.spec->magnitudeAt(t);
+      if (m == 0.0) continue;
+      model::PointForce f = a.force;
+      f.force_world = m * a.direction;
+      out.push_back(f);
+    }
+    return out;
+  }
+
+  // The tangent direction of `tangent_of` forces is fixed when they begin (CONTRACT.md): the
+  // joint's column of the point's Jacobian, a_J × (p − o_J), normalised.
+  void fixDirections(double t, const Eigen::VectorXd& q) {
+    for (auto& a : applied_) {
+      if (a.spec->tangent_of.empty() || a.fixed || t < a.spec->start) continue;
+      const int j = plant_.chain().jointIndex(a.spec->tangent_of);
+      const Eigen::Vector3d col = plant_.pointJacobian(q, a.spec->link, a.spec->point).col(j);
+      if (col.norm() < 1e-9)
+        throw InputError(fmt::format("{}: the force on '{}' acts on the axis of '{}' at t = {} s: "
+                                     "its tangent is undefined",
+                                     sc_.source, a.spec->link, a.spec->tangent_of, t));
+      a.direction = col.normalized();
+      a.fixed = true;
+    }
+  }
+
+  void hold(const controller::ControlUpdate& u) {
+    tau_held_ = u.tau;
+    kp_held_ = u.kp;
+  }
+
+ private:
+  struct Applied {
+    const ForceDisturbance* spec = nullptr;
+    model::PointForce force;
+    Eigen::Vector3d direction = Eigen::Vector3d::Zero();
+    bool fixed = false;
+  };
+
+  double penetration(int i, double q) const {
+    const auto& lim = plant_.chain().joints[i].limits;
+    if (q > lim.upper) return q - lim.upper;
+    if (q < lim.lower) return q - lim.lower;
+    return 0.0;
+  }
+
+  double stopTorque(int i, double q, double qd) const {
+    const double x = penetration(i, q);
+    if (x == 0.0) return 0.0;
+    // Spring-damper against the penetration; it may push out, never pull in.
+    const double tau = -stops_.stiffness * x - stops_.damping * qd;
+    return x > 0.0 ? std::min(tau, 0.0) : std::max(tau, 0.0);
+  }
+
+  const Scenario& sc_;
+  const model::RobotModel& plant_;
+  controller::Controller& controller_;
+  StopModel stops_;
+  int n_;
+  std::vector<Applied> applied_;
+  Eigen::VectorXd tau_held_, kp_held_;
+};
+
+std::vector<double> switchTimesOf(const Scenario& sc) {
+  std::vector<double> times;
+  for (const auto& d : sc.disturbances)
+    for (double t : d.switchTimes()) times.push_back(t);
+  for (const auto& s : sc.reference_steps) times.push_back(s.t);
+  std::sort(times.begin(), times.end());
+  return times;
+}
+
+void summarize(const Scenario& sc, const model::Chain& chain, RunResult& run, bool started_above) {
+  RunSummary& s = run.summary;
+  const int n = chain.dof();
+  s.max_abs_error_rad = Eigen::VectorXd::Zero(n);
+  s.peak_torque_Nm = Eigen::VectorXd::Zero(n);
+  for (const auto& row : run.trace) {
+    s.peak_energy_J = std::max(s.peak_energy_J, row.L);
+    s.peak_kinetic_J = std::max(s.peak_kinetic_J, row.T);
+    s.peak_potential_J = std::max(s.peak_potential_J, row.U);
+    s.peak_stop_energy_J = std::max(s.peak_stop_energy_J, row.stop_energy);
+    s.max_abs_error_rad = s.max_abs_error_rad.cwiseMax((row.q - row.q_ref).cwiseAbs());
+    s.peak_torque_Nm = s.peak_torque_Nm.cwiseMax(row.tau.cwiseAbs());
+  }
+  // Time above the limit from the located crossings (alternately up and down).
+  std::sort(s.limit_crossings_s.begin(), s.limit_crossings_s.end());
+  bool above = started_above;
+  double since = 0.0;
+  const double t_end = run.trace.empty() ? 0.0 : run.trace.back().t;
+  for (double t : s.limit_crossings_s) {
+    if (above) s.time_over_limit_s += t - since;
+    else if (!s.first_limit_crossing_s) s.first_limit_crossing_s = t;
+    above = !above;
+    since = t;
+  }
+  if (above) s.time_over_limit_s += t_end - since;
+  if (started_above && !s.first_limit_crossing_s) s.first_limit_crossing_s = 0.0;
+
+  if (sc.settle && !run.trace.empty()) {
+    const int j = chain.jointIndex(sc.settle->joint);
+    const double from = sc.lastDisturbanceEnd();
+    const double onset = sc.disturbances.empty() ? 0.0 : sc.disturbances.front().start;
+    double deflection = 0.0;
+    for (const auto& row : run.trace)
+      if (row.t >= onset) deflection = std::max(deflection, std::abs(row.q[j] - row.q_ref[j]));
+    // The last time the joint is outside its band, after the last disturbance ended.
+    std::optional<double> last_outside;
+    bool any = false;
+    for (const auto& row : run.trace) {
+      if (row.t < from) continue;
+      any = true;
+      const double band = sc.settle->relative_to == SettleRelativeTo::Deflection
+                              ? sc.settle->band * deflection
+                              : sc.settle->band * (row.q_ref[j] != 0.0 ? std::abs(row.q_ref[j]) : 1.0);
+      if (std::abs(row.q[j] - row.q_ref[j]) > band) last_outside = row.t;
+    }
+    if (any) {
+      if (!last_outside) s.settle_time_s = 0.0;
+      else if (*last_outside < t_end) s.settle_time_s = *last_outside - from;
+      // else: still outside at the end: never settled (null).
+    }
+  }
+}
+
+}  // namespace
+
+RunResult runScenario(const Scenario& sc, const StopModel& stops) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  model::ChainOptions options;
+  options.base = sc.base;
+  options.tip = sc.tip;
+  const model::RobotModel nominal(model::loadUrdfChain(sc.urdf, options));
+  std::unique_ptr<model::RobotModel> scaled;
+  if (sc.mass_scale != 1.0)
+    scaled = std::make_unique<model::RobotModel>(scaledChain(nominal.chain(), sc.mass_scale));
+  const model::RobotModel& plant = scaled ? *scaled : nominal;
+  const int n = nominal.dof();
+  nominal.checkJointVector(sc.q0, "initial.q");
+
+  controller::Controller controller(controllerConfig(sc, nominal.chain()), nominal);
+  ClosedLoopOde ode(sc, plant, controller, stops);
+  const double dt = controller.sampled() ? controller.period() : 1e-3;  // output every 1 ms
+  std::unique_ptr<integrators::Integrator> integrator;
+  const bool simbody_method = sc.method == integrators::Method::SimbodyRkm ||
+                              sc.method == integrators::Method::SimbodyCpodes;
+  if (simbody_method) {
+    plant.impl().applied_forces = [&ode](double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                         Eigen::VectorXd& tau, std::vector<model::PointForce>& forces) {
+      ode.appliedForces(t, q, qd, tau, forces);
+    };
+    integrator = integrators::makeSimbodyIntegrator(sc.method, const_cast<model::RobotModel&>(plant), ode, sc.tolerances);
+  } else {
+    integrator = integrators::makeOdeIntegrator(sc.method, ode, sc.tolerances, dt);
+  }
+
+  RunResult run;
+  run.joints = nominal.chain().jointNames();
+  std::vector<double> y(2 * n);
+  Eigen::Map<Eigen::VectorXd>(y.data(), n) = sc.q0;
+  Eigen::Map<Eigen::VectorXd>(y.data() + n, n) = sc.qd0;
+  controller.reset(sc.q0, sc.referenceAt(0.0));
+
+  const std::vector<double> switches = switchTimesOf(sc);
+  const long ticks = std::lround(sc.duration / dt);
+  std::vector<integrators::EventCrossing> crossings;
+  Eigen::VectorXd kp_before = sc.kp0;
+  double V_before = 0.0, L_before_tick = 0.0;
+  bool started_above = false;
+  integrator->reset(0.0, y);
+  for (long k = 0; k <= ticks; ++k) {
+    const double t = k * dt;
+    const Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(y.data(), n);
+    const Eigen::VectorXd qd = Eigen::Map<const Eigen::VectorXd>(y.data() + n, n);
+    ode.fixDirections(t, q);
+    const controller::ControlUpdate u = controller.tick(q, qd, sc.referenceAt(t));
+    if (controller.sampled()) ode.hold(u);
+    TraceRow row;
+    row.t = t;
+    row.q = q;
+    row.qd = qd;
+    row.q_ref = u.q_ref;
+    row.tau = u.tau;
+    row.kp = u.kp;
+    row.kd = u.kd;
+    row.T = plant.kineticEnergy(q, qd);
+    row.U = u.U;
+    row.L = row.T + row.U;
+    row.L_ctrl = u.L_ctrl;
+    row.r = u.r;
+    row.r_T = u.r_T;
+    row.a = u.a;
+    row.b = u.b;
+    row.s = u.s;
+    // V = ½ q̇_eᵀ M q̇_e + ½ q_eᵀ K_p q_e (eq. 4.7) with q̇_r = 0: the energy L itself.
+    row.V = row.L;
+    const Eigen::VectorXd kp_dot = k == 0 ? Eigen::VectorXd::Zero(n) : Eigen::VectorXd((u.kp - kp_before) / dt);
+    row.Vdot_formula = -qd.dot(u.kd.cwiseProduct(qd)) + 0.5 * u.qe.dot(kp_dot.cwiseProduct(u.qe));  // (4.10)
+    row.Vdot_measured = k == 0 ? 0.0 : (row.V - V_before) / dt;
+    row.P_ext = qd.dot(plant.generalizedForce(q, ode.pointForces(t)));
+    row.stop_energy = ode.stopEnergy(q);
+    // A change of the held gains makes L jump at the tick: a crossing located at the tick.
+    const bool above = row.L > sc.energy_limit;
+    if (k == 0) started_above = above;
+    else if (above != (L_before_tick > sc.energy_limit)) run.summary.limit_crossings_s.push_back(t);
+    run.trace.push_back(row);
+    kp_before = u.kp;
+    V_before = row.V;
+    if (k == ticks) break;
+
+    // Integrate to the next tick, restarting at it and at every switch on the way.
+    const double t_next = (k + 1) * dt;
+    std::vector<double> stops_here{t};
+    for (double s : switches)
+      if (s > t && s < t_next) stops_here.push_back(s);
+    stops_here.push_back(t_next);
+    try {
+      for (std::size_t i = 0; i + 1 < stops_here.size(); ++i) {
+        if (controller.sampled() || i > 0 || std::binary_search(switches.begin(), switches.end(), t))
+          integrator->reset(stops_here[i], y);
+        if (i > 0) ode.fixDirections(stops_here[i], Eigen::Map<const Eigen::VectorXd>(y.data(), n));
+        crossings.clear();
+        y = integrator->advanceTo(stops_here[i + 1], &crossings);
+        for (const auto& c : crossings) run.summary.limit_crossings_s.push_back(c.t);
+      }
+    } catch (const integrators::IntegrationFailure& e) {
+      run.summary.failure = e.what();
+      break;
+    }
+    if (!std::all_of(y.begin(), y.end(), [](double v) { return std::isfinite(v); })) {
+      run.summary.failure = fmt::format("{}: the state became non-finite between t = {} s and {} s",
+                                        integrators::toString(sc.method), t, t_next);
+      break;
+    }
+    L_before_tick = ode.energy(t_next, Eigen::Map<const Eigen::VectorXd>(y.data(), n),
+                               Eigen::Map<const Eigen::VectorXd>(y.data() + n, n));
+  }
+  plant.impl().applied_forces = nullptr;
+  summarize(sc, nominal.chain(), run, started_above);
+  run.summary.integrator = integrator->statistics();
+  run.summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return run;
+}
+
+}  // namespace ecpd::verification

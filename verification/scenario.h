@@ -1,0 +1,98 @@
+#pragma once
+// A closed-loop scenario (CONTRACT.md, "Scenario file"): read from YAML, with `--set`
+// overrides, validated completely before anything runs.
+#include <Eigen/Core>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "controller/controller.h"
+#include "integrators/integrator.h"
+
+namespace ecpd::verification {
+
+enum class ForceProfile {
+  Step,   // full magnitude on [start, end), after an optional linear rise of `rise` seconds
+  Ramp,   // linear from 0 at start to the magnitude at end, then off (the gradual push)
+  Pulse,  // half sine on [start, end]
+};
+
+struct ForceDisturbance {
+  std::string link;
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();  // in the link's frame, m
+  // Direction: a world unit vector, or the tangent of a joint (fixed at the force's onset):
+  // the direction in which a force at the point turns that joint positively fastest.
+  std::string tangent_of;                            // joint name, or empty
+  Eigen::Vector3d world_direction = Eigen::Vector3d::Zero();
+  double magnitude = 0.0;  // N; negative pushes the other way
+  double start = 0.0, end = 0.0, rise = 0.0;  // s
+  ForceProfile profile = ForceProfile::Step;
+
+  // The magnitude (N, signed) at time t.
+  double magnitudeAt(double t) const;
+  // The times at which the force, or its slope, jumps: the integrator restarts there.
+  std::vector<double> switchTimes() const;
+};
+
+struct ReferenceStep {
+  double t = 0.0;
+  Eigen::VectorXd q;
+};
+
+enum class SettleRelativeTo {
+  Reference,   // band × |q_ref| of the joint (rad; band itself where q_ref = 0)
+  Deflection,  // band × the joint's largest |q − q_ref| after the first disturbance began
+};
+
+struct SettleSpec {
+  std::string joint;
+  double band = 0.02;
+  SettleRelativeTo relative_to = SettleRelativeTo::Reference;
+};
+
+struct Scenario {
+  std::string source;  // the file, for messages and provenance
+  std::string name;
+  std::string role = "subject";              // subject | baseline
+  std::map<std::string, std::string> expect;  // property id -> "pass" | "fail"
+  // model
+  std::string urdf;  // resolved path
+  std::string base = "torso_2_link";
+  std::string tip = "arm_right_7_link";
+  bool joint_friction = false;  // joint_friction: urdf
+  bool joint_stops = true;      // joint_stops: urdf
+  double mass_scale = 1.0;
+  // controller (vectors filled per joint once the model is known)
+  controller::ControllerType type = controller::ControllerType::Adaptive;
+  double rate_hz = 1000.0;
+  Eigen::VectorXd kp0, kd0, kd_max;
+  double energy_limit = 0.8, alpha = 10.0, beta = 0.6;
+  controller::Stability stability = controller::Stability::Ros;
+  double eta = 1.0, gain_rise_rate = 0.01;
+  controller::EnergyFeedback energy_feedback = controller::EnergyFeedback::Previous;
+  bool torque_limits = true;
+  // initial state and reference
+  Eigen::VectorXd q0, qd0, q_ref;
+  std::vector<ReferenceStep> reference_steps;
+  std::vector<ForceDisturbance> disturbances;
+  double duration = 0.0;
+  std::optional<SettleSpec> settle;
+  integrators::Method method = integrators::Method::CvodeBdf;
+  integrators::Tolerances tolerances;
+
+  // The reference in force at time t (steps apply from their time on).
+  const Eigen::VectorXd& referenceAt(double t) const;
+  // The end of the last disturbance (0 with none): settle time counts from here.
+  double lastDisturbanceEnd() const;
+};
+
+// Reads and validates. `overrides` are "dotted.path=VALUE" strings (--set), VALUE in YAML
+// syntax, applied before validation. Joint-vector fields are checked against the joint names
+// of the scenario's own model, so the model is loaded here (names only). Throws InputError
+// naming the file and the field.
+Scenario loadScenario(const std::string& path, const std::vector<std::string>& overrides = {});
+Scenario parseScenario(const std::string& yaml_text, const std::string& source,
+                       const std::vector<std::string>& overrides = {});
+
+}  // namespace ecpd::verification
