@@ -86,8 +86,8 @@ ControlUpdate Controller::tick(const Eigen::VectorXd& q, const Eigen::VectorXd& 
   ControlUpdate u;
   u.q_ref = clampReference(q_ref);
   u.qe = positionError(q, q_ref);
-  u.T = dynamics_.kineticEnergy(q, qd);
-  const Eigen::VectorXd G = dynamics_.gravity(q);
+  Eigen::VectorXd G;
+  dynamics_.gravityAndKineticEnergy(q, qd, G, u.T);
   if (config_.type == ControllerType::Pd) {
     u.kp = config_.law.kp0;
     u.kd = config_.law.kd0;
@@ -129,8 +129,8 @@ ControlUpdate Controller::evaluate(const Eigen::VectorXd& q, const Eigen::Vector
   ControlUpdate u;
   u.q_ref = clampReference(q_ref);
   u.qe = positionError(q, q_ref);
-  u.T = dynamics_.kineticEnergy(q, qd);
-  const Eigen::VectorXd G = dynamics_.gravity(q);
+  Eigen::VectorXd G;
+  dynamics_.gravityAndKineticEnergy(q, qd, G, u.T);
   if (config_.type == ControllerType::Pd) {
     u.kp = config_.law.kp0;
     u.kd = config_.law.kd0;

@@ -17,6 +17,12 @@ class Dynamics {
   virtual Eigen::VectorXd gravity(const Eigen::VectorXd& q) const = 0;
   // T = ½ q̇ᵀ M(q) q̇, joules.
   virtual double kineticEnergy(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const = 0;
+  // Both at once, as the controller needs them every tick; a model may share the work.
+  virtual void gravityAndKineticEnergy(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                       Eigen::VectorXd& G, double& T) const {
+    G = gravity(q);
+    T = kineticEnergy(q, qd);
+  }
 };
 
 }  // namespace ecpd::model

@@ -276,8 +276,22 @@ Eigen::VectorXd RobotModel::gravity(const Eigen::VectorXd& q) const {
 double RobotModel::kineticEnergy(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const {
   checkJointVector(q, "q");
   checkJointVector(qd, "qd");
-  impl_->setPositionAndVelocity(q, qd);
-  return impl_->matter.calcKineticEnergy(impl_->state);
+  // Position kinematics and spatial algebra: cheaper than realizing Simbody's Velocity stage
+  // for calcKineticEnergy (tests hold it to ½ q̇ᵀ M q̇ with Simbody's M).
+  impl_->setPositionKinematics(q);
+  impl_->spatialChain(impl_->screws, impl_->inertias);
+  return kineticEnergyOfSerialChain(impl_->screws, impl_->inertias, qd);
+}
+
+void RobotModel::gravityAndKineticEnergy(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                         Eigen::VectorXd& G, double& T) const {
+  checkJointVector(q, "q");
+  checkJointVector(qd, "qd");
+  impl_->setPositionKinematics(q);
+  impl_->spatialChain(impl_->screws, impl_->inertias);
+  G = biasTorquesOfSerialChain(impl_->screws, impl_->inertias, Eigen::VectorXd::Zero(dof()),
+                               toEigen3(impl_->gravity));
+  T = kineticEnergyOfSerialChain(impl_->screws, impl_->inertias, qd);
 }
 
 Eigen::VectorXd RobotModel::coriolis(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const {

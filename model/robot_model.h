@@ -30,10 +30,14 @@ class RobotModel : public Dynamics {
   const Chain& chain() const { return chain_; }
   int dof() const override { return chain_.dof(); }
 
-  // --- the Dynamics interface --------------------------------------------------------------
+  // --- the Dynamics interface (M: Simbody's calcM; G: −Jᵀ(m g); T: spatial algebra) ---------
   Eigen::MatrixXd massMatrix(const Eigen::VectorXd& q) const override;
   Eigen::VectorXd gravity(const Eigen::VectorXd& q) const override;
   double kineticEnergy(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const override;
+  // One pass of Simbody's position kinematics for both: T = ½ Σ v_bᵀ I_b v_b with the body
+  // velocities v_b = Σ_{k≤b} S_k q̇_k, and G by Newton–Euler at q̇ = 0.
+  void gravityAndKineticEnergy(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                               Eigen::VectorXd& G, double& T) const override;
 
   // --- the rest of the rigid-body dynamics ------------------------------------------------
   // c(q, q̇) = C(q, q̇) q̇: Coriolis and centrifugal torques, from Simbody's inverse dynamics.

@@ -115,6 +115,18 @@ Eigen::VectorXd biasTorquesOfSerialChain(const std::vector<Motion>& S,
   return tau;
 }
 
+double kineticEnergyOfSerialChain(const std::vector<Motion>& S,
+                                  const std::vector<SpatialInertia>& bodies,
+                                  const Eigen::VectorXd& qd) {
+  Motion v = Motion::Zero();
+  double twice_T = 0.0;
+  for (std::size_t i = 0; i < S.size(); ++i) {
+    v += S[i] * qd[static_cast<Eigen::Index>(i)];
+    twice_T += v.dot(bodies[i] * v);
+  }
+  return 0.5 * twice_T;
+}
+
 Eigen::VectorXd jointTorquesOfSpatialForces(const std::vector<Motion>& S,
                                             const std::vector<Motion>& external) {
   const int n = static_cast<int>(S.size());

@@ -46,6 +46,11 @@ Eigen::VectorXd biasTorquesOfSerialChain(const std::vector<Motion>& screws,
 Eigen::VectorXd jointTorquesOfSpatialForces(const std::vector<Motion>& screws,
                                             const std::vector<Motion>& external);
 
+// T = ½ Σ_b v_bᵀ I_b v_b with v_b = Σ_{k ≤ b} S_k q̇_k (J).
+double kineticEnergyOfSerialChain(const std::vector<Motion>& screws,
+                                  const std::vector<SpatialInertia>& bodies,
+                                  const Eigen::VectorXd& qd);
+
 // The Christoffel-consistent Coriolis matrix from the partials ∂M/∂q_i:
 //   C_kj = Σ_i Γ_kji q̇_i,  Γ_kji = ½ (∂M_kj/∂q_i + ∂M_ki/∂q_j − ∂M_ij/∂q_k)
 // (Christoffel symbols of the first kind). With it Ṁ − 2C is skew symmetric.

@@ -76,6 +76,20 @@ TEST_F(RandomChains, MassMatrixIsSymmetricPositiveDefinite) {
   });
 }
 
+TEST_F(RandomChains, KineticEnergyIsHalfQdotMQdotAndSharedWithGravity) {
+  forEachState([](const model::RobotModel& robot, const Sample& x) {
+    const double expected = 0.5 * x.qd.dot(robot.massMatrix(x.q) * x.qd);  // Simbody's calcM
+    EXPECT_NEAR(robot.kineticEnergy(x.q, x.qd), expected, 1e-12 * expected);
+    Eigen::VectorXd G;
+    double T = 0.0;
+    robot.gravityAndKineticEnergy(x.q, x.qd, G, T);
+    EXPECT_NEAR(T, expected, 1e-12 * expected);
+    EXPECT_LT(relativeDifference(G, robot.gravity(x.q)), 1e-12);  // Simbody's −Jᵀ(m g)
+    // Negative twin: another velocity's energy differs.
+    EXPECT_GT(std::abs(robot.kineticEnergy(x.q, 1.1 * x.qd) - expected), 1e-3 * expected);
+  });
+}
+
 TEST_F(RandomChains, ChristoffelCTimesQdotIsSimbodysCoriolis) {
   forEachState([](const model::RobotModel& robot, const Sample& x) {
     const Eigen::VectorXd c = robot.coriolis(x.q, x.qd);

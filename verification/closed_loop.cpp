@@ -324,7 +324,7 @@ RunResult runScenario(const Scenario& sc, const StopModel& stops) {
     row.tau = u.tau;
     row.kp = u.kp;
     row.kd = u.kd;
-    row.T = plant.kineticEnergy(q, qd);
+    row.T = &plant == &nominal ? u.T : plant.kineticEnergy(q, qd);  // the plant's T
     row.U = u.U;
     row.L = row.T + row.U;
     row.L_ctrl = u.L_ctrl;
@@ -338,7 +338,8 @@ RunResult runScenario(const Scenario& sc, const StopModel& stops) {
     const Eigen::VectorXd kp_dot = k == 0 ? Eigen::VectorXd::Zero(n) : Eigen::VectorXd((u.kp - kp_before) / dt);
     row.Vdot_formula = -qd.dot(u.kd.cwiseProduct(qd)) + 0.5 * u.qe.dot(kp_dot.cwiseProduct(u.qe));  // (4.10)
     row.Vdot_measured = k == 0 ? 0.0 : (row.V - V_before) / dt;
-    row.P_ext = qd.dot(plant.generalizedForce(q, ode.pointForces(t)));
+    const std::vector<model::PointForce> pushes = ode.pointForces(t);
+    row.P_ext = pushes.empty() ? 0.0 : qd.dot(plant.generalizedForce(q, pushes));
     row.stop_energy = ode.stopEnergy(q);
     // A change of the held gains makes L jump at the tick: a crossing located at the tick.
     const bool above = row.L > sc.energy_limit;
