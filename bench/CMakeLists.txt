@@ -1,2 +1,5 @@
 add_executable(model_bench model_bench.cpp)
 target_link_libraries(model_bench PRIVATE ecpd_model benchmark::benchmark)
+
+add_executable(closed_loop_bench closed_loop_bench.cpp)
+target_link_libraries(closed_loop_bench PRIVATE ecpd_verification ecpd_controller ecpd_model benchmark::benchmark)

@@ -80,21 +80,27 @@ void Controller::finish(ControlUpdate& u, const Eigen::VectorXd& qd,
               : u.tau_cmd;
 }
 
-ControlUpdate Controller::tick(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                               const Eigen::VectorXd& q_ref) {
-  if (!sampled()) return evaluate(q, qd, q_ref);
+ControlUpdate Controller::start(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                const Eigen::VectorXd& q_ref, Eigen::VectorXd& G) const {
   ControlUpdate u;
   u.q_ref = clampReference(q_ref);
   u.qe = positionError(q, q_ref);
-  Eigen::VectorXd G;
   dynamics_.gravityAndKineticEnergy(q, qd, G, u.T);
-  if (config_.type == ControllerType::Pd) {
+  if (config_.type == ControllerType::Pd) {  // the baseline: fixed gains, nothing adapts
     u.kp = config_.law.kp0;
     u.kd = config_.law.kd0;
     finish(u, qd, G);
     u.L_ctrl = u.L;
-    return u;
   }
+  return u;
+}
+
+ControlUpdate Controller::tick(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                               const Eigen::VectorXd& q_ref) {
+  if (!sampled()) return evaluate(q, qd, q_ref);
+  Eigen::VectorXd G;
+  ControlUpdate u = start(q, qd, q_ref, G);
+  if (config_.type == ControllerType::Pd) return u;
   u.L_ctrl = config_.energy_feedback == EnergyFeedback::Previous
                  ? u.T + 0.5 * u.qe.dot(kp_previous_.cwiseProduct(u.qe))
                  : consistentEnergy(u.T, u.qe, qd);
@@ -126,25 +132,17 @@ ControlUpdate Controller::tick(const Eigen::VectorXd& q, const Eigen::VectorXd& 
 
 ControlUpdate Controller::evaluate(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                                    const Eigen::VectorXd& q_ref) const {
-  ControlUpdate u;
-  u.q_ref = clampReference(q_ref);
-  u.qe = positionError(q, q_ref);
   Eigen::VectorXd G;
-  dynamics_.gravityAndKineticEnergy(q, qd, G, u.T);
-  if (config_.type == ControllerType::Pd) {
-    u.kp = config_.law.kp0;
-    u.kd = config_.law.kd0;
-  } else {
-    u.L_ctrl = consistentEnergy(u.T, u.qe, qd);
-    const LawTerms law = adaptiveGains(config_.law, u.L_ctrl, u.T, u.qe, qd);
-    u.r = law.r;
-    u.r_T = law.r_T;
-    u.kp = law.kpc;
-    u.kd = law.kdc;
-    u.a = qd.dot(u.kd.cwiseProduct(qd));
-  }
+  ControlUpdate u = start(q, qd, q_ref, G);
+  if (config_.type == ControllerType::Pd) return u;
+  u.L_ctrl = consistentEnergy(u.T, u.qe, qd);
+  const LawTerms law = adaptiveGains(config_.law, u.L_ctrl, u.T, u.qe, qd);
+  u.r = law.r;
+  u.r_T = law.r_T;
+  u.kp = law.kpc;
+  u.kd = law.kdc;
+  u.a = qd.dot(u.kd.cwiseProduct(qd));
   finish(u, qd, G);
-  if (config_.type == ControllerType::Pd) u.L_ctrl = u.L;
   return u;
 }
 

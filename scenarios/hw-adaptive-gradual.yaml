@@ -10,7 +10,7 @@ initial: {q: [-0.25, 0, 0, 0, 0, 0, 0]}
 model: {joint_friction: urdf}
 disturbances:
   - {type: force, link: arm_right_1_link, point: [0.00493, -0.1365, 0.04673], direction: {tangent_of: arm_right_1_joint},
-     magnitude: -12, start: 2.9, end: 6.4, profile: ramp}
+     magnitude: -18, start: 2.9, end: 6.4, profile: ramp}
 duration: 12.0
 settle: {joint: arm_right_1_joint, band: 0.05, relative_to: reference}
 integrator: {method: cvode-bdf, rtol: 1.0e-8, atol: 1.0e-10}

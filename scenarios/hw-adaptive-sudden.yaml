@@ -10,7 +10,7 @@ initial: {q: [-0.25, 0, 0, 0, 0, 0, 0]}
 model: {joint_friction: urdf}
 disturbances:
   - {type: force, link: arm_right_1_link, point: [0.00493, -0.1365, 0.04673], direction: {tangent_of: arm_right_1_joint},
-     magnitude: -20, start: 2.8, end: 3.4, profile: step, rise: 0.05}
+     magnitude: -30, start: 2.8, end: 3.2, profile: step, rise: 0.05}
 duration: 12.0
 settle: {joint: arm_right_1_joint, band: 0.05, relative_to: reference}
 integrator: {method: cvode-bdf, rtol: 1.0e-8, atol: 1.0e-10}

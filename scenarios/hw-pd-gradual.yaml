@@ -5,12 +5,12 @@
 # neither); URDF friction on.
 name: hw-pd-gradual
 role: baseline
-controller: {type: pd, kp0: 5, kd0: 0}
+controller: {type: pd, kp0: 5, kd0: 0, energy_limit: 0.15}   # the limit the baseline is measured against
 initial: {q: [-0.25, 0, 0, 0, 0, 0, 0]}
 model: {joint_friction: urdf}
 disturbances:
   - {type: force, link: arm_right_1_link, point: [0.00493, -0.1365, 0.04673], direction: {tangent_of: arm_right_1_joint},
-     magnitude: -12, start: 2.8, end: 6.3, profile: ramp}
+     magnitude: -18, start: 2.8, end: 6.3, profile: ramp}
 duration: 12.0
 settle: {joint: arm_right_1_joint, band: 0.05, relative_to: reference}
 integrator: {method: cvode-bdf, rtol: 1.0e-8, atol: 1.0e-10}

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Set-up command 1 (CONTRACT.md): installs what is missing, builds, and shows ecpd at work on
-# the bundled TALOS right arm. It grows with the closed loop, verification and tuning.
+# the bundled TALOS right arm. It grows with verification and tuning.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/scripts/setup.sh"
@@ -14,3 +14,11 @@ build/ecpd model --q 0,-1,0,0,0,0,0 --json >out/model/talos_start_pose.json.tmp
 mv out/model/talos_start_pose.json.tmp out/model/talos_start_pose.json
 echo
 echo "[demo] the same as JSON: out/model/talos_start_pose.json"
+for s in sim-adaptive-30N sim-pd-30N; do
+  echo
+  echo "[demo] closed loop: scenarios/$s.yaml (8 s at 1 kHz)"
+  build/ecpd simulate "scenarios/$s.yaml" --out "out/simulate/$s"
+done
+echo
+echo "[demo] traces and summaries: out/simulate/<scenario>/{trace.csv,summary.json}"
+echo "[demo] the thesis's figures beside ecpd's: docs/thesis-comparison.md"

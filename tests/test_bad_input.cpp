@@ -175,6 +175,32 @@ TEST_F(BadInput, MasslessEndOfTheChain) {
   expectRejected("model --urdf " + urdf + " --base base --tip b", "joint 'j2' moves no mass or inertia");
 }
 
+TEST_F(BadInput, SimulateRefusesABadScenarioAndWritesNothing) {
+  const std::string good = slurp(std::string(ECPD_SOURCE_DIR) + "/scenarios/sim-pd-15N.yaml");
+  std::string bad = good;
+  bad.replace(bad.find("kd0: 6"), 6, "kd0: [6, 6]");
+  const std::string out = (dir_ / "out").string();
+  expectRejected("simulate " + write("bad.yaml", bad) + " --out " + out,
+                 "bad.yaml: controller.kd0: 2 values, expected 7 (one per joint)");
+  EXPECT_FALSE(fs::exists(out + "/trace.csv"));
+  expectRejected("simulate " + (dir_ / "absent.yaml").string() + " --out " + out, "absent.yaml: cannot open the scenario file");
+  expectRejected("simulate " + write("good.yaml", good) + " --out " + out + " --set controller.kp0=-1",
+                 "controller.kp0: -1 for arm_right_1_joint is negative, expected gains ≥ 0");
+  EXPECT_FALSE(fs::exists(out + "/trace.csv"));
+  // An output folder that cannot be made is refused before any work.
+  const std::string file = write("not_a_folder", "x");
+  expectRejected("simulate " + write("good.yaml", good) + " --out " + file + "/sub", "cannot create the folder");
+}
+
+TEST_F(BadInput, SimulateWritesBothOutputsForAGoodScenario) {  // the positive twin
+  const std::string out = (dir_ / "good_out").string();
+  const ProgramRun r = ecpd("simulate " + std::string(ECPD_SOURCE_DIR) + "/scenarios/sim-pd-15N.yaml --set duration=0.05 --out " + out);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(out + "/trace.csv"));
+  EXPECT_TRUE(fs::exists(out + "/summary.json"));
+  EXPECT_NE(slurp(out + "/trace.csv").find("t,q_arm_right_1_joint"), std::string::npos);
+}
+
 TEST_F(BadInput, UnknownFlag) {
   const ProgramRun r = ecpd("model --frobnicate");
   EXPECT_EQ(r.exit_code, 2);

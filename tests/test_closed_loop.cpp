@@ -100,3 +100,53 @@ TEST(ClosedLoop, EnergyCrossingsOfThePdBaselineAreLocated) {
 
 }  // namespace
 }  // namespace ecpd::verification
+
+namespace ecpd::verification {
+namespace {
+
+// A still arm under PD with gravity compensation from the nominal model.
+const char* kHold = R"(
+name: hold
+controller: {type: pd, kp0: 10, kd0: 1, torque_limits: none}
+initial: {q: [0.2, -0.8, 0.3, -1.0, 0.2, 0.1, 0.0]}
+duration: 3.0
+integrator: {method: cvode-bdf, rtol: 1.0e-9, atol: 1.0e-11}
+)";
+
+TEST(ClosedLoop, MassMismatchShowsAsAGravityModelError) {
+  const RunResult exact = runScenario(parseScenario(kHold, "hold.yaml", {"controller.rate_hz=0"}));
+  EXPECT_LT(exact.summary.max_abs_error_rad.maxCoeff(), 1e-6);  // nothing to correct
+  // A plant 10 % heavier than the controller's model sags until K_p q_e makes up 0.1 G(q).
+  const RunResult heavy = runScenario(parseScenario(kHold, "hold.yaml", {"controller.rate_hz=0", "model.mass_scale=1.1"}));
+  EXPECT_GT(heavy.summary.max_abs_error_rad[1], 0.1);
+}
+
+TEST(ClosedLoop, JointStopsHoldTheLimitAndKeepTheirEnergyApart) {
+  // 150 N at the elbow drives arm_right_2_joint (upper limit 0) from −1 rad to 0.54 rad
+  // without stops (measured); the stop holds it to 0.066 rad, against a 40 N·m push.
+  const std::vector<std::string> o{"duration=2.5", "controller.rate_hz=0", "controller.torque_limits=none",
+                                   "disturbances.0.magnitude=150"};
+  const RunResult with = runScenario(loadScenario(bundled("scenarios/sim-elbow-pd-30N.yaml"), o));
+  double q2_max = -10.0;
+  for (const auto& row : with.trace) q2_max = std::max(q2_max, row.q[1]);
+  EXPECT_GT(q2_max, 0.0);     // it reaches the stop...
+  EXPECT_LT(q2_max, 0.1);     // ...which holds it within a few centiradians
+  EXPECT_GT(with.summary.peak_stop_energy_J, 0.0);
+  auto without_stops = o;
+  without_stops.push_back("model.joint_stops=none");
+  const RunResult without = runScenario(loadScenario(bundled("scenarios/sim-elbow-pd-30N.yaml"), without_stops));
+  double q2_free = -10.0;
+  for (const auto& row : without.trace) q2_free = std::max(q2_free, row.q[1]);
+  EXPECT_GT(q2_free, 0.2);    // negative twin: nothing stops the joint
+  EXPECT_EQ(without.summary.peak_stop_energy_J, 0.0);
+}
+
+TEST(ClosedLoop, UrdfFrictionDissipatesTheFreeArmsEnergy) {
+  const RunResult free = runScenario(parseScenario(kFreeArm, "free-arm.yaml", {"duration=1.0"}));
+  const RunResult damped = runScenario(parseScenario(kFreeArm, "free-arm.yaml", {"duration=1.0", "model.joint_friction=urdf"}));
+  EXPECT_NEAR(free.trace.back().T, free.trace.front().T, 1e-6 * free.trace.front().T);
+  EXPECT_LT(damped.trace.back().T, 0.5 * damped.trace.front().T);
+}
+
+}  // namespace
+}  // namespace ecpd::verification

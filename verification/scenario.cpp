@@ -268,9 +268,10 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source,
   sc.energy_limit = r.number(c, "energy_limit", "controller.energy_limit", 0.8);
   if (!(sc.energy_limit > 0.0)) r.fail("controller.energy_limit", "expected L_lim > 0 J");
   sc.alpha = r.number(c, "alpha", "controller.alpha", 10.0);
-  if (!(sc.alpha > 1.0)) r.fail("controller.alpha", fmt::format("{}, expected α > 1 (thesis eq. 3.8)", sc.alpha));
-  sc.beta = r.number(c, "beta", "controller.beta", 0.6);
-  if (!(sc.beta > 0.0 && sc.beta < sc.energy_limit))
+  const bool adaptive = sc.type == controller::ControllerType::Adaptive;  // the law's own parameters
+  if (adaptive && !(sc.alpha > 1.0)) r.fail("controller.alpha", fmt::format("{}, expected α > 1 (thesis eq. 3.8)", sc.alpha));
+  sc.beta = r.number(c, "beta", "controller.beta", std::min(0.6, 0.75 * sc.energy_limit));
+  if (adaptive && !(sc.beta > 0.0 && sc.beta < sc.energy_limit))
     r.fail("controller.beta", fmt::format("{}, expected 0 < β < energy_limit = {} (thesis eq. 3.8)", sc.beta, sc.energy_limit));
   const bool continuous = sc.rate_hz == 0.0;
   const std::string stability = r.choice(c, "stability", "controller.stability", {"ros", "thesis", "none"}, continuous ? "none" : "ros");

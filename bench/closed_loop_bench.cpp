@@ -1,0 +1,102 @@
+// The thesis's adaptive 30 N scenario (8 s simulated, 1 kHz control) for each integrator:
+// wall time, steps, right-hand-side evaluations (per tick), and the largest joint error against
+// a tight-tolerance reference run of the same configuration. Also the continuous-time law, and
+// one controller tick. Figures go in the issue notes; nothing is asserted.
+// Run: build/bench/closed_loop_bench [--benchmark_filter=...]
+#include <benchmark/benchmark.h>
+
+#include <map>
+
+#include "controller/controller.h"
+#include "model/paths.h"
+#include "model/robot_model.h"
+#include "model/urdf_chain.h"
+#include "verification/closed_loop.h"
+#include "verification/scenario.h"
+
+namespace {
+
+using namespace ecpd;
+
+const char* kMethods[] = {"cvode-bdf", "cvode-adams", "arkode-erk", "simbody-rkm", "simbody-cpodes", "rk4"};
+
+verification::Scenario scenario(const std::vector<std::string>& extra) {
+  return verification::loadScenario(bundledFile("scenarios/sim-adaptive-30N.yaml"), extra);
+}
+
+const verification::RunResult& reference(bool continuous) {
+  static std::map<bool, verification::RunResult> cache;
+  auto it = cache.find(continuous);
+  if (it == cache.end()) {
+    std::vector<std::string> o{"integrator.method=arkode-erk", "integrator.rtol=1e-12", "integrator.atol=1e-14"};
+    if (continuous) o.push_back("controller.rate_hz=0");
+    it = cache.emplace(continuous, verification::runScenario(scenario(o))).first;
+  }
+  return it->second;
+}
+
+void closedLoop(benchmark::State& st, const char* method, bool continuous) {
+  std::vector<std::string> o{std::string("integrator.method=") + method};
+  if (continuous) o.push_back("controller.rate_hz=0");
+  const verification::Scenario sc = scenario(o);
+  verification::RunResult run;
+  for (auto _ : st) run = verification::runScenario(sc);
+  const auto& ref = reference(continuous);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < std::min(run.trace.size(), ref.trace.size()); ++i)
+    worst = std::max(worst, (run.trace[i].q - ref.trace[i].q).cwiseAbs().maxCoeff());
+  const double ticks = static_cast<double>(run.trace.size() - 1);
+  st.counters["steps"] = static_cast<double>(run.summary.integrator.steps);
+  st.counters["rhs"] = static_cast<double>(run.summary.integrator.rhs_evaluations);
+  st.counters["rhs_per_tick"] = run.summary.integrator.rhs_evaluations / ticks;
+  st.counters["max_err_rad"] = worst;
+  st.counters["failed"] = run.summary.failure.empty() ? 0 : 1;
+}
+
+void registerAll() {
+  for (const char* m : kMethods) {
+    benchmark::RegisterBenchmark((std::string("Sampled1kHz/") + m).c_str(),
+                                 [m](benchmark::State& st) { closedLoop(st, m, false); })
+        ->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+    if (std::string(m) != "rk4")
+      benchmark::RegisterBenchmark((std::string("ContinuousLaw/") + m).c_str(),
+                                   [m](benchmark::State& st) { closedLoop(st, m, true); })
+          ->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+  }
+}
+
+// One sampled controller tick on TALOS: energies, gains, enforcement, torque.
+void BM_ControllerTick(benchmark::State& st) {
+  const model::RobotModel robot(model::loadUrdfChain(bundledFile(kBundledUrdf), {}));
+  controller::ControllerConfig c;
+  c.law.kp0 = Eigen::VectorXd::Constant(7, 10);
+  c.law.kd0 = Eigen::VectorXd::Constant(7, 6);
+  c.law.kd_max = Eigen::VectorXd::Constant(7, 20);
+  c.law.energy_limit = 0.8;
+  c.law.alpha = 10;
+  c.law.beta = 0.6;
+  c.stability = static_cast<controller::Stability>(st.range(0));
+  controller::Controller ctl(c, robot);
+  Eigen::VectorXd q(7), qd(7), q_ref(7);
+  q << 0.1, -0.9, 0.1, -0.3, 0.2, 0.1, 0.0;
+  qd << 0.3, 0.5, -0.2, 0.1, 0.2, -0.1, 0.05;
+  q_ref << 0, -1, 0, 0, 0, 0, 0;
+  ctl.reset(q, q_ref);
+  int i = 0;
+  for (auto _ : st) {
+    q[0] = 0.1 + 1e-6 * (i++ % 100);  // a new state every tick
+    benchmark::DoNotOptimize(ctl.tick(q, qd, q_ref));
+  }
+  st.SetLabel(st.range(0) == 0 ? "thesis" : st.range(0) == 1 ? "ros" : "none");
+}
+BENCHMARK(BM_ControllerTick)->Arg(0)->Arg(1)->Arg(2);
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  registerAll();
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
