@@ -32,6 +32,18 @@ LawTerms adaptiveGains(const LawParameters& law, double L, double T, const Eigen
   return t;
 }
 
+double potentialEnergy(const LawParameters& law, double L, const Eigen::VectorXd& qe) {
+  const double r = dissipation(L, law.alpha, law.beta);                    // (3.8)
+  const double floor_gain = (1.0 - r) * law.energy_limit / static_cast<double>(qe.size());
+  double twice_U = 0.0;
+  for (Eigen::Index i = 0; i < qe.size(); ++i) {
+    const double e2 = qe[i] * qe[i];
+    const double kpc = (r * law.kp0[i] + floor_gain) / (1.0 + (1.0 - r) * e2);  // (3.9)–(3.12)
+    twice_U += kpc * e2;
+  }
+  return 0.5 * twice_U;                                                    // (3.22)
+}
+
 namespace {
 
 // a, K̇_p, b and s of eqs. 4.13–4.16.

@@ -39,6 +39,10 @@ struct LawTerms {
 LawTerms adaptiveGains(const LawParameters& law, double L, double T, const Eigen::VectorXd& qe,
                        const Eigen::VectorXd& qd);
 
+// U = ½ q_eᵀ K_pc(L) q_e (eq. 3.22 with 3.9–3.12) for a trial total energy L: the function the
+// consistent energy feedback solves L = T + U(L) with, without forming the other terms.
+double potentialEnergy(const LawParameters& law, double L, const Eigen::VectorXd& qe);
+
 // --- Stability enforcement: the rule that limits how fast K_p may rise ------------------
 //
 // Lyapunov function V = ½ q̇_eᵀ M q̇_e + ½ q_eᵀ K_p q_e (eq. 4.7) has, for constant q_r, exact

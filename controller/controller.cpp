@@ -50,20 +50,34 @@ void Controller::reset(const Eigen::VectorXd& q, const Eigen::VectorXd& q_ref) {
 
 double Controller::consistentEnergy(double T, const Eigen::VectorXd& qe,
                                     const Eigen::VectorXd& qd) const {
-  // f(L) = T + ½ q_eᵀ K_pc(L) q_e − L: f(T) ≥ 0 and f(T + U_max) ≤ 0 with U_max bounding U
-  // over all r ∈ [0, 1]; bisection to a relative 1e-14 (the law is smooth in L).
-  const auto U_of = [&](double L) {
-    const LawTerms t = adaptiveGains(config_.law, L, T, qe, qd);
-    return 0.5 * qe.dot(t.kpc.cwiseProduct(qe));
-  };
+  (void)qd;  // K_pc depends on q̇ only through L
+  // f(L) = T + U(L) − L, with f(T) ≥ 0 and f(T + U_max) ≤ 0 for U_max bounding U over r ∈
+  // [0, 1]. The Illinois variant of regula falsi: bracketing like bisection, superlinear like
+  // the secant method (≈ 6–10 evaluations to a relative 1e-14 here, against ≈ 50 bisections).
+  const auto f = [&](double L) { return T + potentialEnergy(config_.law, L, qe) - L; };
   const double n = static_cast<double>(qe.size());
   const Eigen::VectorXd kp_bound =
       config_.law.kp0.cwiseMax(Eigen::VectorXd::Constant(qe.size(), config_.law.energy_limit / n));
   double lo = T, hi = T + 0.5 * qe.dot(kp_bound.cwiseProduct(qe));
-  for (int it = 0; it < 200 && hi - lo > 1e-14 * std::max(1.0, hi); ++it) {
-    const double mid = 0.5 * (lo + hi);
-    if (T + U_of(mid) - mid > 0.0) lo = mid;
-    else hi = mid;
+  double f_lo = f(lo), f_hi = f(hi);
+  if (f_lo <= 0.0) return lo;   // no potential energy at all (q_e = 0)
+  if (f_hi >= 0.0) return hi;
+  int side = 0;
+  for (int it = 0; it < 100 && hi - lo > 1e-14 * std::max(1.0, hi); ++it) {
+    const double L = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
+    const double fL = f(L);
+    if (fL == 0.0) return L;
+    if (fL > 0.0) {
+      lo = L;
+      f_lo = fL;
+      if (side == +1) f_hi *= 0.5;  // Illinois: halve the stale end's value
+      side = +1;
+    } else {
+      hi = L;
+      f_hi = fL;
+      if (side == -1) f_lo *= 0.5;
+      side = -1;
+    }
   }
   return 0.5 * (lo + hi);
 }

@@ -122,18 +122,29 @@ SimTK::MobilizedBodyIndex RobotModel::Impl::bodyIndexOf(int chain_body) const {
   return chain_body < 0 ? SimTK::GroundIndex : bodies[chain_body].getMobilizedBodyIndex();
 }
 
+namespace {
+// Writes v into a state vector only if it differs: updQ()/updU() invalidate every stage and
+// cache that depends on them even when the values are the same, and the closed loop asks for
+// the same q several times per right-hand side (controller, plant, event function).
+void assignIfChanged(const Eigen::VectorXd& v, const SimTK::Vector& current,
+                     SimTK::Vector& (SimTK::State::*upd)(), SimTK::State& state) {
+  bool same = current.size() == v.size();
+  for (int i = 0; same && i < v.size(); ++i) same = current[i] == v[i];
+  if (same) return;
+  SimTK::Vector& target = (state.*upd)();
+  for (int i = 0; i < v.size(); ++i) target[i] = v[i];
+}
+}  // namespace
+
 void RobotModel::Impl::setPosition(const Eigen::VectorXd& q, SimTK::Stage stage) {
-  SimTK::Vector& Q = state.updQ();
-  for (int i = 0; i < q.size(); ++i) Q[i] = q[i];
+  assignIfChanged(q, state.getQ(), &SimTK::State::updQ, state);
   system.realize(state, stage);
 }
 
 void RobotModel::Impl::setPositionAndVelocity(const Eigen::VectorXd& q,
                                                const Eigen::VectorXd& qd, SimTK::Stage stage) {
-  SimTK::Vector& Q = state.updQ();
-  for (int i = 0; i < q.size(); ++i) Q[i] = q[i];
-  SimTK::Vector& U = state.updU();
-  for (int i = 0; i < qd.size(); ++i) U[i] = qd[i];
+  assignIfChanged(q, state.getQ(), &SimTK::State::updQ, state);
+  assignIfChanged(qd, state.getU(), &SimTK::State::updU, state);
   system.realize(state, stage);
 }
 
@@ -150,15 +161,19 @@ void RobotModel::Impl::gravityForces(const SimTK::State& s,
 }
 
 void RobotModel::Impl::setPositionKinematics(const Eigen::VectorXd& q) {
-  SimTK::Vector& Q = state.updQ();
-  for (int i = 0; i < q.size(); ++i) Q[i] = q[i];
+  assignIfChanged(q, state.getQ(), &SimTK::State::updQ, state);
   // Setting q leaves Instance valid; it is only missing on a fresh state.
   if (state.getSystemStage() < SimTK::Stage::Instance) system.realize(state, SimTK::Stage::Instance);
-  matter.realizePositionKinematics(state);
+  matter.realizePositionKinematics(state);  // returns at once if q has not changed
 }
 
 void RobotModel::Impl::spatialChain(std::vector<Motion>& S, std::vector<SpatialInertia>& I) const {
   const int n = static_cast<int>(bodies.size());
+  // The same q as last time (the controller, the plant and the event function of one
+  // right-hand side): the last result stands.
+  bool same = spatial_q_.size() == n && static_cast<int>(S.size()) == n && &S == &screws;
+  for (int i = 0; same && i < n; ++i) same = spatial_q_[i] == state.getQ()[i];
+  if (same) return;
   S.resize(n);
   I.resize(n);
   for (int k = 0; k < n; ++k) {
@@ -170,6 +185,10 @@ void RobotModel::Impl::spatialChain(std::vector<Motion>& S, std::vector<SpatialI
     S[k] = chain.joints[k].type == JointType::Prismatic ? prismaticScrew(a) : revoluteScrew(a, p);
     const MassProperties& mp = chain.bodies[k].mass;
     I[k] = spatialInertia(mp.mass, p + R * mp.com, R * mp.inertia_about_com * R.transpose());
+  }
+  if (&S == &screws) {
+    spatial_q_.resize(n);
+    for (int i = 0; i < n; ++i) spatial_q_[i] = state.getQ()[i];
   }
 }
 

@@ -56,6 +56,7 @@ struct RobotModel::Impl {
   std::vector<Motion> screws;
   std::vector<SpatialInertia> inertias;
   std::vector<Motion> external;
+  mutable Eigen::VectorXd spatial_q_;  // the q that `screws` and `inertias` belong to
   // Gravity on every body, as spatial forces at body origins in Ground (state ≥ Position).
   void gravityForces(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& forces_G) const;
   SimTK::MobilizedBodyIndex bodyIndexOf(int chain_body) const;

@@ -60,6 +60,15 @@ TEST(AdaptiveLaw, EveryTermOfAppendixA1ByHand) {
   EXPECT_NEAR(t.kdc[1], 8.0 / 3.0, 1e-14);
 }
 
+TEST(AdaptiveLaw, PotentialEnergyIsHalfQeKpcQe) {
+  const Eigen::VectorXd qe = v2(0.5, -1.0);
+  const LawTerms t = adaptiveGains(handLaw(), 0.4, 0.2, qe, v2(1.0, 2.0));
+  // ½ (0.25 · 4.6222 + 1 · 6.8) = 3.9778
+  EXPECT_NEAR(potentialEnergy(handLaw(), 0.4, qe), 0.5 * (0.25 * 5.2 * 8.0 / 9.0 + 6.8), 1e-14);
+  EXPECT_NEAR(potentialEnergy(handLaw(), 0.4, qe), 0.5 * qe.dot(t.kpc.cwiseProduct(qe)), 1e-14);
+  EXPECT_GT(std::abs(potentialEnergy(handLaw(), 0.5, qe) - 3.9778), 1e-3);  // another L, another U
+}
+
 TEST(AdaptiveLaw, AtLowEnergyTheGainsAreNominalAndNearTheLimitTheyTendToLlimOverN) {
   LawParameters law = handLaw();
   law.alpha = 10;
