@@ -150,3 +150,39 @@ TEST(ClosedLoop, UrdfFrictionDissipatesTheFreeArmsEnergy) {
 
 }  // namespace
 }  // namespace ecpd::verification
+
+namespace ecpd::verification {
+namespace {
+
+TEST(ClosedLoop, AReferenceStepMovesTheReferenceAndTheArmFollows) {
+  const RunResult run = runScenario(parseScenario(kHold, "hold.yaml",
+      {"controller.rate_hz=0", "reference.steps=[{t: 0.5, q: [0.2, -0.6, 0.3, -1.0, 0.2, 0.1, 0.0]}]"}));
+  ASSERT_TRUE(run.summary.failure.empty()) << run.summary.failure;
+  EXPECT_DOUBLE_EQ(run.trace[499].q_ref[1], -0.8);
+  EXPECT_DOUBLE_EQ(run.trace[500].q_ref[1], -0.6);
+  EXPECT_NEAR(run.trace.back().q[1], -0.6, 0.05);  // near the new reference (kd0 = 1: still ringing)
+  EXPECT_GT(run.trace.back().q[1] - run.trace[499].q[1], 0.15);
+}
+
+TEST(ClosedLoop, AWorldDirectionForceDoesWorkAlongItsDirection) {
+  // Pushing the elbow straight down (gravity's way) against PD: positive external power while
+  // the arm gives way, and the reverse push the other way round.
+  auto power = [](double sign) {
+    const std::string f = std::to_string(sign * 20.0);
+    const RunResult run = runScenario(parseScenario(kHold, "hold.yaml",
+        {"controller.rate_hz=0", "duration=1.0",
+         "disturbances=[{type: force, link: arm_right_4_link, direction: [0, 0, -1], magnitude: " + f +
+             ", start: 0.2, end: 0.6}]"}));
+    double work = 0.0;
+    for (const auto& row : run.trace) work += row.P_ext * 1e-3;
+    return work;
+  };
+  EXPECT_GT(power(+1.0), 1e-3);
+  EXPECT_GT(power(-1.0), 1e-3);  // either way, the push does work on an arm that yields to it
+  // Negative twin: no push, no work.
+  const RunResult still = runScenario(parseScenario(kHold, "hold.yaml", {"controller.rate_hz=0", "duration=0.5"}));
+  for (const auto& row : still.trace) EXPECT_EQ(row.P_ext, 0.0);
+}
+
+}  // namespace
+}  // namespace ecpd::verification
