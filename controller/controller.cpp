@@ -48,9 +48,7 @@ void Controller::reset(const Eigen::VectorXd& q, const Eigen::VectorXd& q_ref) {
   qe_previous_ = positionError(q, q_ref);
 }
 
-double Controller::consistentEnergy(double T, const Eigen::VectorXd& qe,
-                                    const Eigen::VectorXd& qd) const {
-  (void)qd;  // K_pc depends on q̇ only through L
+double Controller::consistentEnergy(double T, const Eigen::VectorXd& qe) const {
   // f(L) = T + U(L) − L, with f(T) ≥ 0 and f(T + U_max) ≤ 0 for U_max bounding U over r ∈
   // [0, 1]. The Illinois variant of regula falsi: bracketing like bisection, superlinear like
   // the secant method (≈ 6–10 evaluations to a relative 1e-14 here, against ≈ 50 bisections).
@@ -117,7 +115,7 @@ ControlUpdate Controller::tick(const Eigen::VectorXd& q, const Eigen::VectorXd& 
   if (config_.type == ControllerType::Pd) return u;
   u.L_ctrl = config_.energy_feedback == EnergyFeedback::Previous
                  ? u.T + 0.5 * u.qe.dot(kp_previous_.cwiseProduct(u.qe))
-                 : consistentEnergy(u.T, u.qe, qd);
+                 : consistentEnergy(u.T, u.qe);
   const LawTerms law = adaptiveGains(config_.law, u.L_ctrl, u.T, u.qe, qd);
   u.r = law.r;
   u.r_T = law.r_T;
@@ -149,7 +147,7 @@ ControlUpdate Controller::evaluate(const Eigen::VectorXd& q, const Eigen::Vector
   Eigen::VectorXd G;
   ControlUpdate u = start(q, qd, q_ref, G);
   if (config_.type == ControllerType::Pd) return u;
-  u.L_ctrl = consistentEnergy(u.T, u.qe, qd);
+  u.L_ctrl = consistentEnergy(u.T, u.qe);
   const LawTerms law = adaptiveGains(config_.law, u.L_ctrl, u.T, u.qe, qd);
   u.r = law.r;
   u.r_T = law.r_T;

@@ -78,7 +78,7 @@ class Controller {
   // The reference, the error, T and G; for the PD baseline the whole update.
   ControlUpdate start(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                       const Eigen::VectorXd& q_ref, Eigen::VectorXd& G) const;
-  double consistentEnergy(double T, const Eigen::VectorXd& qe, const Eigen::VectorXd& qd) const;
+  double consistentEnergy(double T, const Eigen::VectorXd& qe) const;
   void finish(ControlUpdate& u, const Eigen::VectorXd& qd, const Eigen::VectorXd& G) const;
 
   ControllerConfig config_;

@@ -9,7 +9,7 @@ namespace {
 
 class SimbodyIntegrator : public Integrator {
  public:
-  SimbodyIntegrator(Method method, model::RobotModel& plant, OdeSystem& events,
+  SimbodyIntegrator(Method method, const model::RobotModel& plant, OdeSystem& events,
                     const Tolerances& tol)
       : method_(method), impl_(plant.impl()), events_(events), n_(plant.dof()) {
     if (method == Method::SimbodyRkm)
@@ -109,7 +109,7 @@ class SimbodyIntegrator : public Integrator {
 
 }  // namespace
 
-std::unique_ptr<Integrator> makeSimbodyIntegrator(Method method, model::RobotModel& plant,
+std::unique_ptr<Integrator> makeSimbodyIntegrator(Method method, const model::RobotModel& plant,
                                                   OdeSystem& events, const Tolerances& tolerances) {
   return std::make_unique<SimbodyIntegrator>(method, plant, events, tolerances);
 }

@@ -13,7 +13,7 @@ namespace ecpd::integrators {
 // method is SimbodyRkm or SimbodyCpodes. The plant's applied_forces must be set by the
 // caller for as long as the integrator is used. Tolerances: Simbody has one relative
 // accuracy; rtol is used for it (atol has no Simbody counterpart).
-std::unique_ptr<Integrator> makeSimbodyIntegrator(Method method, model::RobotModel& plant,
+std::unique_ptr<Integrator> makeSimbodyIntegrator(Method method, const model::RobotModel& plant,
                                                   OdeSystem& events, const Tolerances& tolerances);
 
 }  // namespace ecpd::integrators

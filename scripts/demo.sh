@@ -21,4 +21,5 @@ for s in sim-adaptive-30N sim-pd-30N; do
 done
 echo
 echo "[demo] traces and summaries: out/simulate/<scenario>/{trace.csv,summary.json}"
-echo "[demo] the thesis's figures beside ecpd's: docs/thesis-comparison.md"
+echo "[demo] why the as-written runs exceed the limit (effort-limit sag, 1 kHz wrist limit cycle) and the"
+echo "       thesis's figures beside ecpd's: docs/thesis-comparison.md"

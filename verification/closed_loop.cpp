@@ -290,7 +290,7 @@ RunResult runScenario(const Scenario& sc, const StopModel& stops) {
                                          Eigen::VectorXd& tau, std::vector<model::PointForce>& forces) {
       ode.appliedForces(t, q, qd, tau, forces);
     };
-    integrator = integrators::makeSimbodyIntegrator(sc.method, const_cast<model::RobotModel&>(plant), ode, sc.tolerances);
+    integrator = integrators::makeSimbodyIntegrator(sc.method, plant, ode, sc.tolerances);
   } else {
     integrator = integrators::makeOdeIntegrator(sc.method, ode, sc.tolerances, dt);
   }
