@@ -1,0 +1,116 @@
+// Each verified property on runs built to pass it and on runs (or inputs) built to break it.
+#include <gtest/gtest.h>
+
+#include "model/urdf_chain.h"
+#include "verification/properties.h"
+
+namespace ecpd::verification {
+namespace {
+
+std::string bundled(const std::string& f) { return std::string(ECPD_SOURCE_DIR) + "/" + f; }
+
+Scenario scenario(const std::string& file, const std::vector<std::string>& o = {}) {
+  return loadScenario(bundled("scenarios/" + file), o);
+}
+
+TEST(EnergyBound, HoldsForTheAdaptiveLawAndFailsForThePdBaseline) {
+  const Scenario held = scenario("sim-elbow-adaptive-15N.yaml", {"controller.rate_hz=0", "controller.torque_limits=none", "duration=4"});
+  const PropertyResult ok = energyBound(held, runScenario(held));
+  EXPECT_TRUE(ok.pass) << ok.detail;
+  EXPECT_LT(ok.value, ok.limit);
+  const Scenario pd = scenario("sim-pd-30N.yaml", {"controller.rate_hz=0", "controller.torque_limits=none", "duration=3"});
+  const PropertyResult broken = energyBound(pd, runScenario(pd));
+  EXPECT_FALSE(broken.pass) << broken.detail;
+  EXPECT_GT(broken.value, broken.limit);
+  EXPECT_NE(broken.detail.find("first crossing"), std::string::npos);
+}
+
+// Two ticks by hand: K_p rises from 10 to 10 + ΔK on one joint with q_e = 0.1 rad, dt = 1 ms:
+// b = ½ · 0.01 · ΔK / 0.001 = 5 ΔK W, against a.
+RunResult twoTicks(double dK, double a) {
+  RunResult run;
+  for (int k = 0; k < 2; ++k) {
+    TraceRow row;
+    row.t = k * 0.001;
+    row.q = Eigen::VectorXd::Constant(1, 0.1);
+    row.qd = Eigen::VectorXd::Zero(1);
+    row.q_ref = Eigen::VectorXd::Zero(1);
+    row.kp = Eigen::VectorXd::Constant(1, 10.0 + k * dK);
+    row.kd = Eigen::VectorXd::Constant(1, 1.0);
+    row.a = a;
+    run.trace.push_back(row);
+  }
+  return run;
+}
+
+TEST(StabilityCondition, FlagsATickWhoseGainRisesFasterThanTheDampingAllows) {
+  Scenario sc;
+  sc.name = "hand";
+  sc.rate_hz = 1000;
+  EXPECT_TRUE(stabilityCondition(sc, twoTicks(0.1, 0.6)).pass);   // b = 0.5 < a = 0.6
+  const PropertyResult broken = stabilityCondition(sc, twoTicks(0.2, 0.6));  // b = 1.0 > a
+  EXPECT_FALSE(broken.pass);
+  EXPECT_EQ(broken.value, 1.0);
+  EXPECT_NE(broken.detail.find("largest b − a 0.4"), std::string::npos) << broken.detail;
+  EXPECT_TRUE(stabilityCondition(sc, twoTicks(-5.0, 0.0)).pass);  // falling gains never violate
+}
+
+TEST(StabilityCondition, Algorithm1HoldsItWhereNoEnforcementDoesNot) {
+  // kd0 = 1 keeps the 1 kHz loop stable (kd·dt·λmax(M⁻¹) ≈ 0.5); kd_max = 3 lets the push
+  // drive the gains through their rise.
+  const std::vector<std::string> o{"duration=2.5", "controller.torque_limits=none", "controller.kd0=1",
+                                   "controller.kd_max=3", "integrator.method=rk4"};
+  auto with = [&](const std::string& stability) {
+    auto oo = o;
+    oo.push_back("controller.stability=" + stability);
+    const Scenario sc = scenario("sim-elbow-adaptive-30N.yaml", oo);
+    return stabilityCondition(sc, runScenario(sc));
+  };
+  const PropertyResult thesis = with("thesis");
+  EXPECT_TRUE(thesis.pass) << thesis.detail;
+  const PropertyResult none = with("none");
+  EXPECT_FALSE(none.pass) << none.detail;
+  EXPECT_GT(none.value, 0.0);
+}
+
+TEST(GainPositivity, ReportsTheSmallestGainAndFailsAtZero) {
+  Scenario sc;
+  sc.name = "hand";
+  RunResult run = twoTicks(0.0, 0.0);
+  EXPECT_TRUE(gainPositivity(sc, run).pass);
+  EXPECT_DOUBLE_EQ(gainPositivity(sc, run).value, 10.0);
+  run.trace[1].kp[0] = 0.0;
+  EXPECT_FALSE(gainPositivity(sc, run).pass);
+  run.trace[1].kp[0] = 1.0;
+  run.trace[1].kd[0] = -0.1;
+  EXPECT_FALSE(gainPositivity(sc, run).pass);
+}
+
+TEST(Convergence, PassesWhenTheJointSettlesAndFailsWhenItNeverDoes) {
+  const Scenario settles = scenario("sim-elbow-adaptive-15N.yaml", {"controller.rate_hz=0", "controller.torque_limits=none"});
+  const PropertyResult ok = convergence(settles, runScenario(settles));
+  EXPECT_TRUE(ok.pass) << ok.detail;
+  EXPECT_GT(ok.value, 0.5);
+  // As written, the effort-limit sag keeps arm_right_2_joint outside its 2 % band for good.
+  const Scenario sags = scenario("sim-elbow-pd-15N.yaml", {"duration=4"});
+  const PropertyResult broken = convergence(sags, runScenario(sags));
+  EXPECT_FALSE(broken.pass) << broken.detail;
+}
+
+TEST(StructuralChecks, HoldOnTalosAndFailForAWrongC) {
+  const Scenario sc = scenario("sim-elbow-adaptive-30N.yaml", {"duration=1.5"});
+  const RunResult run = runScenario(sc);
+  const model::RobotModel robot(model::loadUrdfChain(sc.urdf, {}));
+  const StructuralChecks ok = structuralChecks(sc, run, robot, 50, 40);
+  EXPECT_TRUE(ok.skew_symmetry.pass) << ok.skew_symmetry.detail;
+  EXPECT_TRUE(ok.coriolis_consistency.pass) << ok.coriolis_consistency.detail;
+  EXPECT_TRUE(ok.mass_matrix_pd.pass) << ok.mass_matrix_pd.detail;
+  // Negative twin: C without the ½ of the Christoffel symbols.
+  const StructuralChecks broken = structuralChecks(sc, run, robot, 50, 40,
+      [&robot](const Eigen::VectorXd& q, const Eigen::VectorXd& qd) -> Eigen::MatrixXd { return 2.0 * robot.coriolisMatrix(q, qd); });
+  EXPECT_FALSE(broken.skew_symmetry.pass);
+  EXPECT_FALSE(broken.coriolis_consistency.pass);
+}
+
+}  // namespace
+}  // namespace ecpd::verification

@@ -1,0 +1,138 @@
+#include "verification/properties.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "verification/dynamics_properties.h"
+
+namespace ecpd::verification {
+
+PropertyResult energyBound(const Scenario& sc, const RunResult& run) {
+  const RunSummary& s = run.summary;
+  PropertyResult p{"energy_bound", sc.name, false, s.peak_energy_J, sc.energy_limit, ""};
+  p.pass = s.time_over_limit_s == 0.0 && s.peak_energy_J <= sc.energy_limit;
+  p.detail = fmt::format("peak L = T + U {:.4f} J (T {:.4f} J, U {:.4f} J) against L_lim {:g} J; "
+                         "{:.3f} s over the limit{}",
+                         s.peak_energy_J, s.peak_kinetic_J, s.peak_potential_J, sc.energy_limit,
+                         s.time_over_limit_s,
+                         s.first_limit_crossing_s ? fmt::format(", first crossing at t = {:.4f} s",
+                                                                *s.first_limit_crossing_s)
+                                                  : std::string());
+  return p;
+}
+
+PropertyResult stabilityCondition(const Scenario& sc, const RunResult& run) {
+  PropertyResult p{"stability_condition", sc.name, false, 0.0, 0.0, ""};
+  const double dt = sc.rate_hz > 0.0 ? 1.0 / sc.rate_hz : 0.0;
+  long ticks = 0, violated = 0, rose = 0;
+  double worst = 0.0, worst_t = 0.0;
+  for (std::size_t k = 1; k < run.trace.size(); ++k) {
+    const TraceRow& row = run.trace[k];
+    const TraceRow& before = run.trace[k - 1];
+    if (dt == 0.0) break;  // the continuous-time law has no tick to hold it to
+    ++ticks;
+    const Eigen::VectorXd qe = row.q - row.q_ref;
+    const double b = 0.5 * qe.dot(((row.kp - before.kp) / dt).cwiseProduct(qe));
+    const double margin = b - row.a;  // > 0: eq. 4.11 does not hold
+    // Rounding: the gain difference is exact to ~1e-16 of the gains themselves, so b is known to
+    // ~1e-16 · ½ q_eᵀ (|K_p,k| + |K_p,k−1|)/dt q_e; Algorithm 1 with η = 1 lands on b = a exactly.
+    const double scale =
+        0.5 * qe.dot(((row.kp.cwiseAbs() + before.kp.cwiseAbs()) / dt).cwiseProduct(qe));
+    if (margin > 1e-12 * scale + 1e-15) {
+      ++violated;
+      if (margin > worst) {
+        worst = margin;
+        worst_t = row.t;
+      }
+      if (k + 1 < run.trace.size() && run.trace[k + 1].V > row.V) ++rose;
+    }
+  }
+  p.value = static_cast<double>(violated);
+  p.pass = violated == 0;
+  p.detail = dt == 0.0
+                 ? "continuous-time law: no sampled gain change to check"
+                 : fmt::format("{} of {} ticks with b > a ({:.2f} %); largest b − a {:.4g} W at t = {:.3f} s; "
+                               "V rose over the next tick in {} of them",
+                               violated, ticks, ticks ? 100.0 * violated / ticks : 0.0, worst, worst_t, rose);
+  return p;
+}
+
+PropertyResult gainPositivity(const Scenario& sc, const RunResult& run) {
+  PropertyResult p{"gain_positivity", sc.name, false, INFINITY, 0.0, ""};
+  double kd_min = INFINITY, t_kp = 0.0;
+  for (const auto& row : run.trace) {
+    if (row.kp.minCoeff() < p.value) {
+      p.value = row.kp.minCoeff();
+      t_kp = row.t;
+    }
+    kd_min = std::min(kd_min, row.kd.minCoeff());
+  }
+  p.pass = p.value > 0.0 && kd_min >= 0.0;
+  p.detail = fmt::format("smallest K_p {:.4g} N·m/rad (t = {:.3f} s), smallest K_d {:.4g} N·m·s/rad",
+                         p.value, t_kp, kd_min);
+  return p;
+}
+
+PropertyResult convergence(const Scenario& sc, const RunResult& run) {
+  PropertyResult p{"convergence", sc.name, true, 0.0, 0.0, ""};
+  if (!sc.settle) {
+    p.detail = "no settle band in the scenario";
+    return p;
+  }
+  p.limit = sc.duration - sc.lastDisturbanceEnd();
+  p.pass = run.summary.settle_time_s.has_value();
+  p.value = p.pass ? *run.summary.settle_time_s : p.limit;
+  p.detail = p.pass ? fmt::format("{} back inside its band {:.4g} s after the last disturbance ended",
+                                  sc.settle->joint, p.value)
+                    : fmt::format("{} still outside its band at the end ({:.3g} s after the last disturbance)",
+                                  sc.settle->joint, p.limit);
+  return p;
+}
+
+StructuralChecks structuralChecks(const Scenario& sc, const RunResult& run,
+                                  const model::RobotModel& robot, int stride, int random_configs,
+                                  const CoriolisMatrixFn& coriolis_matrix) {
+  const CoriolisMatrixFn C_of = coriolis_matrix ? coriolis_matrix
+                                                : [&robot](const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
+                                                    return robot.coriolisMatrix(q, qd);
+                                                  };
+  std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> states;
+  for (std::size_t k = 0; k < run.trace.size(); k += static_cast<std::size_t>(std::max(stride, 1)))
+    states.emplace_back(run.trace[k].q, run.trace[k].qd);
+  const std::size_t on_trajectory = states.size();
+  std::mt19937 rng(20261214);
+  const int n = robot.dof();
+  for (int s = 0; s < random_configs; ++s) {
+    Eigen::VectorXd q(n), qd(n);
+    for (int i = 0; i < n; ++i) {
+      const auto& lim = robot.chain().joints[i].limits;
+      const double lo = std::isfinite(lim.lower) ? lim.lower : -M_PI;
+      const double hi = std::isfinite(lim.upper) ? lim.upper : M_PI;
+      q[i] = std::uniform_real_distribution<double>(lo, hi)(rng);
+      qd[i] = std::uniform_real_distribution<double>(-2.0, 2.0)(rng);
+    }
+    states.emplace_back(q, qd);
+  }
+  double skew = 0.0, cor = 0.0, eig = INFINITY;
+  for (const auto& [q, qd] : states) {
+    const Eigen::MatrixXd C = C_of(q, qd);
+    skew = std::max(skew, skewSymmetryResidual(robot.massMatrixDerivative(q, qd), C));
+    cor = std::max(cor, coriolisResidual(C, qd, robot.coriolis(q, qd)));
+    eig = std::min(eig, smallestEigenvalue(robot.massMatrix(q)));
+  }
+  const std::string where = fmt::format("{} states on the trajectory and {} random ones inside the joint limits",
+                                        on_trajectory, random_configs);
+  StructuralChecks out;
+  out.skew_symmetry = {"skew_symmetry", sc.name, skew <= 1e-9, skew, 1e-9,
+                       fmt::format("largest ‖N + Nᵀ‖/(‖Ṁ‖ + 2‖C‖), N = Ṁ − 2C: {:.3g} over {}", skew, where)};
+  out.coriolis_consistency = {"coriolis_consistency", sc.name, cor <= 1e-9, cor, 1e-9,
+                              fmt::format("largest ‖C q̇ − c‖/max(‖C q̇‖, ‖c‖) against Simbody's inverse dynamics: {:.3g} over {}", cor, where)};
+  out.mass_matrix_pd = {"mass_matrix_pd", sc.name, eig > 0.0, eig, 0.0,
+                        fmt::format("smallest eigenvalue of M {:.4g} kg·m² over {}", eig, where)};
+  return out;
+}
+
+}  // namespace ecpd::verification

@@ -1,0 +1,56 @@
+#pragma once
+// The properties ecpd verifies on a closed-loop run (ARCHITECTURE.md, "What verification
+// computes"), each with a pass/fail, a value, the limit it is held to, and the evidence in
+// words. Every check has a test with an input built to break it.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "model/robot_model.h"
+#include "verification/closed_loop.h"
+#include "verification/scenario.h"
+
+namespace ecpd::verification {
+
+struct PropertyResult {
+  std::string id;        // energy_bound, stability_condition, ...
+  std::string scenario;
+  bool pass = false;
+  double value = 0.0;    // the measured quantity (units in `detail`)
+  double limit = 0.0;    // what it is held to
+  std::string detail;
+};
+
+// max_t L(t) ≤ L_lim (J): value = peak L, limit = L_lim; detail: time over, first crossing.
+PropertyResult energyBound(const Scenario& sc, const RunResult& run);
+
+// a > b at every tick (eq. 4.11) with the gains actually applied: b = ½ q_eᵀ (K_p,k − K_p,k−1)/dt q_e.
+// value = ticks where b > a (beyond rounding), limit 0; detail: how often, how
+// badly (largest b − a, W), and in how many of them V rose over the tick.
+PropertyResult stabilityCondition(const Scenario& sc, const RunResult& run);
+
+// K_p ≻ 0 and K_d ⪰ 0 at every tick: value = the smallest K_p seen (N·m/rad), limit 0.
+// V bounds the error only while K_p stays away from 0.
+PropertyResult gainPositivity(const Scenario& sc, const RunResult& run);
+
+// The error is back inside the settle band after the last disturbance: value = settle time (s),
+// limit = the time left after the last disturbance ended. Fails when it never settles; passes
+// trivially (value 0) for a scenario without `settle`.
+PropertyResult convergence(const Scenario& sc, const RunResult& run);
+
+// Structural checks of the model along the trajectory (every `stride`-th tick) and at
+// `random_configs` configurations inside the joint limits (fixed seed): skew symmetry of
+// Ṁ − 2C, C q̇ = c, M ≻ 0. `coriolis_matrix` may be replaced (tests do, with a wrong C).
+using CoriolisMatrixFn =
+    std::function<Eigen::MatrixXd(const Eigen::VectorXd& q, const Eigen::VectorXd& qd)>;
+struct StructuralChecks {
+  PropertyResult skew_symmetry;         // value = largest ‖N + Nᵀ‖/(‖Ṁ‖ + 2‖C‖), limit 1e-9
+  PropertyResult coriolis_consistency;  // value = largest ‖Cq̇ − c‖/max(‖Cq̇‖, ‖c‖), limit 1e-9
+  PropertyResult mass_matrix_pd;        // value = smallest eigenvalue of M (kg·m²), limit 0
+};
+StructuralChecks structuralChecks(const Scenario& sc, const RunResult& run,
+                                  const model::RobotModel& robot, int stride = 20,
+                                  int random_configs = 100,
+                                  const CoriolisMatrixFn& coriolis_matrix = nullptr);
+
+}  // namespace ecpd::verification
