@@ -114,3 +114,28 @@ TEST(StructuralChecks, HoldOnTalosAndFailForAWrongC) {
 
 }  // namespace
 }  // namespace ecpd::verification
+
+namespace ecpd::verification {
+namespace {
+
+TEST(LyapunovIdentity, TheBudgetClosesTheProofsFormulaOnARealRun) {
+  // A push, effort limits, friction and a 5 % heavier plant: every term of the budget is at work.
+  const Scenario sc = scenario("sim-elbow-adaptive-30N.yaml", {"duration=2.0", "controller.kd0=1", "model.joint_friction=urdf",
+                                                               "model.mass_scale=1.05", "integrator.method=cvode-adams"});
+  const RunResult run = runScenario(sc);
+  const PropertyResult p = lyapunovIdentity(sc, run);
+  EXPECT_TRUE(p.pass) << p.detail;
+  for (const char* term : {"external", "friction", "gravity_model", "sampling", "damping"})
+    EXPECT_NE(p.detail.find(term), std::string::npos) << term;
+  // Negative twins: drop one term of the budget (as a proof that ignores the push would), or
+  // corrupt one tick's measured change, and the identity no longer closes.
+  RunResult no_external = run;
+  for (auto& row : no_external.trace) row.budget[kExternal] = 0.0;
+  EXPECT_FALSE(lyapunovIdentity(sc, no_external).pass);
+  RunResult corrupted = run;
+  corrupted.trace[1500].dV_flow += 1e-3;
+  EXPECT_FALSE(lyapunovIdentity(sc, corrupted).pass);
+}
+
+}  // namespace
+}  // namespace ecpd::verification

@@ -61,8 +61,10 @@ controller::ControllerConfig controllerConfig(const Scenario& sc, const model::C
 class ClosedLoopOde : public integrators::OdeSystem {
  public:
   ClosedLoopOde(const Scenario& sc, const model::RobotModel& plant,
-                controller::Controller& controller, const StopModel& stops)
-      : sc_(sc), plant_(plant), controller_(controller), stops_(stops), n_(plant.dof()) {
+                const model::RobotModel& controller_model, controller::Controller& controller,
+                const StopModel& stops)
+      : sc_(sc), plant_(plant), controller_model_(controller_model), controller_(controller),
+        stops_(stops), n_(plant.dof()), budget_(controller.sampled()) {
     for (const auto& d : sc.disturbances) {
       Applied a;
       a.spec = &d;
@@ -72,9 +74,13 @@ class ClosedLoopOde : public integrators::OdeSystem {
     }
     tau_held_ = Eigen::VectorXd::Zero(n_);
     kp_held_ = Eigen::VectorXd::Zero(n_);
+    kd_held_ = Eigen::VectorXd::Zero(n_);
+    tau_cmd_held_ = Eigen::VectorXd::Zero(n_);
   }
 
-  int size() const override { return 2 * n_; }
+  // (q, q̇), then — sampled control — the budget's quadratures ∫ P dt, one per BudgetTerm.
+  int size() const override { return 2 * n_ + (budget_ ? kBudgetTerms : 0); }
+  bool budgeted() const { return budget_; }
   int eventCount() const override { return 1; }
 
   void derivative(double t, const double* y, double* ydot) override {
@@ -85,6 +91,27 @@ class ClosedLoopOde : public integrators::OdeSystem {
     const Eigen::VectorXd qdd = plant_.forwardDynamics(q, qd, tau, forces);
     std::copy(y + n_, y + 2 * n_, ydot);
     std::copy(qdd.data(), qdd.data() + n_, ydot + n_);
+    if (budget_) powers(t, q, qd, forces, ydot + 2 * n_);
+  }
+
+  // The budget's powers (W) at (t, q, q̇); see BudgetTerm.
+  void powers(double t, const Eigen::Ref<const Eigen::VectorXd>& q,
+              const Eigen::Ref<const Eigen::VectorXd>& qd,
+              const std::vector<model::PointForce>& forces, double* P) const {
+    Eigen::VectorXd G_ctrl, G_plant;
+    double T = 0.0;
+    controller_model_.gravityAndKineticEnergy(q, qd, G_ctrl, T);
+    if (&plant_ == &controller_model_) G_plant = G_ctrl;
+    else plant_.gravityAndKineticEnergy(q, qd, G_plant, T);
+    const Eigen::VectorXd qe = controller_.positionError(q, sc_.referenceAt(t));
+    const Eigen::VectorXd tau_now = -kp_held_.cwiseProduct(qe) - kd_held_.cwiseProduct(qd) + G_ctrl;
+    P[kDamping] = -qd.dot(kd_held_.cwiseProduct(qd));
+    P[kGravity] = qd.dot(G_ctrl - G_plant);
+    P[kSampling] = qd.dot(tau_cmd_held_ - tau_now);
+    P[kSaturation] = qd.dot(tau_held_ - tau_cmd_held_);
+    P[kExternal] = forces.empty() ? 0.0 : qd.dot(plant_.generalizedForce(q, forces));
+    P[kFriction] = qd.dot(frictionTorques(qd));
+    P[kStops] = qd.dot(stopTorques(q, qd));
   }
 
   // Everything but gravity that acts on the plant at (t, q, q̇): the controller's torque (held
@@ -116,14 +143,24 @@ class ClosedLoopOde : public integrators::OdeSystem {
   // Friction (URDF <dynamics>, when enabled) and the joint-limit stops.
   Eigen::VectorXd passiveTorques(const Eigen::Ref<const Eigen::VectorXd>& q,
                                  const Eigen::Ref<const Eigen::VectorXd>& qd) const {
+    return frictionTorques(qd) + stopTorques(q, qd);
+  }
+
+  Eigen::VectorXd frictionTorques(const Eigen::Ref<const Eigen::VectorXd>& qd) const {
     Eigen::VectorXd tau = Eigen::VectorXd::Zero(n_);
+    if (!sc_.joint_friction) return tau;
     const auto& joints = plant_.chain().joints;
-    for (int i = 0; i < n_; ++i) {
-      if (sc_.joint_friction)
-        tau[i] -= joints[i].dynamics.damping * qd[i] +
-                  joints[i].dynamics.friction * std::tanh(qd[i] / kCoulombSmoothing);
-      if (sc_.joint_stops) tau[i] += stopTorque(i, q[i], qd[i]);
-    }
+    for (int i = 0; i < n_; ++i)
+      tau[i] = -(joints[i].dynamics.damping * qd[i] +
+                 joints[i].dynamics.friction * std::tanh(qd[i] / kCoulombSmoothing));
+    return tau;
+  }
+
+  Eigen::VectorXd stopTorques(const Eigen::Ref<const Eigen::VectorXd>& q,
+                              const Eigen::Ref<const Eigen::VectorXd>& qd) const {
+    Eigen::VectorXd tau = Eigen::VectorXd::Zero(n_);
+    if (!sc_.joint_stops) return tau;
+    for (int i = 0; i < n_; ++i) tau[i] = stopTorque(i, q[i], qd[i]);
     return tau;
   }
 
@@ -167,7 +204,9 @@ class ClosedLoopOde : public integrators::OdeSystem {
 
   void hold(const controller::ControlUpdate& u) {
     tau_held_ = u.tau;
+    tau_cmd_held_ = u.tau_cmd;
     kp_held_ = u.kp;
+    kd_held_ = u.kd;
   }
 
  private:
@@ -195,11 +234,13 @@ class ClosedLoopOde : public integrators::OdeSystem {
 
   const Scenario& sc_;
   const model::RobotModel& plant_;
+  const model::RobotModel& controller_model_;
   controller::Controller& controller_;
   StopModel stops_;
   int n_;
+  bool budget_;
   std::vector<Applied> applied_;
-  Eigen::VectorXd tau_held_, kp_held_;
+  Eigen::VectorXd tau_held_, tau_cmd_held_, kp_held_, kd_held_;
 };
 
 std::vector<double> switchTimesOf(const Scenario& sc) {
@@ -266,6 +307,12 @@ void summarize(const Scenario& sc, const model::Chain& chain, RunResult& run, bo
 
 }  // namespace
 
+const char* budgetTermName(int term) {
+  static const char* names[kBudgetTerms] = {"damping", "gravity_model", "sampling", "saturation",
+                                            "external", "friction", "stops"};
+  return term >= 0 && term < kBudgetTerms ? names[term] : "?";
+}
+
 RunResult runScenario(const Scenario& sc, const StopModel& stops) {
   const auto wall_start = std::chrono::steady_clock::now();
   model::ChainOptions options;
@@ -280,7 +327,7 @@ RunResult runScenario(const Scenario& sc, const StopModel& stops) {
   nominal.checkJointVector(sc.q0, "initial.q");
 
   controller::Controller controller(controllerConfig(sc, nominal.chain()), nominal);
-  ClosedLoopOde ode(sc, plant, controller, stops);
+  ClosedLoopOde ode(sc, plant, nominal, controller, stops);
   const double dt = controller.sampled() ? controller.period() : 1e-3;  // output every 1 ms
   std::unique_ptr<integrators::Integrator> integrator;
   const bool simbody_method = sc.method == integrators::Method::SimbodyRkm ||
@@ -297,7 +344,7 @@ RunResult runScenario(const Scenario& sc, const StopModel& stops) {
 
   RunResult run;
   run.joints = nominal.chain().jointNames();
-  std::vector<double> y(2 * n);
+  std::vector<double> y(ode.size(), 0.0);  // (q, q̇, budget quadratures)
   Eigen::Map<Eigen::VectorXd>(y.data(), n) = sc.q0;
   Eigen::Map<Eigen::VectorXd>(y.data() + n, n) = sc.qd0;
   controller.reset(sc.q0, sc.referenceAt(0.0));
@@ -337,7 +384,10 @@ RunResult runScenario(const Scenario& sc, const StopModel& stops) {
     row.V = row.L;
     const Eigen::VectorXd kp_dot = k == 0 ? Eigen::VectorXd::Zero(n) : Eigen::VectorXd((u.kp - kp_before) / dt);
     row.Vdot_formula = -qd.dot(u.kd.cwiseProduct(qd)) + 0.5 * u.qe.dot(kp_dot.cwiseProduct(u.qe));  // (4.10)
+    // Backward difference over the last tick, the gain change at this tick included, as the
+    // formula's K̇_p is.
     row.Vdot_measured = k == 0 ? 0.0 : (row.V - V_before) / dt;
+    row.dV_gain = k == 0 || !controller.sampled() ? 0.0 : 0.5 * u.qe.dot((u.kp - kp_before).cwiseProduct(u.qe));
     const std::vector<model::PointForce> pushes = ode.pointForces(t);
     row.P_ext = pushes.empty() ? 0.0 : qd.dot(plant.generalizedForce(q, pushes));
     row.stop_energy = ode.stopEnergy(q);
@@ -349,6 +399,7 @@ RunResult runScenario(const Scenario& sc, const StopModel& stops) {
     kp_before = u.kp;
     V_before = row.V;
     if (k == ticks) break;
+    const std::vector<double> quadratures_before(y.begin() + 2 * n, y.end());
 
     // Integrate to the next tick, restarting at it and at every switch on the way.
     const double t_next = (k + 1) * dt;
@@ -376,6 +427,13 @@ RunResult runScenario(const Scenario& sc, const StopModel& stops) {
     }
     L_before_tick = ode.energy(t_next, Eigen::Map<const Eigen::VectorXd>(y.data(), n),
                                Eigen::Map<const Eigen::VectorXd>(y.data() + n, n));
+    // V's change over the tick with the gains held, and the budget that should account for
+    // it (the quadratures' increments).
+    if (ode.budgeted()) {
+      TraceRow& done = run.trace.back();
+      done.dV_flow = L_before_tick - done.V;
+      for (int b = 0; b < kBudgetTerms; ++b) done.budget[b] = y[2 * n + b] - quadratures_before[b];
+    }
   }
   plant.impl().applied_forces = nullptr;
   summarize(sc, nominal.chain(), run, started_above);

@@ -13,12 +13,33 @@
 namespace ecpd::verification {
 
 // One row of trace.csv (CONTRACT.md): a control tick (or an output instant, continuous law).
+// The power budget of V = ½ q̇ᵀ M q̇ + ½ q_eᵀ K_p q_e over one tick (J): with the gains held and
+// Ṁ − 2C skew, dV/dt = −q̇ᵀK_d q̇ (the proof's eq. 4.10 within a tick) plus one power for each
+// assumption of the proof a real run breaks. At the tick itself V jumps by ½ q_eᵀ ΔK_p q_e
+// (the proof's ½ q_eᵀ K̇_p q_e, integrated).
+enum BudgetTerm {
+  kDamping,     // −q̇ᵀ K_d q̇
+  kGravity,     // q̇ᵀ (G_controller − G_plant): gravity-model error (mass_scale)
+  kSampling,    // q̇ᵀ (τ_cmd at the tick − τ_cmd now): the zero-order hold
+  kSaturation,  // q̇ᵀ (τ_applied − τ_cmd) at the tick: the effort limits
+  kExternal,    // q̇ᵀ τ_ext: the pushes
+  kFriction,    // q̇ᵀ τ_friction
+  kStops,       // q̇ᵀ τ_stops
+  kBudgetTerms
+};
+const char* budgetTermName(int term);
+
 struct TraceRow {
   double t = 0;
   Eigen::VectorXd q, qd, q_ref, tau, kp, kd;
   double T = 0, U = 0, L = 0, L_ctrl = 0, r = 1, r_T = 1, a = 0, b = 0, s = 0;
   double V = 0, Vdot_formula = 0, Vdot_measured = 0, P_ext = 0;
   double stop_energy = 0;  // J held in the joint-limit stops (not part of L)
+  // Over the tick that starts here (sampled control only; zero for the last row and for the
+  // continuous-time law): V just before the next tick minus V here, and its budget.
+  double dV_flow = 0;
+  double budget[kBudgetTerms] = {};
+  double dV_gain = 0;       // the jump of V at this tick, ½ q_eᵀ (K_p − K_p,previous) q_e
 };
 
 struct RunSummary {

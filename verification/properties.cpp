@@ -60,6 +60,50 @@ PropertyResult stabilityCondition(const Scenario& sc, const RunResult& run) {
   return p;
 }
 
+PropertyResult lyapunovIdentity(const Scenario& sc, const RunResult& run) {
+  PropertyResult p{"lyapunov_identity", sc.name, true, 0.0, 1.0, ""};
+  if (sc.rate_hz == 0.0) {
+    p.detail = "not evaluated for the continuous-time law (no budget is integrated)";
+    return p;
+  }
+  double totals[kBudgetTerms] = {};
+  double gain_jumps = 0.0, worst_abs = 0.0, worst_t = 0.0;
+  long checked = 0;
+  const double dt = 1.0 / sc.rate_hz;
+  for (std::size_t k = 0; k + 1 < run.trace.size(); ++k) {
+    const TraceRow& row = run.trace[k];
+    gain_jumps += run.trace[k + 1].dV_gain;
+    bool step_inside = false;
+    for (const auto& st : sc.reference_steps) step_inside |= st.t > row.t && st.t < row.t + dt;
+    if (step_inside) continue;
+    double sum = 0.0, scale = std::abs(row.dV_flow);
+    for (int b = 0; b < kBudgetTerms; ++b) {
+      sum += row.budget[b];
+      scale += std::abs(row.budget[b]);
+      totals[b] += row.budget[b];
+    }
+    const double residual = std::abs(row.dV_flow - sum);
+    // Integration accuracy: relative to the tick's energy flows, with an absolute floor at the
+    // integrator's atol on J-scale quantities.
+    const double tolerance = 1e-5 * scale + std::max(sc.tolerances.atol, 1e-12) * 100.0;
+    ++checked;
+    if (residual / tolerance > p.value) {
+      p.value = residual / tolerance;
+      worst_abs = residual;
+      worst_t = row.t;
+    }
+  }
+  p.pass = p.value <= p.limit;
+  std::string terms;
+  for (int b = 0; b < kBudgetTerms; ++b)
+    terms += fmt::format("{}{} {:.4g} J", b ? ", " : "", budgetTermName(b), totals[b]);
+  p.detail = fmt::format("over {} ticks the largest |ΔV − Σ budget| is {:.3g} times its tolerance "
+                         "(1e-5 of the tick's Σ|terms| + 100·atol; {:.3g} J at t = {:.3f} s). "
+                         "Totals over the run: {}; gain changes ½q_eᵀΔK_p q_e {:.4g} J",
+                         checked, p.value, worst_abs, worst_t, terms, gain_jumps);
+  return p;
+}
+
 PropertyResult gainPositivity(const Scenario& sc, const RunResult& run) {
   PropertyResult p{"gain_positivity", sc.name, false, INFINITY, 0.0, ""};
   double kd_min = INFINITY, t_kp = 0.0;
