@@ -409,12 +409,10 @@ Eigen::VectorXd RobotModel::generalizedForce(const Eigen::VectorXd& q,
                                              const std::vector<PointForce>& forces) const {
   checkJointVector(q, "q");
   impl_->setPositionKinematics(q);
-  std::vector<Motion> screws;
-  std::vector<SpatialInertia> inertias;
-  impl_->spatialChain(screws, inertias);
+  impl_->spatialChain(impl_->screws, impl_->inertias);  // reused when q is the last one
   std::vector<Motion> external;
   impl_->externalSpatialForces(forces, external);
-  return jointTorquesOfSpatialForces(screws, external);
+  return jointTorquesOfSpatialForces(impl_->screws, external);
 }
 
 std::unique_ptr<RobotModel> loadRobotModel(const std::string& urdf_path,
