@@ -13,6 +13,8 @@
 #include "reports/atomic_file.h"
 #include "reports/model_report.h"
 #include "reports/simulation_output.h"
+#include "reports/verification_output.h"
+#include "verification/campaign.h"
 #include "verification/closed_loop.h"
 #include "verification/scenario.h"
 
@@ -105,6 +107,51 @@ int runSimulate(const SimulateArgs& args) {
   return 0;
 }
 
+struct VerifyArgs {
+  std::string campaign;
+  std::string out = "out/verify";
+  std::vector<std::string> set;
+};
+
+void addVerifyCommand(CLI::App& app, VerifyArgs& args) {
+  CLI::App* cmd = app.add_subcommand(
+      "verify", "Run a campaign and check every property; with no file, the bundled thesis campaign");
+  cmd->add_option("campaign", args.campaign, "campaign file (YAML); default scenarios/thesis-campaign.yaml");
+  cmd->add_option("--out", args.out, "output folder")->capture_default_str();
+  cmd->add_option("--set", args.set, "override a field of every scenario: dotted.path=VALUE (repeatable)");
+}
+
+int runVerify(const VerifyArgs& args) {
+  using namespace ecpd;
+  const std::string file = args.campaign.empty() ? bundledFile("scenarios/thesis-campaign.yaml") : args.campaign;
+  const verification::Campaign campaign = verification::loadCampaign(file, args.set);
+  reports::prepareOutputDirectory(args.out);
+  const verification::CampaignOutcome outcome = verification::runCampaign(campaign);
+  reports::writeVerification(args.out, campaign, outcome);
+  int unexpected = 0, total = 0;
+  for (const auto& o : outcome.scenarios)
+    for (std::size_t i = 0; i < o.properties.size(); ++i) {
+      if (o.scenario.role != "subject") continue;
+      ++total;
+      const bool as_expected = (o.properties[i].pass ? "pass" : "fail") == o.expected[i];
+      if (!as_expected) {
+        ++unexpected;
+        std::cout << fmt::format("  unexpected: {} {} is {} (expected {}): {}\n", o.scenario.name,
+                                 o.properties[i].id, o.properties[i].pass ? "pass" : "fail",
+                                 o.expected[i], o.properties[i].detail);
+      }
+    }
+  std::cout << fmt::format("{}: verdict {} ({} of {} subject properties as expected, {} scenarios); "
+                           "wrote {}/verification.json and {}/report.html\n",
+                           campaign.name, outcome.verdict, total - unexpected, total,
+                           outcome.scenarios.size(), args.out, args.out);
+  if (outcome.numerical_failure) {
+    std::cerr << "ecpd: numerical failure: an integrator gave up in at least one scenario (see its summary.json)\n";
+    return 3;
+  }
+  return outcome.verdict == "pass" ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -115,6 +162,8 @@ int main(int argc, char** argv) {
   addModelCommand(app, model_args);
   SimulateArgs simulate_args;
   addSimulateCommand(app, simulate_args);
+  VerifyArgs verify_args;
+  addVerifyCommand(app, verify_args);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -124,6 +173,7 @@ int main(int argc, char** argv) {
   try {
     if (app.got_subcommand("model")) return runModel(model_args);
     if (app.got_subcommand("simulate")) return runSimulate(simulate_args);
+    if (app.got_subcommand("verify")) return runVerify(verify_args);
   } catch (const ecpd::InputError& e) {
     std::cerr << "ecpd: " << e.what() << "\n";
     return 2;

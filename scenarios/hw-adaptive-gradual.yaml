@@ -5,6 +5,7 @@
 # neither); URDF friction on.
 name: hw-adaptive-gradual
 role: subject
+expect: {stability_condition: fail, convergence: fail, integrator_agreement: fail}   # what ecpd finds as written (docs/thesis-comparison.md)
 controller: {type: adaptive, kp0: 5, kd0: 0, kd_max: 0.5, energy_limit: 0.15, alpha: 3, beta: 0.13}
 initial: {q: [-0.25, 0, 0, 0, 0, 0, 0]}
 model: {joint_friction: urdf}

@@ -21,5 +21,12 @@ for s in sim-adaptive-30N sim-pd-30N; do
 done
 echo
 echo "[demo] traces and summaries: out/simulate/<scenario>/{trace.csv,summary.json}"
+echo
+echo "[demo] the bundled verification campaign (15 thesis scenarios, every property; about 90 s):"
+set +e
+build/ecpd verify --out out/verify
+rc=$?
+set -e
+echo "[demo] verdict table: out/verify/report.html; properties and evidence: out/verify/verification.json (exit $rc)"
 echo "[demo] why the as-written runs exceed the limit (effort-limit sag, 1 kHz wrist limit cycle) and the"
 echo "       thesis's figures beside ecpd's: docs/thesis-comparison.md"

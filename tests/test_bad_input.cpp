@@ -201,6 +201,14 @@ TEST_F(BadInput, SimulateWritesBothOutputsForAGoodScenario) {  // the positive t
   EXPECT_NE(slurp(out + "/trace.csv").find("t,q_arm_right_1_joint"), std::string::npos);
 }
 
+TEST_F(BadInput, VerifyRefusesABadCampaignBeforeRunning) {
+  const std::string out = (dir_ / "verify_out").string();
+  expectRejected("verify " + write("c.yaml", "name: c\nscenarios: [missing.yaml]\n") + " --out " + out,
+                 "missing.yaml: cannot open the scenario file");
+  EXPECT_FALSE(fs::exists(out + "/verification.json"));
+  expectRejected("verify " + (dir_ / "absent.yaml").string(), "absent.yaml: cannot open the campaign file");
+}
+
 TEST_F(BadInput, UnknownFlag) {
   const ProgramRun r = ecpd("model --frobnicate");
   EXPECT_EQ(r.exit_code, 2);

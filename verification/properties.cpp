@@ -84,8 +84,10 @@ PropertyResult lyapunovIdentity(const Scenario& sc, const RunResult& run) {
     }
     const double residual = std::abs(row.dV_flow - sum);
     // Integration accuracy: relative to the tick's energy flows, with an absolute floor at the
-    // integrator's atol on J-scale quantities.
-    const double tolerance = 1e-5 * scale + std::max(sc.tolerances.atol, 1e-12) * 100.0;
+    // integrator's atol on J-scale quantities. 1e4·rtol, because restarting a multistep method
+    // every tick costs it two to three orders of accuracy (measured; ARCHITECTURE.md pitfall 9).
+    const double tolerance = std::max(1e4 * sc.tolerances.rtol, 1e-9) * scale +
+                             std::max(sc.tolerances.atol, 1e-12) * 100.0;
     ++checked;
     if (residual / tolerance > p.value) {
       p.value = residual / tolerance;
@@ -98,7 +100,7 @@ PropertyResult lyapunovIdentity(const Scenario& sc, const RunResult& run) {
   for (int b = 0; b < kBudgetTerms; ++b)
     terms += fmt::format("{}{} {:.4g} J", b ? ", " : "", budgetTermName(b), totals[b]);
   p.detail = fmt::format("over {} ticks the largest |ΔV − Σ budget| is {:.3g} times its tolerance "
-                         "(1e-5 of the tick's Σ|terms| + 100·atol; {:.3g} J at t = {:.3f} s). "
+                         "(1e4·rtol of the tick's Σ|terms| + 100·atol; {:.3g} J at t = {:.3f} s). "
                          "Totals over the run: {}; gain changes ½q_eᵀΔK_p q_e {:.4g} J",
                          checked, p.value, worst_abs, worst_t, terms, gain_jumps);
   return p;

@@ -32,7 +32,7 @@ PropertyResult stabilityCondition(const Scenario& sc, const RunResult& run);
 // The Lyapunov identity along the run (sampled control): over every tick, V's change with the
 // gains held equals the power budget of closed_loop.h integrated over the tick — the proof's
 // −q̇ᵀK_d q̇ plus the terms for each broken assumption. value = the largest residual in units of
-// its tolerance (1e-5 of the tick's Σ|terms| + 100·atol J), limit 1;
+// its tolerance (1e4·rtol of the tick's Σ|terms| + 100·atol J), limit 1;
 // detail: the totals of each term over the run and of the gain jumps, i.e. which assumption of
 // the proof the run breaks and by how much. Ticks with a reference step inside are skipped.
 PropertyResult lyapunovIdentity(const Scenario& sc, const RunResult& run);

@@ -212,8 +212,16 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source,
   sc.role = r.choice(root, "role", "role", {"subject", "baseline"}, "subject");
   if (const YAML::Node e = root["expect"]) {
     if (!e.IsMap()) r.fail("expect", "expected a mapping of property: pass | fail");
+    static const std::set<std::string> known{"energy_bound", "lyapunov_identity", "stability_condition",
+                                             "skew_symmetry", "coriolis_consistency", "mass_matrix_pd",
+                                             "gain_positivity", "convergence", "integrator_agreement"};
     for (const auto& kv : e) {
       const std::string prop = kv.first.as<std::string>();
+      if (!known.count(prop)) {
+        std::string list;
+        for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+        r.fail("expect." + prop, "unknown property (expected one of: " + list + ")");
+      }
       const std::string v = r.text(kv.second, "expect." + prop);
       if (v != "pass" && v != "fail") r.fail("expect." + prop, "'" + v + "', expected pass | fail");
       sc.expect[prop] = v;

@@ -1,0 +1,67 @@
+// Campaigns: the verdict follows each subject's `expect`; baselines never decide it; bad
+// campaign files are refused.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "model/errors.h"
+#include "verification/campaign.h"
+
+namespace ecpd::verification {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string writeCampaign(const std::string& name, const std::string& text) {
+  const fs::path dir = fs::temp_directory_path() / ("ecpd_campaign_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const fs::path p = dir / name;
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+const char* kScenario = R"(
+    controller: {type: adaptive, rate_hz: 0, torque_limits: none}
+    initial: {q: [0.2, -0.8, 0.3, -1.0, 0.2, 0.1, 0.0]}
+    disturbances:
+      - {type: force, link: arm_right_4_link, direction: {tangent_of: arm_right_2_joint}, magnitude: 5, start: 0.2, end: 0.5}
+    duration: 4.0
+    settle: {joint: arm_right_2_joint, band: 0.1, relative_to: deflection}
+)";
+
+std::string campaign(const std::string& expect, const std::string& role = "subject") {
+  return std::string("name: probe\nscenarios:\n  - name: gentle\n    role: ") + role + "\n    expect: " + expect + kScenario;
+}
+
+TEST(Campaign, TheVerdictPassesWhenEverySubjectPropertyIsAsExpected) {
+  const CampaignOutcome ok = runCampaign(loadCampaign(writeCampaign("ok.yaml", campaign("{}"))));
+  ASSERT_EQ(ok.scenarios.size(), 1u);
+  EXPECT_EQ(ok.scenarios[0].properties.size(), 9u);
+  for (const auto& p : ok.scenarios[0].properties) EXPECT_TRUE(p.pass) << p.id << ": " << p.detail;
+  EXPECT_EQ(ok.verdict, "pass");
+  // Negative twin: the same run against an expectation it does not meet.
+  const CampaignOutcome wrong = runCampaign(loadCampaign(writeCampaign("wrong.yaml", campaign("{energy_bound: fail}"))));
+  EXPECT_EQ(wrong.verdict, "fail");
+  // A baseline never decides the verdict.
+  const CampaignOutcome baseline = runCampaign(loadCampaign(writeCampaign("base.yaml", campaign("{energy_bound: fail}", "baseline"))));
+  EXPECT_EQ(baseline.verdict, "pass");
+}
+
+TEST(Campaign, RefusesBadFilesNamingTheField) {
+  auto why = [](const std::string& text) {
+    try {
+      loadCampaign(writeCampaign("bad.yaml", text));
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(why("name: x\n").find("scenarios: expected a non-empty list"), std::string::npos);
+  EXPECT_NE(why("name: x\nscenarios: [absent.yaml]\n").find("absent.yaml: cannot open the scenario file"), std::string::npos);
+  EXPECT_NE(why("name: x\ncolour: red\nscenarios: [a.yaml]\n").find("colour: unknown key"), std::string::npos);
+  EXPECT_NE(why(campaign("{energy_bounds: fail}")).find("expect.energy_bounds: unknown property"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace ecpd::verification

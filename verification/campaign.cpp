@@ -1,0 +1,129 @@
+#include "verification/campaign.h"
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "model/errors.h"
+#include "model/robot_model.h"
+#include "model/urdf_chain.h"
+
+namespace ecpd::verification {
+namespace {
+
+std::string dump(const YAML::Node& node) {
+  YAML::Emitter out;
+  out << node;
+  return out.c_str();
+}
+
+PropertyResult integratorAgreement(const Scenario& sc, const RunResult& run, double tolerance) {
+  Scenario second = sc;
+  if (sc.method == integrators::Method::Rk4) second.method = integrators::Method::ArkodeErk;
+  else if (sc.rate_hz > 0.0) second.method = integrators::Method::Rk4;
+  else second.method = integrators::Method::CvodeAdams;
+  const RunResult other = runScenario(second);
+  double worst = 0.0, at = 0.0;
+  const std::size_t rows = std::min(run.trace.size(), other.trace.size());
+  for (std::size_t i = 0; i < rows; ++i) {
+    const double d = (run.trace[i].q - other.trace[i].q).cwiseAbs().maxCoeff();
+    if (d > worst) {
+      worst = d;
+      at = run.trace[i].t;
+    }
+  }
+  PropertyResult p{"integrator_agreement", sc.name, false, worst, tolerance, ""};
+  p.pass = other.summary.failure.empty() && rows == run.trace.size() && worst <= tolerance;
+  p.detail = fmt::format("{} against {}: largest joint difference {:.3g} rad at t = {:.3f} s{}",
+                         integrators::toString(second.method), integrators::toString(sc.method),
+                         worst, at, other.summary.failure.empty() ? "" : "; the second run failed: " + other.summary.failure);
+  return p;
+}
+
+}  // namespace
+
+Campaign loadCampaign(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path);
+  if (!in) throw InputError(fmt::format("{}: cannot open the campaign file", path));
+  YAML::Node root;
+  try {
+    root = YAML::Load(in);
+  } catch (const YAML::ParserException& e) {
+    throw InputError(fmt::format("{}: line {}: not valid YAML: {}", path, e.mark.line + 1, e.msg));
+  }
+  if (!root.IsMap()) throw InputError(fmt::format("{}: expected a mapping with name and scenarios", path));
+  for (const auto& kv : root) {
+    const std::string key = kv.first.as<std::string>();
+    if (key != "name" && key != "scenarios" && key != "thresholds")
+      throw InputError(fmt::format("{}: {}: unknown key (expected one of: name, scenarios, thresholds)", path, key));
+  }
+  Campaign c;
+  c.source = path;
+  c.name = root["name"] ? root["name"].as<std::string>() : std::filesystem::path(path).stem().string();
+  const YAML::Node list = root["scenarios"];
+  if (!list || !list.IsSequence() || list.size() == 0)
+    throw InputError(fmt::format("{}: scenarios: expected a non-empty list of scenario files or scenarios", path));
+  const auto folder = std::filesystem::path(path).parent_path();
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    if (list[i].IsScalar()) {
+      c.scenarios.push_back(loadScenario((folder / list[i].Scalar()).string(), overrides));
+    } else if (list[i].IsMap()) {
+      c.scenarios.push_back(parseScenario(dump(list[i]), fmt::format("{}: scenarios[{}]", path, i), overrides));
+    } else {
+      throw InputError(fmt::format("{}: scenarios[{}]: expected a file name or a scenario", path, i));
+    }
+  }
+  if (const YAML::Node t = root["thresholds"]) {
+    if (!t.IsMap()) throw InputError(fmt::format("{}: thresholds: expected a mapping property: {{name: value}}", path));
+    for (const auto& prop : t)
+      for (const auto& kv : prop.second) {
+        try {
+          c.thresholds[prop.first.as<std::string>()][kv.first.as<std::string>()] = kv.second.as<double>();
+        } catch (const YAML::Exception&) {
+          throw InputError(fmt::format("{}: thresholds.{}.{}: expected a number", path,
+                                       prop.first.as<std::string>(), kv.first.as<std::string>()));
+        }
+      }
+  }
+  return c;
+}
+
+CampaignOutcome runCampaign(const Campaign& campaign) {
+  CampaignOutcome out;
+  out.verdict = "pass";
+  double agreement = 1e-4;
+  if (auto it = campaign.thresholds.find("integrator_agreement"); it != campaign.thresholds.end())
+    if (auto v = it->second.find("tolerance_rad"); v != it->second.end()) agreement = v->second;
+  for (const Scenario& sc : campaign.scenarios) {
+    ScenarioOutcome o;
+    o.scenario = sc;
+    o.run = runScenario(sc);
+    if (!o.run.summary.failure.empty()) out.numerical_failure = true;
+    model::ChainOptions options;
+    options.base = sc.base;
+    options.tip = sc.tip;
+    const model::RobotModel robot(model::loadUrdfChain(sc.urdf, options));
+    const StructuralChecks structural = structuralChecks(sc, o.run, robot);
+    o.properties = {energyBound(sc, o.run),
+                    lyapunovIdentity(sc, o.run),
+                    stabilityCondition(sc, o.run),
+                    structural.skew_symmetry,
+                    structural.coriolis_consistency,
+                    structural.mass_matrix_pd,
+                    gainPositivity(sc, o.run),
+                    convergence(sc, o.run),
+                    integratorAgreement(sc, o.run, agreement)};
+    for (const auto& p : o.properties) {
+      const auto e = sc.expect.find(p.id);
+      o.expected.push_back(e == sc.expect.end() ? "pass" : e->second);
+      if (sc.role == "subject" && (p.pass ? "pass" : "fail") != o.expected.back()) out.verdict = "fail";
+    }
+    out.scenarios.push_back(std::move(o));
+  }
+  return out;
+}
+
+}  // namespace ecpd::verification

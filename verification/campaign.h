@@ -1,0 +1,46 @@
+#pragma once
+// A campaign (CONTRACT.md): scenarios, each a subject (decides the verdict) or a baseline
+// (shown for comparison), every property computed on each, and the verdict: pass when every
+// property of every subject comes out as its scenario's `expect` says (pass by default).
+#include <map>
+#include <string>
+#include <vector>
+
+#include "verification/closed_loop.h"
+#include "verification/properties.h"
+#include "verification/scenario.h"
+
+namespace ecpd::verification {
+
+struct Campaign {
+  std::string source;
+  std::string name;
+  std::vector<Scenario> scenarios;
+  // Per-property thresholds overriding the defaults of properties.h, by property id:
+  // integrator_agreement's tolerance_rad (default 1e-4 rad) is the one used so far.
+  std::map<std::string, std::map<std::string, double>> thresholds;
+};
+
+// Scenario files are relative to the campaign file's folder; inline scenarios are allowed.
+// `overrides` (--set) apply to every scenario. Throws InputError naming the file and field.
+Campaign loadCampaign(const std::string& path, const std::vector<std::string>& overrides = {});
+
+struct ScenarioOutcome {
+  Scenario scenario;
+  RunResult run;
+  std::vector<PropertyResult> properties;
+  std::vector<std::string> expected;  // per property: "pass" | "fail"
+};
+
+struct CampaignOutcome {
+  std::string verdict;  // pass | fail
+  std::vector<ScenarioOutcome> scenarios;
+  bool numerical_failure = false;  // some integrator gave up (exit 3)
+};
+
+// Runs every scenario and computes every property (ids in CONTRACT.md), with a second,
+// independent integration for integrator_agreement (rk4 at the control rate for sampled
+// control, cvode-adams for the continuous-time law, arkode-erk when the run itself is rk4).
+CampaignOutcome runCampaign(const Campaign& campaign);
+
+}  // namespace ecpd::verification
