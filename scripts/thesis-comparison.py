@@ -28,6 +28,7 @@ HW = [
     ("hw-adaptive-gradual", "adaptive, gradual push (hardware)", "under 0.15 J; error up to 0.47 rad; settles 4.3 s (5 %)"),
     ("hw-adaptive-sudden", "adaptive, sudden push (hardware)", "kinetic energy above 0.15 J within 0.3 s of the push"),
 ]
+LABEL = {"sim-": "force at link 5", "sim-elbow-": "force at the elbow", "": "force on link 1"}
 CONFIGS = [
     ("as written: 1 kHz ZOH, URDF effort limits", []),
     ("proof's case: continuous-time law, no effort limits", ["controller.rate_hz=0", "controller.torque_limits=none"]),
@@ -68,7 +69,7 @@ def table(rows, prefix, joint, title):
                     jobs.append(((name, variant, ci), pool.submit(run, f"{variant}{name}", ci, overrides)))
         results = {key: f.result() for key, f in jobs}
     lines = [f"### {title}", "", "| experiment | thesis | " + " | ".join(
-        f"{v or 'link 5'}: {c[0]}" for v in prefix for c in CONFIGS) + " |",
+        f"{LABEL[v]}: {c[0]}" for v in prefix for c in CONFIGS) + " |",
              "|" + "---|" * (2 + len(prefix) * len(CONFIGS))]
     for name, label, thesis in rows:
         cells = [cell(results[(name, v, ci)][0], joint) for v in prefix for ci in range(len(CONFIGS))]
