@@ -10,8 +10,9 @@ namespace ecpd::reports {
 
 nlohmann::json verificationJson(const verification::Campaign& campaign,
                                 const verification::CampaignOutcome& outcome);
-// The verdict table as a self-contained HTML page (plots per scenario: the verification issue).
-std::string verdictHtml(const nlohmann::json& verification);
+// The report as a self-contained HTML page: the verdict table, provenance, then `panels`
+// (each scenario's figures, inline SVG drawn by gnuplot).
+std::string verdictHtml(const nlohmann::json& verification, const std::string& panels);
 void writeVerification(const std::string& dir, const verification::Campaign& campaign,
                        const verification::CampaignOutcome& outcome);
 

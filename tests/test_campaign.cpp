@@ -8,6 +8,8 @@
 #include "model/errors.h"
 #include "verification/campaign.h"
 
+#include <fmt/format.h>
+
 namespace ecpd::verification {
 namespace {
 
@@ -61,6 +63,51 @@ TEST(Campaign, RefusesBadFilesNamingTheField) {
   EXPECT_NE(why("name: x\nscenarios: [absent.yaml]\n").find("absent.yaml: cannot open the scenario file"), std::string::npos);
   EXPECT_NE(why("name: x\ncolour: red\nscenarios: [a.yaml]\n").find("colour: unknown key"), std::string::npos);
   EXPECT_NE(why(campaign("{energy_bounds: fail}")).find("expect.energy_bounds: unknown property"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace ecpd::verification
+
+#include <regex>
+
+#include <nlohmann/json.hpp>
+
+#include "reports/verification_output.h"
+
+namespace ecpd::verification {
+namespace {
+
+TEST(Report, HasOnePlotPerPanelAndTheVerdictTablesNumbersAreVerificationJsons) {
+  const Campaign c = loadCampaign(writeCampaign("report.yaml", campaign("{}")));
+  const CampaignOutcome outcome = runCampaign(c);
+  const fs::path dir = fs::temp_directory_path() / ("ecpd_report_" + std::to_string(::getpid()));
+  reports::writeVerification(dir.string(), c, outcome);
+  std::ifstream html_in(dir / "report.html"), json_in(dir / "verification.json");
+  const std::string html((std::istreambuf_iterator<char>(html_in)), std::istreambuf_iterator<char>());
+  const nlohmann::json v = nlohmann::json::parse(json_in);
+  // Six panels per scenario (energies, gains, position, torque, budget, V), each an SVG.
+  std::size_t svgs = 0;
+  for (std::size_t at = html.find("<svg"); at != std::string::npos; at = html.find("<svg", at + 1)) ++svgs;
+  EXPECT_EQ(svgs, 6u * outcome.scenarios.size());
+  EXPECT_EQ(std::count(html.begin(), html.end(), '<') , std::count(html.begin(), html.end(), '>'));
+  EXPECT_NE(html.find("</html>"), std::string::npos);
+  // Every row of the verdict table carries the value and limit of verification.json.
+  const std::regex row("<tr class=\"[a-z]+\"><td>([^<]*)</td><td>[^<]*</td><td>([^<]*)</td><td>([^<]*)</td><td>[^<]*</td><td>([^<]*)</td><td>([^<]*)</td>");
+  std::size_t matched = 0;
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), row); it != std::sregex_iterator(); ++it) {
+    const auto& m = *it;
+    for (const auto& p : v["properties"])
+      if (p["scenario"] == m[1].str() && p["id"] == m[2].str()) {
+        EXPECT_EQ(p["status"], m[3].str());
+        EXPECT_EQ(fmt::format("{:.6g}", p["value"].get<double>()), m[4].str()) << p["id"];
+        EXPECT_EQ(fmt::format("{:.6g}", p["limit"].get<double>()), m[5].str()) << p["id"];
+        ++matched;
+      }
+  }
+  EXPECT_EQ(matched, v["properties"].size());
+  ASSERT_EQ(v["provenance"]["inputs"].size(), 2u);  // the campaign file and the URDF
+  EXPECT_EQ(v["provenance"]["inputs"][0]["sha256"].get<std::string>().size(), 64u);
+  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -369,6 +369,7 @@ RunResult runScenario(const Scenario& sc, const StopModel& stops) {
     row.qd = qd;
     row.q_ref = u.q_ref;
     row.tau = u.tau;
+    row.tau_cmd = u.tau_cmd;
     row.kp = u.kp;
     row.kd = u.kd;
     row.T = &plant == &nominal ? u.T : plant.kineticEnergy(q, qd);  // the plant's T

@@ -32,6 +32,7 @@ const char* budgetTermName(int term);
 struct TraceRow {
   double t = 0;
   Eigen::VectorXd q, qd, q_ref, tau, kp, kd;
+  Eigen::VectorXd tau_cmd;  // the law's torque before the effort limits (the report; not in trace.csv)
   double T = 0, U = 0, L = 0, L_ctrl = 0, r = 1, r_T = 1, a = 0, b = 0, s = 0;
   double V = 0, Vdot_formula = 0, Vdot_measured = 0, P_ext = 0;
   double stop_energy = 0;  // J held in the joint-limit stops (not part of L)

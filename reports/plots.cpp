@@ -1,0 +1,74 @@
+#include "reports/plots.h"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace ecpd::reports {
+namespace {
+
+std::string quoted(const std::string& s) {  // a gnuplot string literal
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+}  // namespace
+
+std::string plotSvg(const Panel& panel) {
+  namespace fs = std::filesystem;
+  char pattern[] = "/tmp/ecpd_plot_XXXXXX";
+  if (!::mkdtemp(pattern)) throw std::runtime_error("cannot make a temporary folder for gnuplot");
+  const fs::path dir(pattern);
+  {
+    std::ofstream data(dir / "data.txt");
+    data.precision(9);
+    for (std::size_t i = 0; i < panel.x.size(); ++i) {
+      data << panel.x[i];
+      for (const auto& s : panel.series) data << ' ' << (i < s.y.size() ? s.y[i] : 0.0);
+      data << '\n';
+    }
+  }
+  std::string script = fmt::format(
+      "set terminal svg size 640,300 dynamic noenhanced font 'sans,10'\nset output {}\n"
+      "set title {}\nset xlabel {}\nset ylabel {}\nset grid\nset key outside right top\n",
+      quoted((dir / "out.svg").string()), quoted(panel.title), quoted(panel.xlabel),
+      quoted(panel.ylabel));
+  int object = 1;
+  for (const auto& [a, b] : panel.shaded)
+    script += fmt::format("set object {} rect from {},graph 0 to {},graph 1 fc rgb '#dde8ff' fs solid 0.5 noborder behind\n",
+                          object++, a, b);
+  script += "plot ";
+  for (std::size_t k = 0; k < panel.series.size(); ++k)
+    script += fmt::format("{}{} using 1:{} with {} lw 1.5 title {}", k ? ", " : "",
+                          quoted((dir / "data.txt").string()), k + 2, panel.series[k].style,
+                          quoted(panel.series[k].title));
+  script += "\n";
+  std::ofstream(dir / "plot.gp") << script;
+  const std::string cmd = fmt::format("gnuplot {} 2>{}", (dir / "plot.gp").string(), (dir / "err.txt").string());
+  const int rc = std::system(cmd.c_str());
+  std::string svg = slurp(dir / "out.svg");
+  const std::string err = slurp(dir / "err.txt");
+  fs::remove_all(dir);
+  if (rc != 0 || svg.empty()) throw std::runtime_error("gnuplot could not draw '" + panel.title + "': " + err);
+  // Inline in HTML: drop the XML prolog and doctype.
+  const auto at = svg.find("<svg");
+  return at == std::string::npos ? svg : svg.substr(at);
+}
+
+}  // namespace ecpd::reports
