@@ -94,7 +94,7 @@ int runSimulate(const SimulateArgs& args) {
   reports::writeSimulation(args.out, scenario, run);
   const auto& s = run.summary;
   std::cout << fmt::format("{}: peak L {:.4f} J (limit {:g} J), time over limit {:.3f} s, settle {}\n",
-                           scenario.name, s.peak_energy_J, scenario.energy_limit, s.time_over_limit_s,
+                           scenario.name, s.peak_energy_J, scenario.controller.law.energy_limit, s.time_over_limit_s,
                            s.settle_time_s ? fmt::format("{:.3f} s", *s.settle_time_s) : "never");
   std::cout << fmt::format("{}: {} steps, {} RHS evaluations, {:.3f} s wall; wrote {}/trace.csv and {}/summary.json\n",
                            integrators::toString(scenario.method), s.integrator.steps,

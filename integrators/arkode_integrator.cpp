@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "integrators/call_checks.h"
 #include "integrators/sundials_support.h"
 
 namespace ecpd::integrators {
@@ -89,10 +90,7 @@ ArkodeIntegrator::~ArkodeIntegrator() = default;
 
 void ArkodeIntegrator::reset(double t0, const std::vector<double>& y0) {
   Impl& s = *impl_;
-  if (static_cast<int>(y0.size()) != s.n) {
-    throw std::invalid_argument(s.name + ": reset with " + std::to_string(y0.size()) +
-                                " values for a system of size " + std::to_string(s.n));
-  }
+  detail::requireStateSize(s.name, y0, s.n);
   detail::copyIn(y0, s.y.get());
   s.reinit(t0);
   s.callbacks.pending = nullptr;
@@ -104,11 +102,7 @@ void ArkodeIntegrator::reset(double t0, const std::vector<double>& y0) {
 std::vector<double> ArkodeIntegrator::advanceTo(double t_end,
                                                 std::vector<EventCrossing>* crossings) {
   Impl& s = *impl_;
-  if (!s.started) throw std::logic_error(s.name + ": advanceTo before reset");
-  if (!std::isfinite(t_end) || t_end < s.t) {
-    throw std::invalid_argument(s.name + ": advanceTo(" + std::to_string(t_end) +
-                                ") is before the current time " + std::to_string(s.t));
-  }
+  detail::requireAdvance(s.name, s.started, s.t, t_end);
   if (t_end == s.t) return detail::copyOut(s.y.get());
   if (s.fresh && detail::belowTimeResolution(s.t, t_end)) {
     s.reinit(t_end);  // ARKODE would refuse the first step (ARK_TOO_CLOSE)

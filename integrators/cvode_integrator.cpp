@@ -8,6 +8,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "integrators/call_checks.h"
 #include "integrators/sundials_support.h"
 
 namespace ecpd::integrators {
@@ -141,10 +142,7 @@ Method CvodeIntegrator::method() const { return impl_->method; }
 
 void CvodeIntegrator::reset(double t0, const std::vector<double>& y0) {
   Impl& s = *impl_;
-  if (static_cast<int>(y0.size()) != s.n) {
-    throw std::invalid_argument(s.name + ": reset with " + std::to_string(y0.size()) +
-                                " values for a system of size " + std::to_string(s.n));
-  }
+  detail::requireStateSize(s.name, y0, s.n);
   detail::copyIn(y0, s.y.get());
   s.reinit(t0);
   s.callbacks.pending = nullptr;
@@ -156,11 +154,7 @@ void CvodeIntegrator::reset(double t0, const std::vector<double>& y0) {
 std::vector<double> CvodeIntegrator::advanceTo(double t_end,
                                                std::vector<EventCrossing>* crossings) {
   Impl& s = *impl_;
-  if (!s.started) throw std::logic_error(s.name + ": advanceTo before reset");
-  if (!std::isfinite(t_end) || t_end < s.t) {
-    throw std::invalid_argument(s.name + ": advanceTo(" + std::to_string(t_end) +
-                                ") is before the current time " + std::to_string(s.t));
-  }
+  detail::requireAdvance(s.name, s.started, s.t, t_end);
   if (t_end == s.t) return detail::copyOut(s.y.get());
   if (s.fresh && detail::belowTimeResolution(s.t, t_end)) {
     // CVODE would refuse this first step (CV_TOO_CLOSE); y does not change measurably.

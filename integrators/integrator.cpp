@@ -1,4 +1,5 @@
 #include "integrators/integrator.h"
+#include "integrators/call_checks.h"
 
 #include <array>
 #include <cmath>
@@ -75,3 +76,20 @@ std::unique_ptr<Integrator> makeOdeIntegrator(Method method, OdeSystem& system,
 }
 
 }  // namespace ecpd::integrators
+
+namespace ecpd::integrators::detail {
+
+void requireStateSize(const std::string& method, const std::vector<double>& y0, int size) {
+  if (static_cast<int>(y0.size()) != size)
+    throw std::invalid_argument(method + ": reset with " + std::to_string(y0.size()) +
+                                " values for a system of size " + std::to_string(size));
+}
+
+void requireAdvance(const std::string& method, bool started, double t, double t_end) {
+  if (!started) throw std::logic_error(method + ": advanceTo before reset");
+  if (!std::isfinite(t_end) || t_end < t)
+    throw std::invalid_argument(method + ": advanceTo(" + std::to_string(t_end) +
+                                ") is before the current time " + std::to_string(t));
+}
+
+}  // namespace ecpd::integrators::detail

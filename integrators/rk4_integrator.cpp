@@ -1,4 +1,5 @@
 #include "integrators/rk4_integrator.h"
+#include "integrators/call_checks.h"
 
 #include <cmath>
 #include <limits>
@@ -27,10 +28,7 @@ Rk4Integrator::Rk4Integrator(OdeSystem& system, double step)
 }
 
 void Rk4Integrator::reset(double t0, const std::vector<double>& y0) {
-  if (static_cast<int>(y0.size()) != n_) {
-    throw std::invalid_argument("rk4: reset with " + std::to_string(y0.size()) +
-                                " values for a system of size " + std::to_string(n_));
-  }
+  detail::requireStateSize("rk4", y0, n_);
   t_ = t0;
   y_ = y0;
   if (!g_prev_.empty()) system_.events(t_, y_.data(), g_prev_.data());
@@ -56,11 +54,7 @@ void Rk4Integrator::step(double t, double h) {
 
 std::vector<double> Rk4Integrator::advanceTo(double t_end,
                                              std::vector<EventCrossing>* crossings) {
-  if (!started_) throw std::logic_error("rk4: advanceTo before reset");
-  if (!std::isfinite(t_end) || t_end < t_) {
-    throw std::invalid_argument("rk4: advanceTo(" + std::to_string(t_end) +
-                                ") is before the current time " + std::to_string(t_));
-  }
+  detail::requireAdvance("rk4", started_, t_, t_end);
   // Step ends are t_start + k·h rather than a running sum, so that round-off does not
   // accumulate over the interval; the last step ends on t_end exactly.
   const double t_start = t_;

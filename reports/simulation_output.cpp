@@ -56,7 +56,7 @@ nlohmann::json summaryJson(const verification::Scenario& sc, const verification:
   nlohmann::json j;
   j["scenario"] = sc.name;
   j["joints"] = run.joints;
-  j["energy_limit_J"] = sc.energy_limit;
+  j["energy_limit_J"] = sc.controller.law.energy_limit;
   j["peak_energy_J"] = s.peak_energy_J;
   j["peak_kinetic_J"] = s.peak_kinetic_J;
   j["peak_potential_J"] = s.peak_potential_J;

@@ -77,7 +77,7 @@ std::string panelsHtml(const verification::ScenarioOutcome& o) {
   };
   std::vector<std::pair<double, double>> pushes;
   for (const auto& d : o.scenario.disturbances) pushes.emplace_back(d.start, d.end);
-  const double limit = o.scenario.energy_limit;
+  const double limit = o.scenario.controller.law.energy_limit;
   std::vector<Panel> panels;
   panels.push_back({"Energies", "t (s)", "J", t,
                     {series("T (kinetic)", [](const verification::TraceRow& r) { return r.T; }),

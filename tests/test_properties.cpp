@@ -46,7 +46,7 @@ RunResult twoTicks(double dK, double a) {
 TEST(StabilityCondition, FlagsATickWhoseGainRisesFasterThanTheDampingAllows) {
   Scenario sc;
   sc.name = "hand";
-  sc.rate_hz = 1000;
+  sc.controller.rate_hz = 1000;
   EXPECT_TRUE(stabilityCondition(sc, twoTicks(0.1, 0.6)).pass);   // b = 0.5 < a = 0.6
   const PropertyResult broken = stabilityCondition(sc, twoTicks(0.2, 0.6));  // b = 1.0 > a
   EXPECT_FALSE(broken.pass);

@@ -38,10 +38,10 @@ std::string withLine(const std::string& from, const std::string& to) {
 TEST(Scenario, TheGoodOneParsesWithItsDefaults) {
   const Scenario sc = parseScenario(kGood, "probe.yaml");
   EXPECT_EQ(sc.name, "probe");
-  EXPECT_EQ(sc.kp0.size(), 7);
+  EXPECT_EQ(sc.controller.law.kp0.size(), 7);
   EXPECT_EQ(sc.q_ref, sc.q0);  // reference.q defaults to initial.q
-  EXPECT_EQ(sc.rate_hz, 1000.0);
-  EXPECT_EQ(sc.stability, controller::Stability::Ros);
+  EXPECT_EQ(sc.controller.rate_hz, 1000.0);
+  EXPECT_EQ(sc.controller.stability, controller::Stability::Ros);
   EXPECT_EQ(sc.method, integrators::Method::CvodeBdf);
   EXPECT_TRUE(sc.joint_stops);
   EXPECT_FALSE(sc.joint_friction);
@@ -80,7 +80,7 @@ TEST(Scenario, RefusesEachBadFieldNamingIt) {
 
 TEST(Scenario, SetOverridesApplyBeforeValidation) {
   const Scenario sc = parseScenario(kGood, "probe.yaml", {"controller.kd_max=30", "disturbances.0.magnitude=50"});
-  EXPECT_DOUBLE_EQ(sc.kd_max[3], 30.0);
+  EXPECT_DOUBLE_EQ(sc.controller.law.kd_max[3], 30.0);
   EXPECT_DOUBLE_EQ(sc.disturbances[0].magnitude, 50.0);
   EXPECT_NE(rejection(kGood, {"controller.alpha=0.5"}).find("controller.alpha: 0.5, expected α > 1"), std::string::npos);
   EXPECT_NE(rejection(kGood, {"disturbances.3.magnitude=1"}).find("index 3 out of range"), std::string::npos);

@@ -23,7 +23,7 @@ std::string dump(const YAML::Node& node) {
 PropertyResult integratorAgreement(const Scenario& sc, const RunResult& run, double tolerance) {
   Scenario second = sc;
   if (sc.method == integrators::Method::Rk4) second.method = integrators::Method::ArkodeErk;
-  else if (sc.rate_hz > 0.0) second.method = integrators::Method::Rk4;
+  else if (sc.controller.rate_hz > 0.0) second.method = integrators::Method::Rk4;
   else second.method = integrators::Method::CvodeAdams;
   const RunResult other = runScenario(second);
   double worst = 0.0, at = 0.0;

@@ -29,21 +29,9 @@ model::Chain scaledChain(model::Chain chain, double scale) {
   return chain;
 }
 
+// The scenario's controller with the limits of the URDF it runs on.
 controller::ControllerConfig controllerConfig(const Scenario& sc, const model::Chain& chain) {
-  controller::ControllerConfig c;
-  c.type = sc.type;
-  c.law.kp0 = sc.kp0;
-  c.law.kd0 = sc.kd0;
-  c.law.kd_max = sc.kd_max;
-  c.law.energy_limit = sc.energy_limit;
-  c.law.alpha = sc.alpha;
-  c.law.beta = sc.beta;
-  c.stability = sc.stability;
-  c.eta = sc.eta;
-  c.gain_rise_rate = sc.gain_rise_rate;
-  c.energy_feedback = sc.energy_feedback;
-  c.rate_hz = sc.rate_hz;
-  c.torque_limits = sc.torque_limits;
+  controller::ControllerConfig c = sc.controller;
   const int n = chain.dof();
   c.effort_limit.resize(n);
   c.lower.resize(n);
@@ -128,7 +116,7 @@ class ClosedLoopOde : public integrators::OdeSystem {
   // g = L − L_lim with the gains held over the tick (sampled) or the law's (continuous).
   void events(double t, const double* y, double* g) override {
     const Eigen::Map<const Eigen::VectorXd> q(y, n_), qd(y + n_, n_);
-    g[0] = energy(t, q, qd) - sc_.energy_limit;
+    g[0] = energy(t, q, qd) - sc_.controller.law.energy_limit;
   }
 
   double energy(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const {
@@ -352,7 +340,7 @@ RunResult runScenario(const Scenario& sc, const StopModel& stops) {
   const std::vector<double> switches = switchTimesOf(sc);
   const long ticks = std::lround(sc.duration / dt);
   std::vector<integrators::EventCrossing> crossings;
-  Eigen::VectorXd kp_before = sc.kp0;
+  Eigen::VectorXd kp_before = sc.controller.law.kp0;
   double V_before = 0.0, L_before_tick = 0.0;
   bool started_above = false;
   integrator->reset(0.0, y);
@@ -393,9 +381,9 @@ RunResult runScenario(const Scenario& sc, const StopModel& stops) {
     row.P_ext = pushes.empty() ? 0.0 : qd.dot(plant.generalizedForce(q, pushes));
     row.stop_energy = ode.stopEnergy(q);
     // A change of the held gains makes L jump at the tick: a crossing located at the tick.
-    const bool above = row.L > sc.energy_limit;
+    const bool above = row.L > sc.controller.law.energy_limit;
     if (k == 0) started_above = above;
-    else if (above != (L_before_tick > sc.energy_limit)) run.summary.limit_crossings_s.push_back(t);
+    else if (above != (L_before_tick > sc.controller.law.energy_limit)) run.summary.limit_crossings_s.push_back(t);
     run.trace.push_back(row);
     kp_before = u.kp;
     V_before = row.V;

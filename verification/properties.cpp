@@ -12,11 +12,11 @@ namespace ecpd::verification {
 
 PropertyResult energyBound(const Scenario& sc, const RunResult& run) {
   const RunSummary& s = run.summary;
-  PropertyResult p{"energy_bound", sc.name, false, s.peak_energy_J, sc.energy_limit, ""};
-  p.pass = s.time_over_limit_s == 0.0 && s.peak_energy_J <= sc.energy_limit;
+  PropertyResult p{"energy_bound", sc.name, false, s.peak_energy_J, sc.controller.law.energy_limit, ""};
+  p.pass = s.time_over_limit_s == 0.0 && s.peak_energy_J <= sc.controller.law.energy_limit;
   p.detail = fmt::format("peak L = T + U {:.4f} J (T {:.4f} J, U {:.4f} J) against L_lim {:g} J; "
                          "{:.3f} s over the limit{}",
-                         s.peak_energy_J, s.peak_kinetic_J, s.peak_potential_J, sc.energy_limit,
+                         s.peak_energy_J, s.peak_kinetic_J, s.peak_potential_J, sc.controller.law.energy_limit,
                          s.time_over_limit_s,
                          s.first_limit_crossing_s ? fmt::format(", first crossing at t = {:.4f} s",
                                                                 *s.first_limit_crossing_s)
@@ -26,7 +26,7 @@ PropertyResult energyBound(const Scenario& sc, const RunResult& run) {
 
 PropertyResult stabilityCondition(const Scenario& sc, const RunResult& run) {
   PropertyResult p{"stability_condition", sc.name, false, 0.0, 0.0, ""};
-  const double dt = sc.rate_hz > 0.0 ? 1.0 / sc.rate_hz : 0.0;
+  const double dt = sc.controller.rate_hz > 0.0 ? 1.0 / sc.controller.rate_hz : 0.0;
   long ticks = 0, violated = 0, rose = 0;
   double worst = 0.0, worst_t = 0.0;
   for (std::size_t k = 1; k < run.trace.size(); ++k) {
@@ -62,14 +62,14 @@ PropertyResult stabilityCondition(const Scenario& sc, const RunResult& run) {
 
 PropertyResult lyapunovIdentity(const Scenario& sc, const RunResult& run) {
   PropertyResult p{"lyapunov_identity", sc.name, true, 0.0, 1.0, ""};
-  if (sc.rate_hz == 0.0) {
+  if (sc.controller.rate_hz == 0.0) {
     p.detail = "not evaluated for the continuous-time law (no budget is integrated)";
     return p;
   }
   double totals[kBudgetTerms] = {};
   double gain_jumps = 0.0, worst_abs = 0.0, worst_t = 0.0;
   long checked = 0;
-  const double dt = 1.0 / sc.rate_hz;
+  const double dt = 1.0 / sc.controller.rate_hz;
   for (std::size_t k = 0; k + 1 < run.trace.size(); ++k) {
     const TraceRow& row = run.trace[k];
     gain_jumps += run.trace[k + 1].dV_gain;

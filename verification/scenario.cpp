@@ -260,45 +260,45 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source,
                                "beta", "stability", "eta", "gain_rise_rate", "energy_feedback",
                                "torque_limits"});
   if (!c["type"]) r.fail("controller.type", "missing, expected adaptive | pd");
-  sc.type = r.choice(c, "type", "controller.type", {"adaptive", "pd"}, "adaptive") == "pd"
+  sc.controller.type = r.choice(c, "type", "controller.type", {"adaptive", "pd"}, "adaptive") == "pd"
                 ? controller::ControllerType::Pd
                 : controller::ControllerType::Adaptive;
-  sc.rate_hz = r.number(c, "rate_hz", "controller.rate_hz", 1000.0);
-  if (sc.rate_hz < 0.0) r.fail("controller.rate_hz", "expected ≥ 0 (0 = continuous-time law)");
-  sc.kp0 = c["kp0"] ? r.jointVector(c["kp0"], "controller.kp0", n) : Eigen::VectorXd::Constant(n, 10.0);
-  sc.kd0 = c["kd0"] ? r.jointVector(c["kd0"], "controller.kd0", n) : Eigen::VectorXd::Constant(n, 6.0);
-  sc.kd_max = c["kd_max"] ? r.jointVector(c["kd_max"], "controller.kd_max", n) : Eigen::VectorXd::Constant(n, 20.0);
-  for (const auto& [v, what] : {std::pair{&sc.kp0, "kp0"}, {&sc.kd0, "kd0"}, {&sc.kd_max, "kd_max"}})
+  sc.controller.rate_hz = r.number(c, "rate_hz", "controller.rate_hz", 1000.0);
+  if (sc.controller.rate_hz < 0.0) r.fail("controller.rate_hz", "expected ≥ 0 (0 = continuous-time law)");
+  sc.controller.law.kp0 = c["kp0"] ? r.jointVector(c["kp0"], "controller.kp0", n) : Eigen::VectorXd::Constant(n, 10.0);
+  sc.controller.law.kd0 = c["kd0"] ? r.jointVector(c["kd0"], "controller.kd0", n) : Eigen::VectorXd::Constant(n, 6.0);
+  sc.controller.law.kd_max = c["kd_max"] ? r.jointVector(c["kd_max"], "controller.kd_max", n) : Eigen::VectorXd::Constant(n, 20.0);
+  for (const auto& [v, what] : {std::pair{&sc.controller.law.kp0, "kp0"}, {&sc.controller.law.kd0, "kd0"}, {&sc.controller.law.kd_max, "kd_max"}})
     for (int i = 0; i < n; ++i)
       if ((*v)[i] < 0.0)
         r.fail(fmt::format("controller.{}", what),
                fmt::format("{} for {} is negative, expected gains ≥ 0", (*v)[i], chain.joints[i].name));
-  sc.energy_limit = r.number(c, "energy_limit", "controller.energy_limit", 0.8);
-  if (!(sc.energy_limit > 0.0)) r.fail("controller.energy_limit", "expected L_lim > 0 J");
-  sc.alpha = r.number(c, "alpha", "controller.alpha", 10.0);
-  const bool adaptive = sc.type == controller::ControllerType::Adaptive;  // the law's own parameters
-  if (adaptive && !(sc.alpha > 1.0)) r.fail("controller.alpha", fmt::format("{}, expected α > 1 (thesis eq. 3.8)", sc.alpha));
-  sc.beta = r.number(c, "beta", "controller.beta", std::min(0.6, 0.75 * sc.energy_limit));
-  if (adaptive && !(sc.beta > 0.0 && sc.beta < sc.energy_limit))
-    r.fail("controller.beta", fmt::format("{}, expected 0 < β < energy_limit = {} (thesis eq. 3.8)", sc.beta, sc.energy_limit));
-  const bool continuous = sc.rate_hz == 0.0;
+  sc.controller.law.energy_limit = r.number(c, "energy_limit", "controller.energy_limit", 0.8);
+  if (!(sc.controller.law.energy_limit > 0.0)) r.fail("controller.energy_limit", "expected L_lim > 0 J");
+  sc.controller.law.alpha = r.number(c, "alpha", "controller.alpha", 10.0);
+  const bool adaptive = sc.controller.type == controller::ControllerType::Adaptive;  // the law's own parameters
+  if (adaptive && !(sc.controller.law.alpha > 1.0)) r.fail("controller.alpha", fmt::format("{}, expected α > 1 (thesis eq. 3.8)", sc.controller.law.alpha));
+  sc.controller.law.beta = r.number(c, "beta", "controller.beta", std::min(0.6, 0.75 * sc.controller.law.energy_limit));
+  if (adaptive && !(sc.controller.law.beta > 0.0 && sc.controller.law.beta < sc.controller.law.energy_limit))
+    r.fail("controller.beta", fmt::format("{}, expected 0 < β < energy_limit = {} (thesis eq. 3.8)", sc.controller.law.beta, sc.controller.law.energy_limit));
+  const bool continuous = sc.controller.rate_hz == 0.0;
   const std::string stability = r.choice(c, "stability", "controller.stability", {"ros", "thesis", "none"}, continuous ? "none" : "ros");
-  sc.stability = stabilityFrom(stability);
-  sc.eta = r.number(c, "eta", "controller.eta", 1.0);
-  if (!(sc.eta > 0.0 && sc.eta <= 1.0)) r.fail("controller.eta", fmt::format("{}, expected 0 < η ≤ 1", sc.eta));
-  sc.gain_rise_rate = r.number(c, "gain_rise_rate", "controller.gain_rise_rate", 0.01);
-  if (sc.gain_rise_rate < 0.0) r.fail("controller.gain_rise_rate", "expected ≥ 0 N·m/rad per tick");
+  sc.controller.stability = stabilityFrom(stability);
+  sc.controller.eta = r.number(c, "eta", "controller.eta", 1.0);
+  if (!(sc.controller.eta > 0.0 && sc.controller.eta <= 1.0)) r.fail("controller.eta", fmt::format("{}, expected 0 < η ≤ 1", sc.controller.eta));
+  sc.controller.gain_rise_rate = r.number(c, "gain_rise_rate", "controller.gain_rise_rate", 0.01);
+  if (sc.controller.gain_rise_rate < 0.0) r.fail("controller.gain_rise_rate", "expected ≥ 0 N·m/rad per tick");
   const std::string feedback = r.choice(c, "energy_feedback", "controller.energy_feedback", {"previous", "consistent"}, continuous ? "consistent" : "previous");
-  sc.energy_feedback = feedback == "consistent" ? controller::EnergyFeedback::Consistent
+  sc.controller.energy_feedback = feedback == "consistent" ? controller::EnergyFeedback::Consistent
                                                 : controller::EnergyFeedback::Previous;
-  if (continuous && sc.type == controller::ControllerType::Adaptive) {
+  if (continuous && sc.controller.type == controller::ControllerType::Adaptive) {
     // Both need a previous tick, which the continuous-time law does not have.
-    if (sc.stability != controller::Stability::None)
+    if (sc.controller.stability != controller::Stability::None)
       r.fail("controller.stability", "'" + stability + "' needs a sampled controller (rate_hz > 0); the continuous-time law takes none");
-    if (sc.energy_feedback != controller::EnergyFeedback::Consistent)
+    if (sc.controller.energy_feedback != controller::EnergyFeedback::Consistent)
       r.fail("controller.energy_feedback", "'previous' needs a sampled controller (rate_hz > 0); the continuous-time law takes consistent");
   }
-  sc.torque_limits = r.choice(c, "torque_limits", "controller.torque_limits", {"urdf", "none"}, "urdf") == "urdf";
+  sc.controller.torque_limits = r.choice(c, "torque_limits", "controller.torque_limits", {"urdf", "none"}, "urdf") == "urdf";
 
   // --- initial state, reference ---
   sc.q0 = Eigen::VectorXd::Zero(n);
@@ -401,7 +401,7 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source,
     if (!(sc.tolerances.rtol > 0.0) || !(sc.tolerances.atol > 0.0))
       r.fail("integrator", "rtol and atol must be > 0");
   }
-  if (sc.method == integrators::Method::Rk4 && sc.rate_hz == 0.0)
+  if (sc.method == integrators::Method::Rk4 && sc.controller.rate_hz == 0.0)
     r.fail("integrator.method", "rk4 takes its step from rate_hz, which is 0 (continuous); give rate_hz > 0 or another method");
   return sc;
 }

@@ -63,15 +63,9 @@ struct Scenario {
   bool joint_friction = false;  // joint_friction: urdf
   bool joint_stops = true;      // joint_stops: urdf
   double mass_scale = 1.0;
-  // controller (vectors filled per joint once the model is known)
-  controller::ControllerType type = controller::ControllerType::Adaptive;
-  double rate_hz = 1000.0;
-  Eigen::VectorXd kp0, kd0, kd_max;
-  double energy_limit = 0.8, alpha = 10.0, beta = 0.6;
-  controller::Stability stability = controller::Stability::Ros;
-  double eta = 1.0, gain_rise_rate = 0.01;
-  controller::EnergyFeedback energy_feedback = controller::EnergyFeedback::Previous;
-  bool torque_limits = true;
+  // controller: the law's parameters and options as the controller takes them (the URDF's
+  // effort and position limits are added when the run starts, from the scenario's model)
+  controller::ControllerConfig controller;
   // initial state and reference
   Eigen::VectorXd q0, qd0, q_ref;
   std::vector<ReferenceStep> reference_steps;
