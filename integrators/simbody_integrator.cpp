@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <stdexcept>
+
 #include "model/simbody_system.h"
 
 namespace ecpd::integrators {
@@ -17,6 +19,10 @@ class SimbodyIntegrator : public Integrator {
     else
       integ_ = std::make_unique<SimTK::CPodesIntegrator>(impl_.system, SimTK::CPodes::BDF,
                                                          SimTK::CPodes::Newton);
+    // Simbody integrates its own (q, u): an ODE with more states (quadratures) cannot ride along.
+    if (events.size() != 2 * n_)
+      throw std::invalid_argument(fmt::format("{}: the system has {} states; Simbody's integrators carry only (q, u), {}",
+                                              toString(method), events.size(), 2 * n_));
     integ_->setAccuracy(tol.rtol);
     integ_->setReturnEveryInternalStep(true);  // to watch the event functions step by step
   }

@@ -139,3 +139,27 @@ TEST(LyapunovIdentity, TheBudgetClosesTheProofsFormulaOnARealRun) {
 
 }  // namespace
 }  // namespace ecpd::verification
+
+namespace ecpd::verification {
+namespace {
+
+// Simbody's integrators carry (q, u) only. A sampled run with them once read the budget's
+// quadratures past the end of Simbody's state (a segfault, or garbage budgets); now the run
+// integrates no budget and lyapunov_identity says it was not evaluated.
+TEST(LyapunovIdentity, IsNotEvaluatedWhereTheIntegratorCarriesNoBudget) {
+  const Scenario sc = scenario("sim-elbow-adaptive-30N.yaml", {"duration=0.3", "integrator.method=simbody-rkm",
+                                                               "integrator.rtol=1e-6", "integrator.atol=1e-8"});
+  const RunResult run = runScenario(sc);
+  ASSERT_TRUE(run.summary.failure.empty()) << run.summary.failure;
+  EXPECT_FALSE(run.budgeted);
+  const PropertyResult p = lyapunovIdentity(sc, run);
+  EXPECT_NE(p.detail.find("not evaluated"), std::string::npos) << p.detail;
+  // Twin: the same run with a SUNDIALS method integrates the budget and evaluates the identity.
+  const Scenario bdf = scenario("sim-elbow-adaptive-30N.yaml", {"duration=0.3"});
+  const RunResult with_budget = runScenario(bdf);
+  EXPECT_TRUE(with_budget.budgeted);
+  EXPECT_EQ(lyapunovIdentity(bdf, with_budget).detail.find("not evaluated"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace ecpd::verification

@@ -1,5 +1,9 @@
 #include "verification/campaign.h"
 
+#include <atomic>
+#include <exception>
+#include <thread>
+
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
@@ -91,36 +95,70 @@ Campaign loadCampaign(const std::string& path, const std::vector<std::string>& o
   return c;
 }
 
-CampaignOutcome runCampaign(const Campaign& campaign) {
-  CampaignOutcome out;
-  out.verdict = "pass";
+namespace {
+
+ScenarioOutcome runOne(const Scenario& sc, double agreement) {
+  ScenarioOutcome o;
+  o.scenario = sc;
+  o.run = runScenario(sc);
+  model::ChainOptions options;
+  options.base = sc.base;
+  options.tip = sc.tip;
+  const model::RobotModel robot(model::loadUrdfChain(sc.urdf, options));
+  const StructuralChecks structural = structuralChecks(sc, o.run, robot);
+  o.properties = {energyBound(sc, o.run),
+                  lyapunovIdentity(sc, o.run),
+                  stabilityCondition(sc, o.run),
+                  structural.skew_symmetry,
+                  structural.coriolis_consistency,
+                  structural.mass_matrix_pd,
+                  gainPositivity(sc, o.run),
+                  convergence(sc, o.run),
+                  integratorAgreement(sc, o.run, agreement)};
+  for (const auto& p : o.properties) {
+    const auto e = sc.expect.find(p.id);
+    o.expected.push_back(e == sc.expect.end() ? "pass" : e->second);
+  }
+  return o;
+}
+
+}  // namespace
+
+CampaignOutcome runCampaign(const Campaign& campaign, unsigned threads) {
   double agreement = 1e-4;
   if (auto it = campaign.thresholds.find("integrator_agreement"); it != campaign.thresholds.end())
     if (auto v = it->second.find("tolerance_rad"); v != it->second.end()) agreement = v->second;
-  for (const Scenario& sc : campaign.scenarios) {
-    ScenarioOutcome o;
-    o.scenario = sc;
-    o.run = runScenario(sc);
-    if (!o.run.summary.failure.empty()) out.numerical_failure = true;
-    model::ChainOptions options;
-    options.base = sc.base;
-    options.tip = sc.tip;
-    const model::RobotModel robot(model::loadUrdfChain(sc.urdf, options));
-    const StructuralChecks structural = structuralChecks(sc, o.run, robot);
-    o.properties = {energyBound(sc, o.run),
-                    lyapunovIdentity(sc, o.run),
-                    stabilityCondition(sc, o.run),
-                    structural.skew_symmetry,
-                    structural.coriolis_consistency,
-                    structural.mass_matrix_pd,
-                    gainPositivity(sc, o.run),
-                    convergence(sc, o.run),
-                    integratorAgreement(sc, o.run, agreement)};
-    for (const auto& p : o.properties) {
-      const auto e = sc.expect.find(p.id);
-      o.expected.push_back(e == sc.expect.end() ? "pass" : e->second);
-      if (sc.role == "subject" && (p.pass ? "pass" : "fail") != o.expected.back()) out.verdict = "fail";
+  // Scenarios are independent (each builds its own model, controller and integrator), so they
+  // run on a small pool; every outcome lands in its own slot, so the result does not depend on
+  // the scheduling.
+  const std::size_t count = campaign.scenarios.size();
+  std::vector<ScenarioOutcome> outcomes(count);
+  std::vector<std::exception_ptr> errors(count);
+  std::atomic<std::size_t> next{0};
+  auto worker = [&] {
+    for (std::size_t i = next++; i < count; i = next++) {
+      try {
+        outcomes[i] = runOne(campaign.scenarios[i], agreement);
+      } catch (...) {
+        errors[i] = std::current_exception();
+      }
     }
+  };
+  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
+  std::vector<std::thread> pool;
+  for (unsigned k = 1; k < std::min<std::size_t>(threads, count); ++k) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);  // the first failing scenario in campaign order
+
+  CampaignOutcome out;
+  out.verdict = "pass";
+  for (auto& o : outcomes) {
+    if (!o.run.summary.failure.empty()) out.numerical_failure = true;
+    for (std::size_t i = 0; i < o.properties.size(); ++i)
+      if (o.scenario.role == "subject" && (o.properties[i].pass ? "pass" : "fail") != o.expected[i])
+        out.verdict = "fail";
     out.scenarios.push_back(std::move(o));
   }
   return out;

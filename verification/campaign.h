@@ -41,6 +41,8 @@ struct CampaignOutcome {
 // Runs every scenario and computes every property (ids in CONTRACT.md), with a second,
 // independent integration for integrator_agreement (rk4 at the control rate for sampled
 // control, cvode-adams for the continuous-time law, arkode-erk when the run itself is rk4).
-CampaignOutcome runCampaign(const Campaign& campaign);
+// Scenarios run in parallel on `threads` threads (0 = one per core); the outcome is the same
+// whatever the number.
+CampaignOutcome runCampaign(const Campaign& campaign, unsigned threads = 0);
 
 }  // namespace ecpd::verification

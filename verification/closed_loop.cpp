@@ -50,9 +50,9 @@ class ClosedLoopOde : public integrators::OdeSystem {
  public:
   ClosedLoopOde(const Scenario& sc, const model::RobotModel& plant,
                 const model::RobotModel& controller_model, controller::Controller& controller,
-                const StopModel& stops)
+                const StopModel& stops, bool integrate_budget)
       : sc_(sc), plant_(plant), controller_model_(controller_model), controller_(controller),
-        stops_(stops), n_(plant.dof()), budget_(controller.sampled()) {
+        stops_(stops), n_(plant.dof()), budget_(integrate_budget) {
     for (const auto& d : sc.disturbances) {
       Applied a;
       a.spec = &d;
@@ -315,11 +315,15 @@ RunResult runScenario(const Scenario& sc, const StopModel& stops) {
   nominal.checkJointVector(sc.q0, "initial.q");
 
   controller::Controller controller(controllerConfig(sc, nominal.chain()), nominal);
-  ClosedLoopOde ode(sc, plant, nominal, controller, stops);
-  const double dt = controller.sampled() ? controller.period() : 1e-3;  // output every 1 ms
-  std::unique_ptr<integrators::Integrator> integrator;
   const bool simbody_method = sc.method == integrators::Method::SimbodyRkm ||
                               sc.method == integrators::Method::SimbodyCpodes;
+  // The budget's quadratures ride along as extra ODE states: sampled control only (the
+  // continuous-time law's gains move inside the step), and not with Simbody's integrators,
+  // which integrate Simbody's (q, u) and nothing else.
+  const bool budgeted = controller.sampled() && !simbody_method;
+  ClosedLoopOde ode(sc, plant, nominal, controller, stops, budgeted);
+  const double dt = controller.sampled() ? controller.period() : 1e-3;  // output every 1 ms
+  std::unique_ptr<integrators::Integrator> integrator;
   if (simbody_method) {
     plant.impl().applied_forces = [&ode](double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                                          Eigen::VectorXd& tau, std::vector<model::PointForce>& forces) {
@@ -332,6 +336,7 @@ RunResult runScenario(const Scenario& sc, const StopModel& stops) {
 
   RunResult run;
   run.joints = nominal.chain().jointNames();
+  run.budgeted = budgeted;
   std::vector<double> y(ode.size(), 0.0);  // (q, q̇, budget quadratures)
   Eigen::Map<Eigen::VectorXd>(y.data(), n) = sc.q0;
   Eigen::Map<Eigen::VectorXd>(y.data() + n, n) = sc.qd0;

@@ -60,6 +60,7 @@ struct RunResult {
   std::vector<std::string> joints;
   std::vector<TraceRow> trace;
   RunSummary summary;
+  bool budgeted = false;  // TraceRow::budget and dV_flow were integrated (see runScenario)
 };
 
 // Joint-limit stops: a compliant spring-damper beyond each URDF position limit,

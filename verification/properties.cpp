@@ -66,6 +66,11 @@ PropertyResult lyapunovIdentity(const Scenario& sc, const RunResult& run) {
     p.detail = "not evaluated for the continuous-time law (no budget is integrated)";
     return p;
   }
+  if (!run.budgeted) {
+    p.detail = "not evaluated: " + integrators::toString(sc.method) +
+               " integrates Simbody's (q, u) only, so no power budget was integrated";
+    return p;
+  }
   double totals[kBudgetTerms] = {};
   double gain_jumps = 0.0, worst_abs = 0.0, worst_t = 0.0;
   long checked = 0;
