@@ -51,6 +51,7 @@ add_subdirectory(model)
 add_subdirectory(integrators)
 add_subdirectory(controller)
 add_subdirectory(verification)
+add_subdirectory(tuning)
 add_subdirectory(reports)
 add_subdirectory(apps)
 
