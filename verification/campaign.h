@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "verification/closed_loop.h"
+#include "verification/findings.h"
 #include "verification/properties.h"
 #include "verification/scenario.h"
 
@@ -19,6 +20,7 @@ struct Campaign {
   // Per-property thresholds overriding the defaults of properties.h, by property id:
   // integrator_agreement's tolerance_rad (default 1e-4 rad) is the one used so far.
   std::map<std::string, std::map<std::string, double>> thresholds;
+  std::vector<ClaimSpec> claims;  // the thesis's claims to check (findings.h)
 };
 
 // Scenario files are relative to the campaign file's folder; inline scenarios are allowed.
@@ -36,6 +38,8 @@ struct CampaignOutcome {
   std::string verdict;  // pass | fail
   std::vector<ScenarioOutcome> scenarios;
   bool numerical_failure = false;  // some integrator gave up (exit 3)
+  std::vector<Finding> findings;   // computed observations on the law (findings.h)
+  std::vector<ClaimCheck> claims;  // the campaign's claims, checked
 };
 
 // Runs every scenario and computes every property (ids in CONTRACT.md), with a second,
