@@ -37,13 +37,14 @@ std::string traceCsv(const verification::RunResult& run) {
 }
 
 std::string budgetCsv(const verification::RunResult& run) {
-  std::string out = "t,dV_flow,dV_gain";
+  std::string out = "t,dV_flow,dV_gain,dV_reference";
   for (int b = 0; b < verification::kBudgetTerms; ++b) out += std::string(",") + verification::budgetTermName(b);
   for (const auto& j : run.joints) out += ",tau_cmd_" + j;
   out += "\n";
   fmt::memory_buffer b;
   for (const auto& row : run.trace) {
-    fmt::format_to(std::back_inserter(b), "{:.10g},{:.10g},{:.10g}", row.t, row.dV_flow, row.dV_gain);
+    fmt::format_to(std::back_inserter(b), "{:.10g},{:.10g},{:.10g},{:.10g}", row.t, row.dV_flow, row.dV_gain,
+                   row.dV_reference);
     for (int k = 0; k < verification::kBudgetTerms; ++k) fmt::format_to(std::back_inserter(b), ",{:.10g}", row.budget[k]);
     for (int i = 0; i < row.tau_cmd.size(); ++i) fmt::format_to(std::back_inserter(b), ",{:.10g}", row.tau_cmd[i]);
     b.push_back('\n');

@@ -163,3 +163,37 @@ TEST(LyapunovIdentity, IsNotEvaluatedWhereTheIntegratorCarriesNoBudget) {
 
 }  // namespace
 }  // namespace ecpd::verification
+
+namespace ecpd::verification {
+namespace {
+
+// A reference step moves q_e, and V with it, while q, q̇ and the held gains stay: a jump the
+// budget's powers cannot account for. On a tick boundary it belongs to the next tick (as the
+// gain change does); strictly inside a tick it is the tick's dV_reference.
+TEST(LyapunovIdentity, AccountsForReferenceStepsOnAndBetweenTicks) {
+  for (const char* at : {"1.0", "1.0004"}) {
+    const Scenario sc = scenario("sim-adaptive-reference-step.yaml",
+                                 {"duration=1.3", std::string("reference.steps.0.t=") + at});
+    const RunResult run = runScenario(sc);
+    const PropertyResult p = lyapunovIdentity(sc, run);
+    EXPECT_TRUE(p.pass) << at << ": " << p.detail;
+    double jumps = 0.0;
+    for (const auto& row : run.trace) jumps += row.dV_reference;
+    if (std::string(at) == "1.0") {
+      EXPECT_EQ(jumps, 0.0);
+      // No crossing is invented at the step: the energy the tick ends with is against the
+      // reference it held (the peak stays under the limit).
+      EXPECT_LT(run.summary.peak_energy_J, sc.controller.law.energy_limit);
+      EXPECT_EQ(run.summary.time_over_limit_s, 0.0);
+    } else {
+      EXPECT_GT(std::abs(jumps), 1e-3);
+      // Negative twin: without the jump the identity no longer closes on that tick.
+      RunResult no_jump = run;
+      for (auto& row : no_jump.trace) row.dV_reference = 0.0;
+      EXPECT_FALSE(lyapunovIdentity(sc, no_jump).pass);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace ecpd::verification

@@ -5,8 +5,11 @@
 #include <thread>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -49,6 +52,63 @@ PropertyResult integratorAgreement(const Scenario& sc, const RunResult& run, dou
 
 }  // namespace
 
+namespace {
+
+// `claims`: the thesis's claims the report checks (findings.h has the entry's shape).
+std::vector<ClaimSpec> parseClaims(const YAML::Node& list, const Campaign& c, const std::string& path) {
+  if (!list.IsSequence()) throw InputError(fmt::format("{}: claims: expected a list of claims", path));
+  std::vector<ClaimSpec> out;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const YAML::Node n = list[i];
+    const std::string where = fmt::format("{}: claims[{}]", path, i);
+    if (!n.IsMap()) throw InputError(where + ": expected a mapping {claim, scenario, quantity, above|below|within, thesis, why}");
+    ClaimSpec k;
+    int conditions = 0;
+    for (const auto& kv : n) {
+      const std::string key = kv.first.as<std::string>();
+      const std::string field = where + "." + key;
+      auto number = [&](const YAML::Node& v) {
+        try {
+          const double x = v.as<double>();
+          if (std::isfinite(x)) return x;
+        } catch (const YAML::Exception&) {
+        }
+        throw InputError(field + ": expected a finite number");
+      };
+      auto text = [&] {
+        if (!kv.second.IsScalar()) throw InputError(field + ": expected text");
+        return kv.second.Scalar();
+      };
+      if (key == "claim") k.claim = text();
+      else if (key == "scenario") k.scenario = text();
+      else if (key == "quantity") k.quantity = text();
+      else if (key == "why") k.why = text();
+      else if (key == "thesis") k.thesis = number(kv.second);
+      else if (key == "above") k.op = key, k.lo = number(kv.second), ++conditions;
+      else if (key == "below") k.op = key, k.hi = number(kv.second), ++conditions;
+      else if (key == "within") {
+        if (!kv.second.IsSequence() || kv.second.size() != 2) throw InputError(field + ": expected [low, high]");
+        k.op = key, k.lo = number(kv.second[0]), k.hi = number(kv.second[1]), ++conditions;
+        if (k.lo > k.hi) throw InputError(field + ": expected low <= high");
+      } else {
+        throw InputError(field + ": unknown key (expected one of: claim, scenario, quantity, above, below, within, thesis, why)");
+      }
+    }
+    if (k.claim.empty()) throw InputError(where + ".claim: missing (the claim, in words)");
+    if (conditions != 1) throw InputError(where + ": expected exactly one of above, below, within");
+    const auto& q = claimQuantities();
+    if (std::find(q.begin(), q.end(), k.quantity) == q.end())
+      throw InputError(fmt::format("{}.quantity: '{}' is not one of: {}", where, k.quantity, fmt::join(q, ", ")));
+    const bool known = std::any_of(c.scenarios.begin(), c.scenarios.end(),
+                                   [&](const Scenario& sc) { return sc.name == k.scenario; });
+    if (!known) throw InputError(fmt::format("{}.scenario: '{}' is not a scenario of this campaign", where, k.scenario));
+    out.push_back(k);
+  }
+  return out;
+}
+
+}  // namespace
+
 Campaign loadCampaign(const std::string& path, const std::vector<std::string>& overrides) {
   std::ifstream in(path);
   if (!in) throw InputError(fmt::format("{}: cannot open the campaign file", path));
@@ -61,8 +121,8 @@ Campaign loadCampaign(const std::string& path, const std::vector<std::string>& o
   if (!root.IsMap()) throw InputError(fmt::format("{}: expected a mapping with name and scenarios", path));
   for (const auto& kv : root) {
     const std::string key = kv.first.as<std::string>();
-    if (key != "name" && key != "scenarios" && key != "thresholds")
-      throw InputError(fmt::format("{}: {}: unknown key (expected one of: name, scenarios, thresholds)", path, key));
+    if (key != "name" && key != "scenarios" && key != "thresholds" && key != "claims")
+      throw InputError(fmt::format("{}: {}: unknown key (expected one of: name, scenarios, thresholds, claims)", path, key));
   }
   Campaign c;
   c.source = path;
@@ -92,6 +152,7 @@ Campaign loadCampaign(const std::string& path, const std::vector<std::string>& o
         }
       }
   }
+  if (const YAML::Node claims = root["claims"]) c.claims = parseClaims(claims, c, path);
   return c;
 }
 
@@ -161,6 +222,8 @@ CampaignOutcome runCampaign(const Campaign& campaign, unsigned threads) {
         out.verdict = "fail";
     out.scenarios.push_back(std::move(o));
   }
+  out.findings = computeFindings(out.scenarios);
+  out.claims = checkClaims(campaign.claims, out.scenarios);
   return out;
 }
 

@@ -60,6 +60,7 @@ class ClosedLoopOde : public integrators::OdeSystem {
       a.direction = d.world_direction;
       applied_.push_back(a);
     }
+    q_ref_held_ = sc.q_ref;
     tau_held_ = Eigen::VectorXd::Zero(n_);
     kp_held_ = Eigen::VectorXd::Zero(n_);
     kd_held_ = Eigen::VectorXd::Zero(n_);
@@ -83,7 +84,7 @@ class ClosedLoopOde : public integrators::OdeSystem {
   }
 
   // The budget's powers (W) at (t, q, q̇); see BudgetTerm.
-  void powers(double t, const Eigen::Ref<const Eigen::VectorXd>& q,
+  void powers(double, const Eigen::Ref<const Eigen::VectorXd>& q,
               const Eigen::Ref<const Eigen::VectorXd>& qd,
               const std::vector<model::PointForce>& forces, double* P) const {
     Eigen::VectorXd G_ctrl, G_plant;
@@ -91,7 +92,7 @@ class ClosedLoopOde : public integrators::OdeSystem {
     controller_model_.gravityAndKineticEnergy(q, qd, G_ctrl, T);
     if (&plant_ == &controller_model_) G_plant = G_ctrl;
     else plant_.gravityAndKineticEnergy(q, qd, G_plant, T);
-    const Eigen::VectorXd qe = controller_.positionError(q, sc_.referenceAt(t));
+    const Eigen::VectorXd qe = controller_.positionError(q, q_ref_held_);
     const Eigen::VectorXd tau_now = -kp_held_.cwiseProduct(qe) - kd_held_.cwiseProduct(qd) + G_ctrl;
     P[kDamping] = -qd.dot(kd_held_.cwiseProduct(qd));
     P[kGravity] = qd.dot(G_ctrl - G_plant);
@@ -108,7 +109,7 @@ class ClosedLoopOde : public integrators::OdeSystem {
   void appliedForces(double t, const Eigen::Ref<const Eigen::VectorXd>& q,
                      const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::VectorXd& tau,
                      std::vector<model::PointForce>& forces) const {
-    tau = controller_.sampled() ? tau_held_ : controller_.evaluate(q, qd, sc_.referenceAt(t)).tau;
+    tau = controller_.sampled() ? tau_held_ : controller_.evaluate(q, qd, q_ref_held_).tau;
     tau += passiveTorques(q, qd);
     forces = pointForces(t);
   }
@@ -119,12 +120,17 @@ class ClosedLoopOde : public integrators::OdeSystem {
     g[0] = energy(t, q, qd) - sc_.controller.law.energy_limit;
   }
 
-  double energy(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const {
-    if (!controller_.sampled()) {
-      const auto u = controller_.evaluate(q, qd, sc_.referenceAt(t));
-      return plant_.kineticEnergy(q, qd) + u.U;
-    }
-    const Eigen::VectorXd qe = controller_.positionError(q, sc_.referenceAt(t));
+  double energy(double, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const {
+    return energyAgainst(q_ref_held_, q, qd);
+  }
+  // The reference over the segment about to be integrated: constant between switches, and
+  // held up to the segment's end even when a step falls exactly there (that step belongs to
+  // the next segment, as the next tick's gain change does).
+  void holdReference(const Eigen::VectorXd& q_ref) { q_ref_held_ = q_ref; }
+  // L with the held gains against a given reference (a tick's end sees the reference it held).
+  double energyAgainst(const Eigen::VectorXd& q_ref, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const {
+    if (!controller_.sampled()) return plant_.kineticEnergy(q, qd) + controller_.evaluate(q, qd, q_ref).U;
+    const Eigen::VectorXd qe = controller_.positionError(q, q_ref);
     return plant_.kineticEnergy(q, qd) + 0.5 * qe.dot(kp_held_.cwiseProduct(qe));
   }
 
@@ -228,7 +234,7 @@ class ClosedLoopOde : public integrators::OdeSystem {
   int n_;
   bool budget_;
   std::vector<Applied> applied_;
-  Eigen::VectorXd tau_held_, tau_cmd_held_, kp_held_, kd_held_;
+  Eigen::VectorXd tau_held_, tau_cmd_held_, kp_held_, kd_held_, q_ref_held_;
 };
 
 std::vector<double> switchTimesOf(const Scenario& sc) {
@@ -405,7 +411,14 @@ RunResult runScenario(const Scenario& sc, const StopModel& stops) {
       for (std::size_t i = 0; i + 1 < stops_here.size(); ++i) {
         if (controller.sampled() || i > 0 || std::binary_search(switches.begin(), switches.end(), t))
           integrator->reset(stops_here[i], y);
-        if (i > 0) ode.fixDirections(stops_here[i], Eigen::Map<const Eigen::VectorXd>(y.data(), n));
+        if (i > 0) {
+          const Eigen::Map<const Eigen::VectorXd> q_s(y.data(), n), qd_s(y.data() + n, n);
+          ode.fixDirections(stops_here[i], q_s);
+          if (ode.budgeted())  // V jumps with q_ref at a reference step inside the tick
+            run.trace.back().dV_reference += ode.energyAgainst(sc.referenceAt(stops_here[i]), q_s, qd_s) -
+                                             ode.energy(stops_here[i], q_s, qd_s);
+        }
+        ode.holdReference(sc.referenceAt(stops_here[i]));
         crossings.clear();
         y = integrator->advanceTo(stops_here[i + 1], &crossings);
         for (const auto& c : crossings) run.summary.limit_crossings_s.push_back(c.t);
@@ -419,6 +432,8 @@ RunResult runScenario(const Scenario& sc, const StopModel& stops) {
                                         integrators::toString(sc.method), t, t_next);
       break;
     }
+    // The energy the tick ends with: against the reference it held (a step at t_next is the
+    // next tick's, like its gain change).
     L_before_tick = ode.energy(t_next, Eigen::Map<const Eigen::VectorXd>(y.data(), n),
                                Eigen::Map<const Eigen::VectorXd>(y.data() + n, n));
     // V's change over the tick with the gains held, and the budget that should account for

@@ -41,6 +41,9 @@ struct TraceRow {
   double dV_flow = 0;
   double budget[kBudgetTerms] = {};
   double dV_gain = 0;       // the jump of V at this tick, ½ q_eᵀ (K_p − K_p,previous) q_e
+  // The jumps of V at reference steps strictly inside the tick (part of dV_flow): q_e jumps
+  // with q_ref while q, q̇ and the held gains do not. A step on the next tick is not in it.
+  double dV_reference = 0;
 };
 
 struct RunSummary {

@@ -72,16 +72,13 @@ PropertyResult lyapunovIdentity(const Scenario& sc, const RunResult& run) {
     return p;
   }
   double totals[kBudgetTerms] = {};
-  double gain_jumps = 0.0, worst_abs = 0.0, worst_t = 0.0;
+  double gain_jumps = 0.0, reference_jumps = 0.0, worst_abs = 0.0, worst_t = 0.0;
   long checked = 0;
-  const double dt = 1.0 / sc.controller.rate_hz;
   for (std::size_t k = 0; k + 1 < run.trace.size(); ++k) {
     const TraceRow& row = run.trace[k];
     gain_jumps += run.trace[k + 1].dV_gain;
-    bool step_inside = false;
-    for (const auto& st : sc.reference_steps) step_inside |= st.t > row.t && st.t < row.t + dt;
-    if (step_inside) continue;
-    double sum = 0.0, scale = std::abs(row.dV_flow);
+    double sum = row.dV_reference, scale = std::abs(row.dV_flow) + std::abs(row.dV_reference);
+    reference_jumps += row.dV_reference;
     for (int b = 0; b < kBudgetTerms; ++b) {
       sum += row.budget[b];
       scale += std::abs(row.budget[b]);
@@ -106,8 +103,9 @@ PropertyResult lyapunovIdentity(const Scenario& sc, const RunResult& run) {
     terms += fmt::format("{}{} {:.4g} J", b ? ", " : "", budgetTermName(b), totals[b]);
   p.detail = fmt::format("over {} ticks the largest |ΔV − Σ budget| is {:.3g} times its tolerance "
                          "(1e4·rtol of the tick's Σ|terms| + 100·atol; {:.3g} J at t = {:.3f} s). "
-                         "Totals over the run: {}; gain changes ½q_eᵀΔK_p q_e {:.4g} J",
-                         checked, p.value, worst_abs, worst_t, terms, gain_jumps);
+                         "Totals over the run: {}; gain changes ½q_eᵀΔK_p q_e {:.4g} J; reference steps "
+                         "inside ticks {:.4g} J",
+                         checked, p.value, worst_abs, worst_t, terms, gain_jumps, reference_jumps);
   return p;
 }
 
