@@ -2,4 +2,4 @@ find_package(yaml-cpp REQUIRED)
 add_library(ecpd_verification dynamics_properties.cpp scenario.cpp closed_loop.cpp properties.cpp campaign.cpp findings.cpp)
 target_link_libraries(ecpd_verification
   PUBLIC ecpd_model ecpd_controller ecpd_integrators Eigen3::Eigen
-  PRIVATE yaml-cpp fmt::fmt)
+  PUBLIC yaml-cpp PRIVATE fmt::fmt)

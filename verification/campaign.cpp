@@ -1,4 +1,5 @@
 #include "verification/campaign.h"
+#include "verification/scenario_list.h"
 
 #include <atomic>
 #include <exception>
@@ -109,6 +110,24 @@ std::vector<ClaimSpec> parseClaims(const YAML::Node& list, const Campaign& c, co
 
 }  // namespace
 
+std::vector<Scenario> scenarioList(const YAML::Node& list, const std::string& path, const std::string& key,
+                                   const std::vector<std::string>& overrides) {
+  if (!list || !list.IsSequence() || list.size() == 0)
+    throw InputError(fmt::format("{}: {}: expected a non-empty list of scenario files or scenarios", path, key));
+  const auto folder = std::filesystem::path(path).parent_path();
+  std::vector<Scenario> out;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    if (list[i].IsScalar()) {
+      out.push_back(loadScenario((folder / list[i].Scalar()).string(), overrides));
+    } else if (list[i].IsMap()) {
+      out.push_back(parseScenario(dump(list[i]), fmt::format("{}: {}[{}]", path, key, i), overrides));
+    } else {
+      throw InputError(fmt::format("{}: {}[{}]: expected a file name or a scenario", path, key, i));
+    }
+  }
+  return out;
+}
+
 Campaign loadCampaign(const std::string& path, const std::vector<std::string>& overrides) {
   std::ifstream in(path);
   if (!in) throw InputError(fmt::format("{}: cannot open the campaign file", path));
@@ -127,19 +146,7 @@ Campaign loadCampaign(const std::string& path, const std::vector<std::string>& o
   Campaign c;
   c.source = path;
   c.name = root["name"] ? root["name"].as<std::string>() : std::filesystem::path(path).stem().string();
-  const YAML::Node list = root["scenarios"];
-  if (!list || !list.IsSequence() || list.size() == 0)
-    throw InputError(fmt::format("{}: scenarios: expected a non-empty list of scenario files or scenarios", path));
-  const auto folder = std::filesystem::path(path).parent_path();
-  for (std::size_t i = 0; i < list.size(); ++i) {
-    if (list[i].IsScalar()) {
-      c.scenarios.push_back(loadScenario((folder / list[i].Scalar()).string(), overrides));
-    } else if (list[i].IsMap()) {
-      c.scenarios.push_back(parseScenario(dump(list[i]), fmt::format("{}: scenarios[{}]", path, i), overrides));
-    } else {
-      throw InputError(fmt::format("{}: scenarios[{}]: expected a file name or a scenario", path, i));
-    }
-  }
+  c.scenarios = scenarioList(root["scenarios"], path, "scenarios", overrides);
   if (const YAML::Node t = root["thresholds"]) {
     if (!t.IsMap()) throw InputError(fmt::format("{}: thresholds: expected a mapping property: {{name: value}}", path));
     for (const auto& prop : t)

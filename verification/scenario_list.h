@@ -1,0 +1,18 @@
+#pragma once
+// A YAML list of scenarios, each a file (relative to the listing file's folder) or written
+// inline: the `scenarios` of a campaign, the `training` and `validation` of a tuning file.
+#include <yaml-cpp/yaml.h>
+
+#include <string>
+#include <vector>
+
+#include "verification/scenario.h"
+
+namespace ecpd::verification {
+
+// `path` is the listing file, `key` the list's field name (for messages). Throws InputError
+// naming the file and the entry.
+std::vector<Scenario> scenarioList(const YAML::Node& list, const std::string& path, const std::string& key,
+                                   const std::vector<std::string>& overrides = {});
+
+}  // namespace ecpd::verification
