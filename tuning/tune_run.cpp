@@ -1,0 +1,103 @@
+#include "tuning/tune_run.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <exception>
+#include <thread>
+
+#include "tuning/scenario_problem.h"
+
+namespace ecpd::tuning {
+namespace {
+
+// Runs every scenario (in parallel, results in order).
+std::vector<verification::RunResult> runAll(const std::vector<verification::Scenario>& scenarios, unsigned threads) {
+  std::vector<verification::RunResult> out(scenarios.size());
+  std::vector<std::exception_ptr> errors(scenarios.size());
+  std::atomic<std::size_t> next{0};
+  auto worker = [&] {
+    for (std::size_t i = next++; i < scenarios.size(); i = next++) {
+      try {
+        out[i] = verification::runScenario(scenarios[i]);
+      } catch (...) {
+        errors[i] = std::current_exception();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned k = 1; k < std::min<std::size_t>(threads, scenarios.size()); ++k) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+  return out;
+}
+
+}  // namespace
+
+TuneOutcome runTuning(const TuningSpec& spec, unsigned threads) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
+  TuneOutcome out;
+  std::vector<bool> reachable;
+  for (const auto& sc : spec.training) {
+    out.feasibility.push_back(checkFeasibility(sc));
+    reachable.push_back(out.feasibility.back().reachable);
+  }
+
+  // The start point, on every scenario: the "before" of the report, and the objective's
+  // normalisation on the training set.
+  std::vector<verification::Scenario> all = spec.training;
+  all.insert(all.end(), spec.validation.begin(), spec.validation.end());
+  const std::vector<double> x0 = startOf(spec);
+  std::vector<verification::Scenario> before_scenarios;
+  for (const auto& sc : all) before_scenarios.push_back(withParameters(sc, spec, x0));
+  const std::vector<verification::RunResult> before = runAll(before_scenarios, threads);
+  out.simulations += before.size();
+  std::vector<std::vector<double>> at_start;
+  for (std::size_t k = 0; k < spec.training.size(); ++k)
+    at_start.push_back(measuresOf(before_scenarios[k], before[k], spec.smooth_max_sharpness));
+
+  const ScenarioTuningProblem problem(spec, reachable, at_start);
+  out.parameters = parametersOf(spec);
+  out.constraints = problem.constraintSpecs();
+  TunerOptions options;
+  options.max_iterations = spec.max_iterations;
+  options.max_wall_s = spec.max_wall_s;
+  options.threads = threads;
+  // One run's measures are accurate to about 100·rtol, not rtol: the integrator restarts at
+  // every disturbance switch and the smooth maxima sum thousands of samples (measured: the
+  // finite-difference noise of the peak energy at rtol 1e-8 is ~1e-7 J). The step follows.
+  double rtol = 0.0;
+  for (const auto& sc : spec.training) rtol = std::max(rtol, sc.tolerances.rtol);
+  options.function_relative_error = std::max(100.0 * rtol, 1e-10);
+  options.tolerance = 1e-4;  // the objective is a sum of O(1) normalised terms
+  options.constraint_tolerance = 1e-4 * spec.training.front().controller.law.energy_limit;
+  out.result = tune(problem, out.parameters, out.constraints, options);
+  out.simulations += out.result.case_evaluations;
+  out.optimizer_succeeded = out.result.success;
+  out.tuned = out.optimizer_succeeded ? out.result.x_final : out.result.x_best;
+
+  // Re-verify: every property, training and validation, with the tuned parameters.
+  out.campaign.name = spec.name + " (tuned)";
+  out.campaign.source = spec.source;
+  for (const auto& sc : all) out.campaign.scenarios.push_back(withParameters(sc, spec, out.tuned));
+  out.verification = verification::runCampaign(out.campaign, threads);
+  out.simulations += 2 * out.campaign.scenarios.size();  // each run and its integrator_agreement twin
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    ScenarioComparison c;
+    c.scenario = all[k].name;
+    c.set = k < spec.training.size() ? "training" : "validation";
+    c.energy_limit_J = all[k].controller.law.energy_limit;
+    c.before = before[k];
+    c.after = out.verification.scenarios[k].run;
+    out.comparisons.push_back(std::move(c));
+  }
+  out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return out;
+}
+
+}  // namespace ecpd::tuning
