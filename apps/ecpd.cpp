@@ -14,6 +14,7 @@
 #include "reports/model_report.h"
 #include "reports/simulation_output.h"
 #include "reports/verification_output.h"
+#include "reports/verification_report.h"
 #include "verification/campaign.h"
 #include "verification/closed_loop.h"
 #include "verification/scenario.h"
@@ -152,6 +153,25 @@ int runVerify(const VerifyArgs& args) {
   return outcome.verdict == "pass" ? 0 : 1;
 }
 
+struct ReportArgs {
+  std::string dir;
+  unsigned threads = 0;
+};
+
+void addReportCommand(CLI::App& app, ReportArgs& args) {
+  CLI::App* cmd = app.add_subcommand(
+      "report", "Rebuild DIR/report.html of an earlier `ecpd verify` from DIR's files alone");
+  cmd->add_option("dir", args.dir, "the output folder of ecpd verify (verification.json, one folder per scenario)")
+      ->required();
+  cmd->add_option("--threads", args.threads, "threads drawing the panels (0 = one per core)")->capture_default_str();
+}
+
+int runReport(const ReportArgs& args) {
+  ecpd::reports::writeReportFromDirectory(args.dir, args.threads);
+  std::cout << fmt::format("wrote {}/report.html\n", args.dir);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -164,6 +184,8 @@ int main(int argc, char** argv) {
   addSimulateCommand(app, simulate_args);
   VerifyArgs verify_args;
   addVerifyCommand(app, verify_args);
+  ReportArgs report_args;
+  addReportCommand(app, report_args);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -174,6 +196,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("model")) return runModel(model_args);
     if (app.got_subcommand("simulate")) return runSimulate(simulate_args);
     if (app.got_subcommand("verify")) return runVerify(verify_args);
+    if (app.got_subcommand("report")) return runReport(report_args);
   } catch (const ecpd::InputError& e) {
     std::cerr << "ecpd: " << e.what() << "\n";
     return 2;

@@ -42,4 +42,14 @@ void prepareOutputDirectory(const std::string& dir) {
     throw InputError(fmt::format("--out {}: the folder is not writable ({})", dir, std::strerror(errno)));
 }
 
+void requireWritableDirectory(const std::string& dir) {
+  std::error_code ec;
+  if (!std::filesystem::exists(dir, ec))
+    throw InputError(fmt::format("{}: no such folder (expected the output folder of ecpd verify)", dir));
+  if (!std::filesystem::is_directory(dir, ec))
+    throw InputError(fmt::format("{}: is not a folder (expected the output folder of ecpd verify)", dir));
+  if (::access(dir.c_str(), W_OK | X_OK) != 0)
+    throw InputError(fmt::format("{}: the folder is not writable ({})", dir, std::strerror(errno)));
+}
+
 }  // namespace ecpd::reports

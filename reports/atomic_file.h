@@ -12,4 +12,8 @@ void writeFileAtomically(const std::string& path, const std::string& content);
 // done. Throws InputError naming the folder and the reason.
 void prepareOutputDirectory(const std::string& dir);
 
+// Checks that `dir` exists, is a folder and is writable (it is not created: it holds the
+// inputs of `ecpd report`). Throws InputError naming the folder and the reason.
+void requireWritableDirectory(const std::string& dir);
+
 }  // namespace ecpd::reports

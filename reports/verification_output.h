@@ -1,6 +1,6 @@
 #pragma once
-// verification.json, a verdict-table report.html, and one folder per scenario (trace.csv,
-// summary.json) for `ecpd verify` (CONTRACT.md).
+// verification.json, one folder per scenario (trace.csv, budget.csv, summary.json) and the
+// report.html built from them, for `ecpd verify` (CONTRACT.md).
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -10,9 +10,9 @@ namespace ecpd::reports {
 
 nlohmann::json verificationJson(const verification::Campaign& campaign,
                                 const verification::CampaignOutcome& outcome);
-// The report as a self-contained HTML page: the verdict table, provenance, then `panels`
-// (each scenario's figures, inline SVG drawn by gnuplot).
-std::string verdictHtml(const nlohmann::json& verification, const std::string& panels);
+// Writes DIR/<scenario>/{trace.csv, budget.csv, summary.json}, then DIR/verification.json
+// (each atomically), then DIR/report.html built from those files alone
+// (verification_report.h, the code path of `ecpd report DIR`).
 void writeVerification(const std::string& dir, const verification::Campaign& campaign,
                        const verification::CampaignOutcome& outcome);
 

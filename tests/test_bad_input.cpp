@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "tests/urdf_writer.h"
@@ -208,6 +209,106 @@ TEST_F(BadInput, VerifyRefusesABadCampaignBeforeRunning) {
                  "missing.yaml: cannot open the scenario file");
   EXPECT_FALSE(fs::exists(out + "/verification.json"));
   expectRejected("verify " + (dir_ / "absent.yaml").string(), "absent.yaml: cannot open the campaign file");
+}
+
+// `ecpd report DIR` reads only DIR's files; each bad one is one line naming it, and report.html
+// is not written (or is left as it was).
+TEST_F(BadInput, ReportRefusesBadFilesAndWritesNothing) {
+  const std::string campaign = write("tiny.yaml", R"(name: tiny
+scenarios:
+  - name: probe
+    controller: {type: adaptive, rate_hz: 1000}
+    initial: {q: [0.2, -0.8, 0.3, -1.0, 0.2, 0.1, 0.0]}
+    disturbances:
+      - {type: force, link: arm_right_4_link, direction: {tangent_of: arm_right_2_joint}, magnitude: 8, start: 0.1, end: 0.2}
+    duration: 0.2
+)");
+  const fs::path good = dir_ / "verified";
+  const ProgramRun verify = ecpd("verify " + campaign + " --out " + good.string());
+  ASSERT_TRUE(verify.exit_code == 0 || verify.exit_code == 1) << verify.err;
+  ASSERT_TRUE(fs::exists(good / "report.html"));
+  // The positive twin: the intact folder is accepted and its report rebuilt.
+  fs::remove(good / "report.html");
+  const ProgramRun ok = ecpd("report " + good.string());
+  EXPECT_EQ(ok.exit_code, 0) << ok.err;
+  EXPECT_EQ(ok.err, "");
+  EXPECT_TRUE(fs::exists(good / "report.html"));
+
+  // Each case edits a fresh copy, without its report.html.
+  int copies = 0;
+  auto copy = [&] {
+    const fs::path c = dir_ / ("copy" + std::to_string(++copies));
+    fs::copy(good, c, fs::copy_options::recursive);
+    fs::remove(c / "report.html");
+    return c;
+  };
+  auto rejected = [&](const fs::path& c, const std::string& expected) {
+    expectRejected("report " + c.string(), expected);
+    EXPECT_FALSE(fs::exists(c / "report.html")) << expected;
+  };
+  expectRejected("report " + (dir_ / "absent").string(), "absent: no such folder");
+  expectRejected("report " + write("plain_file", "x"), "plain_file: is not a folder");
+
+  fs::path c = copy();
+  fs::remove(c / "verification.json");
+  rejected(c, c.string() + "/verification.json: cannot open the file");
+  c = copy();
+  std::ofstream(c / "verification.json") << "{\"verdict\": \"pass\", ";
+  rejected(c, c.string() + "/verification.json: not valid JSON");
+  c = copy();
+  {
+    nlohmann::json v = nlohmann::json::parse(slurp(c / "verification.json"));
+    v["scenarios"][0].erase("figure_joint");
+    std::ofstream(c / "verification.json") << v.dump(2);
+  }
+  rejected(c, "verification.json: scenarios[0].figure_joint: missing, expected a string");
+  c = copy();
+  {
+    nlohmann::json v = nlohmann::json::parse(slurp(c / "verification.json"));
+    v["properties"][0]["value"] = "high";
+    std::ofstream(c / "verification.json") << v.dump(2);
+  }
+  rejected(c, "verification.json: properties[0].value: is string, expected a number or null");
+  c = copy();
+  fs::remove_all(c / "probe");
+  rejected(c, c.string() + "/probe: no such folder");
+  c = copy();
+  fs::remove(c / "probe" / "budget.csv");
+  rejected(c, c.string() + "/probe/budget.csv: cannot open the file");
+  c = copy();
+  std::ofstream(c / "probe" / "summary.json") << "{\"scenario\": \"probe\"}";
+  rejected(c, "probe/summary.json: energy_limit_J: missing, expected a number");
+  // A malformed row of trace.csv: a field that is not a number, then a row one field short.
+  c = copy();
+  {
+    std::string text = slurp(c / "probe" / "trace.csv");
+    const std::size_t row3 = text.find('\n', text.find('\n', text.find('\n') + 1) + 1) + 1;  // line 4
+    text.replace(row3, text.find(',', row3) - row3, "0.0x3");
+    std::ofstream(c / "probe" / "trace.csv") << text;
+  }
+  rejected(c, c.string() + "/probe/trace.csv: line 4: column 't' is '0.0x3', expected a number");
+  c = copy();
+  {
+    std::string text = slurp(c / "probe" / "trace.csv");
+    const std::size_t row1_end = text.find('\n', text.find('\n') + 1);
+    text.erase(text.rfind(',', row1_end), row1_end - text.rfind(',', row1_end));
+    std::ofstream(c / "probe" / "trace.csv") << text;
+  }
+  rejected(c, "probe/trace.csv: line 2: 55 fields, expected 56 (one per header column)");
+  // A column missing from the header.
+  c = copy();
+  {
+    std::string text = slurp(c / "probe" / "budget.csv");
+    text.replace(text.find(",dV_gain,"), 9, ",dV_gains,");
+    std::ofstream(c / "probe" / "budget.csv") << text;
+  }
+  rejected(c, "probe/budget.csv: no column 'dV_gain' in the header");
+  // An existing report.html is left untouched by a refused rebuild.
+  c = copy();
+  std::ofstream(c / "report.html") << "earlier";
+  std::ofstream(c / "probe" / "trace.csv") << "t,q\n0,1,2\n";
+  expectRejected("report " + c.string(), "probe/trace.csv: line 2: 3 fields, expected 2");
+  EXPECT_EQ(slurp(c / "report.html"), "earlier");
 }
 
 TEST_F(BadInput, UnknownFlag) {
