@@ -94,8 +94,10 @@ class Field {
 };
 
 json readJson(const std::string& path, const std::string& expected) {
+  std::error_code ec;
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(fmt::format("{}: cannot open the file (expected {})", path, expected));
+  if (!std::filesystem::is_regular_file(path, ec) || !in)
+    throw InputError(fmt::format("{}: cannot open the file (expected {})", path, expected));
   std::stringstream text;
   text << in.rdbuf();
   try {
@@ -297,23 +299,24 @@ ScenarioFigures loadFigures(const std::string& dir, const Field& entry) {
   return fig;
 }
 
-// Every panel as SVG, in order, drawn on up to `threads` threads (each call runs its own
-// gnuplot in its own temporary folder). The first failure in panel order is rethrown.
-std::vector<std::string> drawAll(const std::vector<const Panel*>& panels, unsigned threads) {
-  std::vector<std::string> svg(panels.size());
-  std::vector<std::exception_ptr> failure(panels.size());
+// Each scenario's panels as SVG, one gnuplot process per scenario, the scenarios spread over
+// up to `threads` threads; results in their scenario's slot, so the order never depends on
+// timing. The first failure in scenario order is rethrown.
+std::vector<std::vector<std::string>> drawAll(const std::vector<ScenarioFigures>& figures, unsigned threads) {
+  std::vector<std::vector<std::string>> svg(figures.size());
+  std::vector<std::exception_ptr> failure(figures.size());
   std::atomic<std::size_t> next{0};
   auto work = [&] {
-    for (std::size_t k = next++; k < panels.size(); k = next++) {
+    for (std::size_t k = next++; k < figures.size(); k = next++) {
       try {
-        svg[k] = plotSvg(*panels[k]);
+        svg[k] = plotSvgs(figures[k].panels);
       } catch (...) {
         failure[k] = std::current_exception();
       }
     }
   };
   if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
-  threads = static_cast<unsigned>(std::min<std::size_t>(threads, panels.size()));
+  threads = static_cast<unsigned>(std::min<std::size_t>(threads, figures.size()));
   if (threads <= 1) {
     work();
   } else {
@@ -361,20 +364,17 @@ std::string reportFromDirectory(const std::string& dir, unsigned threads) {
   const Field root(&v, "", file);
   std::vector<ScenarioFigures> figures;
   for (const Field& entry : root["scenarios"].items()) figures.push_back(loadFigures(dir, entry));
-  std::vector<const Panel*> all;
-  for (const auto& f : figures)
-    for (const auto& p : f.panels) all.push_back(&p);
-  const std::vector<std::string> svg = drawAll(all, threads);
+  const std::vector<std::vector<std::string>> svg = drawAll(figures, threads);
   std::string panels;
-  std::size_t k = 0;
-  for (const auto& f : figures) {
+  for (std::size_t k = 0; k < figures.size(); ++k) {
+    const ScenarioFigures& f = figures[k];
     if (f.panels.empty()) {
       panels += "<p>(no trace)</p>";
       continue;
     }
     panels += fmt::format("<h2 id=\"{0}\">{0}</h2><p>{1}; figures for {2}; pushes shaded.</p>\n<div class=\"panels\">",
                           escape(f.name), escape(f.source), escape(f.joint));
-    for (std::size_t i = 0; i < f.panels.size(); ++i) panels += "<div class=\"panel\">" + svg[k++] + "</div>\n";
+    for (std::size_t i = 0; i < f.panels.size(); ++i) panels += "<div class=\"panel\">" + svg[k][i] + "</div>\n";
     panels += "</div>\n";
   }
   return verdictHtml(v, panels, file);
