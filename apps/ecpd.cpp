@@ -15,6 +15,9 @@
 #include "reports/simulation_output.h"
 #include "reports/verification_output.h"
 #include "reports/verification_report.h"
+#include "reports/tuning_output.h"
+#include "tuning/tuning_spec.h"
+#include "tuning/tune_run.h"
 #include "verification/campaign.h"
 #include "verification/closed_loop.h"
 #include "verification/scenario.h"
@@ -172,6 +175,42 @@ int runReport(const ReportArgs& args) {
   return 0;
 }
 
+struct TuneArgs {
+  std::string file;
+  std::string out = "out/tune";
+};
+
+void addTuneCommand(CLI::App& app, TuneArgs& args) {
+  CLI::App* cmd = app.add_subcommand(
+      "tune", "Tune the law's parameters with Ipopt on the training scenarios, then re-verify on training and validation");
+  cmd->add_option("tuning", args.file, "tuning file (YAML), e.g. scenarios/tune-thesis.yaml")->required();
+  cmd->add_option("--out", args.out, "output folder")->capture_default_str();
+}
+
+int runTune(const TuneArgs& args) {
+  using namespace ecpd;
+  const tuning::TuningSpec spec = tuning::loadTuningSpec(args.file);
+  reports::prepareOutputDirectory(args.out);
+  const tuning::TuneOutcome outcome = tuning::runTuning(spec);
+  reports::writeTuning(args.out, spec, outcome);
+  for (const auto& f : outcome.feasibility) std::cout << "feasibility: " << f.message << "\n";
+  std::cout << fmt::format("{}: Ipopt {} after {} iterations; objective {:.6g} -> {:.6g}; re-verification {}; "
+                           "{} simulations, {:.1f} s; wrote {}/tuned.yaml, {}/tuning.json and {}/report.html\n",
+                           spec.name, outcome.result.status, outcome.result.iterations, outcome.result.objective_start,
+                           outcome.optimizer_succeeded ? outcome.result.objective_final : outcome.result.objective_best,
+                           outcome.verification.verdict, outcome.simulations, outcome.wall_s, args.out, args.out, args.out);
+  if (!outcome.optimizer_succeeded) {
+    std::cerr << "ecpd: the optimization did not succeed: Ipopt " << outcome.result.status << ": "
+              << outcome.result.message << " (the best point found is in tuned.yaml and tuning.json)\n";
+    return 3;
+  }
+  if (outcome.verification.numerical_failure) {
+    std::cerr << "ecpd: numerical failure in the re-verification (see verification/*/summary.json)\n";
+    return 3;
+  }
+  return outcome.verification.verdict == "pass" ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -184,6 +223,8 @@ int main(int argc, char** argv) {
   addSimulateCommand(app, simulate_args);
   VerifyArgs verify_args;
   addVerifyCommand(app, verify_args);
+  TuneArgs tune_args;
+  addTuneCommand(app, tune_args);
   ReportArgs report_args;
   addReportCommand(app, report_args);
   try {
@@ -196,6 +237,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("model")) return runModel(model_args);
     if (app.got_subcommand("simulate")) return runSimulate(simulate_args);
     if (app.got_subcommand("verify")) return runVerify(verify_args);
+    if (app.got_subcommand("tune")) return runTune(tune_args);
     if (app.got_subcommand("report")) return runReport(report_args);
   } catch (const ecpd::InputError& e) {
     std::cerr << "ecpd: " << e.what() << "\n";

@@ -293,6 +293,20 @@ ScenarioFigures loadFigures(const std::string& dir, const Field& entry) {
     }
     integrated.series.push_back(std::move(s_g));
   }
+  // Reference steps inside a tick move V by themselves (q_e jumps); shown where there are any.
+  if (const std::vector<double>& jump = budget.column("dV_reference");
+      std::any_of(jump.begin(), jump.end(), [](double v) { return v != 0.0; })) {
+    Series s_r{"reference steps", {}, "lines"};
+    double sum = 0.0;
+    for (std::size_t i = 0, next = 0; i < n && next < rows.size(); ++i) {
+      if (i == rows[next]) {
+        s_r.y.push_back(sum);
+        ++next;
+      }
+      sum += jump[i];
+    }
+    integrated.series.push_back(std::move(s_r));
+  }
   fig.panels.push_back(std::move(integrated));
   fig.panels.push_back({"Lyapunov function V (eq. 4.7)", "t (s)", "J", t,
                         {series("V", trace.column("V")), constant("L_lim", limit)}, pushes});

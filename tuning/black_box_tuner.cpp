@@ -184,6 +184,25 @@ class TunerNlp : public Ipopt::TNLP {
     return true;
   }
 
+  // Ipopt's steps and tolerances are in x's units; parameters of very different magnitudes (α
+  // ~10, β ~0.5) would weigh unevenly. Scale each to its box (and each constraint to its bound)
+  // so that Ipopt works on O(1) quantities. Bounds stay in x's units.
+  bool get_scaling_parameters(Ipopt::Number& obj_scaling, bool& use_x_scaling, Ipopt::Index, Ipopt::Number* x_scaling,
+                              bool& use_g_scaling, Ipopt::Index, Ipopt::Number* g_scaling) override {
+    obj_scaling = 1.0;
+    use_x_scaling = true;
+    for (std::size_t i = 0; i < n_; ++i) {
+      const double width = parameters_[i].upper - parameters_[i].lower;
+      x_scaling[i] = std::isfinite(width) && width > 0.0 ? 1.0 / width : 1.0;
+    }
+    use_g_scaling = true;
+    for (std::size_t k = 0; k < m_; ++k) {
+      const double bound = std::abs(constraints_[k].upper);
+      g_scaling[k] = std::isfinite(bound) && bound > 1e-12 ? 1.0 / bound : 1.0;
+    }
+    return true;
+  }
+
   bool get_starting_point(Ipopt::Index, bool init_x, Ipopt::Number* x, bool init_z, Ipopt::Number*,
                           Ipopt::Number*, Ipopt::Index, bool init_lambda, Ipopt::Number*) override {
     if (!init_x || init_z || init_lambda) return false;  // no warm start of multipliers
@@ -493,6 +512,11 @@ TuningResult tune(const BlackBoxProblem& problem, const std::vector<Parameter>& 
   opt.SetIntegerValue("max_iter", options.max_iterations);
   opt.SetNumericValue("tol", options.tolerance);
   opt.SetNumericValue("constr_viol_tol", options.constraint_tolerance);
+  opt.SetStringValue("nlp_scaling_method", options.scale_to_bounds ? "user-scaling" : "gradient-based");
+  if (options.acceptable_tolerance > 0.0) {
+    opt.SetNumericValue("acceptable_tol", options.acceptable_tolerance);
+    opt.SetIntegerValue("acceptable_iter", options.acceptable_iterations);
+  }
   opt.SetStringValue("honor_original_bounds", "yes");
   // Ipopt by default relaxes the bounds by 1e-8 relative; then iterates (and the stencil around
   // them) could leave the box, where a black box may not be defined.

@@ -58,6 +58,14 @@ struct TunerOptions {
   double tolerance = 1e-6;                // Ipopt tol
   double constraint_tolerance = 1e-6;     // Ipopt constr_viol_tol; also the feasibility test of x_best
   int print_level = 0;                    // Ipopt print_level (Ipopt's banner is always suppressed)
+  // Scale each parameter by its box width and each constraint by its bound (Ipopt's
+  // user-scaling), so that parameters of different magnitudes weigh alike.
+  bool scale_to_bounds = true;
+  // Ipopt's "solved to acceptable level": stop when the optimality error stays under this for
+  // acceptable_iterations iterations (0 = Ipopt's default, 1e-6). Finite-difference gradients
+  // carry noise that keeps the optimality error from reaching a tight tol.
+  double acceptable_tolerance = 0.0;
+  int acceptable_iterations = 5;
 };
 
 // One evaluated point (all cases). objective is NaN and constraints empty if it failed.

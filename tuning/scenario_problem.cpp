@@ -54,8 +54,14 @@ std::vector<double> measuresOf(const verification::Scenario& sc, const verificat
   std::vector<double> m(kMeasureCount);
   m[kSmoothPeakEnergy] = smoothMax(L, sharpness / limit);
   m[kPeakEnergy] = run.summary.peak_energy_J;
-  m[kSettleSurrogate] = settle;
   m[kDeflection] = smoothMax(deflection, 1000.0);  // per rad: within log(N)/1000 rad of the max
+  // The settle band is relative (CONTRACT.md): to the deflection, or to |q_ref|. Measure the
+  // error in the band's unit, so that a smaller deflection does not pass for a faster settle:
+  // for an exponential return e^(−t/τ) the surrogate is τ²/4 whatever the deflection.
+  double unit = 1.0;
+  if (sc.settle && sc.settle->relative_to == verification::SettleRelativeTo::Deflection) unit = m[kDeflection];
+  else if (sc.settle && j >= 0 && std::abs(sc.q_ref[j]) > 0.0) unit = std::abs(sc.q_ref[j]);
+  m[kSettleSurrogate] = settle / (unit * unit);
   m[kPeakTorque] = smoothMax(torque, 100.0);       // per N·m
   return m;
 }

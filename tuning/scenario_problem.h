@@ -14,7 +14,8 @@ namespace ecpd::tuning {
 enum Measure {
   kSmoothPeakEnergy,  // J: smooth maximum of L over the run, ≥ max L (see measuresOf)
   kPeakEnergy,        // J: max L, for the record
-  kSettleSurrogate,   // rad²·s²: ∫ (t − t_end) q_e,j² dt after the last push (j: the settle joint)
+  kSettleSurrogate,   // s²: ∫ (t − t_end) (q_e,j / u)² dt after the last push (j: the settle joint; u: the
+                      // settle band's reference, the deflection or |q_ref,j|)
   kDeflection,        // rad: smooth maximum of |q_e,j| while pushed
   kPeakTorque,        // N·m: smooth maximum of |τ| over joints and time
   kMeasureCount

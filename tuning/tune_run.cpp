@@ -74,7 +74,9 @@ TuneOutcome runTuning(const TuningSpec& spec, unsigned threads) {
   double rtol = 0.0;
   for (const auto& sc : spec.training) rtol = std::max(rtol, sc.tolerances.rtol);
   options.function_relative_error = std::max(100.0 * rtol, 1e-10);
-  options.tolerance = 1e-4;  // the objective is a sum of O(1) normalised terms
+  options.tolerance = 1e-4;             // the objective is a sum of O(1) normalised terms
+  options.acceptable_tolerance = 1e-2;  // the gradients' noise floor (see function_relative_error)
+  options.acceptable_iterations = 4;
   options.constraint_tolerance = 1e-4 * spec.training.front().controller.law.energy_limit;
   out.result = tune(problem, out.parameters, out.constraints, options);
   out.simulations += out.result.case_evaluations;
