@@ -54,7 +54,9 @@ std::vector<double> measuresOf(const verification::Scenario& sc, const verificat
   std::vector<double> m(kMeasureCount);
   m[kSmoothPeakEnergy] = smoothMax(L, sharpness / limit);
   m[kPeakEnergy] = run.summary.peak_energy_J;
-  m[kDeflection] = smoothMax(deflection, 1000.0);  // per rad: within log(N)/1000 rad of the max
+  // Sharpness relative to the deflection itself: within log(N)/sharpness of it, relatively.
+  const double top = deflection.empty() ? 0.0 : *std::max_element(deflection.begin(), deflection.end());
+  m[kDeflection] = smoothMax(deflection, sharpness / std::max(top, 1e-9));
   // The settle band is relative (CONTRACT.md): to the deflection, or to |q_ref|. Measure the
   // error in the band's unit, so that a smaller deflection does not pass for a faster settle:
   // for an exponential return e^(−t/τ) the surrogate is τ²/4 whatever the deflection.

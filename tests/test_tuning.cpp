@@ -1,0 +1,218 @@
+// Tuning on closed-loop scenarios: the tuning file is validated; the feasibility check finds a
+// push beyond the effort limits; `ecpd tune` lowers the energy on a short problem, writes a
+// controller block that loads back bit for bit, is deterministic, and an infeasible problem
+// exits 3 with a plain message and still writes what it found.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <sys/wait.h>
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "model/errors.h"
+#include "tuning/feasibility.h"
+#include "tuning/scenario_problem.h"
+#include "tuning/tuning_spec.h"
+
+namespace ecpd::tuning {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string bundled(const std::string& f) { return std::string(ECPD_SOURCE_DIR) + "/" + f; }
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+class Tuning : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("ecpd_tuning_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string write(const std::string& name, const std::string& text) {
+    const fs::path p = dir_ / name;
+    std::ofstream(p) << text;
+    return p.string();
+  }
+
+  // A shorter training problem: the 30 N elbow push of the bundled tuning example (2 s, which
+  // drives the arm far enough that the energy crosses 0.8 J on the way back), 5.5 s in all;
+  // `extra` is appended to the tuning file.
+  std::string shortProblem(const std::string& parameters, const std::string& extra) {
+    write("train.yaml", R"(
+name: short-30N
+controller: {type: adaptive, rate_hz: 0, kp0: 10, kd0: 6, kd_max: 20, energy_limit: 0.8, alpha: 10, beta: 0.6}
+initial: {q: [0.2, -0.8, 0.3, -1.0, 0.2, 0.1, 0.0]}
+disturbances:
+  - {type: force, link: arm_right_4_link, direction: {tangent_of: arm_right_2_joint}, magnitude: -30, start: 0.2, end: 2.2}
+duration: 5.5
+settle: {joint: arm_right_2_joint, band: 0.05, relative_to: deflection}
+integrator: {method: cvode-bdf, rtol: 1.0e-8, atol: 1.0e-10}
+)");
+    return write("tune.yaml", "name: short\ntraining: [train.yaml]\nparameters:\n" + parameters + extra);
+  }
+
+  int ecpd(const std::string& args, std::string* err = nullptr) {
+    const std::string cmd = std::string(ECPD_BINARY) + " " + args + " >" + (dir_ / "stdout").string() + " 2>" +
+                            (dir_ / "stderr").string();
+    const int status = std::system(cmd.c_str());
+    if (err) *err = slurp(dir_ / "stderr");
+    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(Tuning, TheTuningFileIsValidatedFieldByField) {
+  const std::string ok = "  kd_max: {lower: 0, upper: 60}\n";
+  EXPECT_NO_THROW(loadTuningSpec(shortProblem(ok, "")));
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {"  alpha: {lower: 1, upper: 20}\n", "parameters.alpha.lower: expected > 1"},
+      {"  beta: {lower: 0.1, upper: 0.8}\n", "parameters.beta.upper: expected below every scenario's energy_limit"},
+      {"  kd_max: {lower: 0, upper: 10}\n", "parameters.kd_max.start: 20 is outside [0, 10]"},
+      {"  kd_max: {lower: 5, upper: 1}\n", "parameters.kd_max: lower 5 is above upper 1"},
+      {"  eta: {lower: 0.5, upper: 1}\n", "parameters.eta: scenario 'short-30N' does not use Algorithm 1"},
+      {"  alpha: {lower: 2, upper: 20, per_joint: true}\n", "parameters.alpha.per_joint: only kd_max"},
+      {"  gamma: {lower: 2, upper: 20}\n", "parameters.gamma: unknown key"},
+      {"  kd_max: {lower: 0, upper: 60, start: [1, 2]}\n", "parameters.kd_max.start: expected a number"},
+  };
+  for (const auto& [params, expected] : cases) {
+    try {
+      loadTuningSpec(shortProblem(params, ""));
+      ADD_FAILURE() << "accepted: " << params;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("tune.yaml"), std::string::npos) << e.what();
+    }
+  }
+  for (const auto& [extra, expected] : std::vector<std::pair<std::string, std::string>>{
+           {"objective: {settle: -1}\n", "objective.settle: expected a weight ≥ 0"},
+           {"limits: {max_iterations: 2.5}\n", "limits.max_iterations: expected a whole number"},
+           {"colour: red\n", "colour: unknown key"}}) {
+    try {
+      loadTuningSpec(shortProblem(ok, extra));
+      ADD_FAILURE() << "accepted: " << extra;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+    }
+  }
+  // Through the program: exit 2, one line, nothing written.
+  std::string err;
+  EXPECT_EQ(ecpd("tune " + shortProblem("  alpha: {lower: 1, upper: 20}\n", "") + " --out " + (dir_ / "o").string(), &err), 2);
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  EXPECT_FALSE(fs::exists(dir_ / "o" / "tuning.json"));
+}
+
+// The issue's example: 50 N at arm_right_5_link's origin puts ≈ 27 N·m on arm_right_2_joint
+// (limit 22.3 N·m) at the thesis's start pose, where gravity needs another 23 N·m.
+TEST_F(Tuning, TheFeasibilityCheckFindsAPushBeyondTheEffortLimits) {
+  const Feasibility far = checkFeasibility(verification::loadScenario(bundled("scenarios/sim-adaptive-50N.yaml")));
+  EXPECT_FALSE(far.reachable);
+  EXPECT_EQ(far.worst.joint, "arm_right_2_joint");
+  EXPECT_NEAR(far.worst.external_Nm, 27.0, 1.0);
+  EXPECT_LT(far.worst.margin_Nm, 0.0);
+  EXPECT_NE(far.message.find("out of reach"), std::string::npos) << far.message;
+  // Twins: the same push without effort limits, and the tuning example's 50 N at the elbow
+  // from a pose gravity loads less, are reachable.
+  EXPECT_TRUE(checkFeasibility(verification::loadScenario(bundled("scenarios/sim-adaptive-50N.yaml"),
+                                                          {"controller.torque_limits=none"})).reachable);
+  const Feasibility near = checkFeasibility(verification::loadScenario(bundled("scenarios/tune/train-50N.yaml")));
+  EXPECT_TRUE(near.reachable) << near.message;
+  EXPECT_GT(near.worst.margin_Nm, 0.0);
+}
+
+// β alone (measured: Ipopt succeeds after 17 iterations at β ≈ 0.08 J, 58 simulations).
+TEST_F(Tuning, TunesBetaUnderTheLimitAndWritesAControllerBlockThatLoadsBack) {
+  const std::string file = shortProblem("  beta: {lower: 0.05, upper: 0.76}\n", "limits: {max_iterations: 30}\n");
+  const std::string out = (dir_ / "out").string();
+  std::string err;
+  const int rc = ecpd("tune " + file + " --out " + out, &err);
+  ASSERT_TRUE(rc == 0 || rc == 1) << rc << ": " << err;  // Ipopt succeeded; the verdict decides 0 or 1
+  const nlohmann::json j = nlohmann::json::parse(slurp(out + "/tuning.json"));
+  EXPECT_TRUE(j["ipopt"]["success"].get<bool>()) << j["ipopt"].dump();
+  const auto& c = j["constraints"][0];
+  EXPECT_GT(c["start"].get<double>(), 0.8);   // the start point exceeds 0.8 J
+  EXPECT_LE(c["tuned"].get<double>(), 0.8 + 1e-3);  // the tuned one holds it (smooth max ≥ max L)
+  const auto& s = j["scenarios"][0];
+  EXPECT_LT(s["after"]["excess_J"].get<double>(), s["before"]["excess_J"].get<double>());
+  EXPECT_EQ(s["after"]["excess_J"].get<double>(), 0.0);
+  EXPECT_GT(j["evaluations"].size(), 1u);
+  EXPECT_TRUE(fs::exists(out + "/report.html"));
+  EXPECT_TRUE(fs::exists(out + "/verification/verification.json"));
+  // tuned.yaml is a controller block: a scenario with it runs the tuned gains, bit for bit.
+  const YAML::Node tuned = YAML::LoadFile(out + "/tuned.yaml");
+  YAML::Node scenario = YAML::LoadFile((dir_ / "train.yaml").string());
+  scenario["controller"] = tuned["controller"];
+  YAML::Emitter e;
+  e << scenario;
+  const verification::Scenario reloaded = verification::parseScenario(e.c_str(), "reloaded");
+  const double beta = j["parameters"][0]["tuned"].get<double>();
+  EXPECT_NE(beta, 0.6);
+  EXPECT_EQ(reloaded.controller.law.beta, beta);
+  EXPECT_EQ(reloaded.controller.law.alpha, 10.0);
+  EXPECT_EQ(reloaded.controller.law.kd_max[0], 20.0);
+
+  // The same inputs give the same tuning, bit for bit (the evaluations and the tuned block).
+  const std::string again = (dir_ / "again").string();
+  ecpd("tune " + file + " --out " + again);
+  EXPECT_EQ(slurp(out + "/tuned.yaml"), slurp(again + "/tuned.yaml"));
+  const nlohmann::json k = nlohmann::json::parse(slurp(again + "/tuning.json"));
+  EXPECT_EQ(j["evaluations"], k["evaluations"]);
+}
+
+// No kd_max in [0, 0.5] with β held at 0.6 keeps a 30 N push under 0.8 J: Ipopt cannot meet the
+// constraint. The program says so, exits 3, and still writes the best point it found.
+TEST_F(Tuning, AnInfeasibleProblemExitsThreeAndStillWritesWhatItFound) {
+  const std::string file = shortProblem("  kd_max: {lower: 0, upper: 0.5, start: 0.2}\n", "limits: {max_iterations: 20}\n");
+  const std::string out = (dir_ / "out").string();
+  std::string err;
+  EXPECT_EQ(ecpd("tune " + file + " --out " + out, &err), 3) << err;
+  EXPECT_NE(err.find("the optimization did not succeed: Ipopt"), std::string::npos) << err;
+  EXPECT_NE(err.find("best point found"), std::string::npos) << err;
+  const nlohmann::json j = nlohmann::json::parse(slurp(out + "/tuning.json"));
+  EXPECT_FALSE(j["ipopt"]["success"].get<bool>());
+  EXPECT_EQ(j["ipopt"]["status"], "Infeasible_Problem_Detected");  // measured: after 6 iterations
+  EXPECT_NE(err.find("Infeasible_Problem_Detected"), std::string::npos) << err;
+  EXPECT_GT(j["constraints"][0]["tuned"].get<double>(), 0.8);
+  EXPECT_TRUE(fs::exists(out + "/tuned.yaml"));
+}
+
+// The settle surrogate is in the settle band's unit: an exponential return gives τ²/4 whatever
+// the deflection (a smaller push is not a faster settle).
+TEST(SettleSurrogate, IsIndependentOfTheDeflectionsSize) {
+  auto surrogate = [](double deflection) {
+    verification::Scenario sc = verification::loadScenario(bundled("scenarios/tune/train-30N.yaml"));
+    verification::RunResult run;
+    run.joints = {"arm_right_1_joint", "arm_right_2_joint", "arm_right_3_joint", "arm_right_4_joint",
+                  "arm_right_5_joint", "arm_right_6_joint", "arm_right_7_joint"};
+    const double tau = 0.4, t_end = sc.lastDisturbanceEnd();
+    for (int k = 0; k <= 10000; ++k) {
+      verification::TraceRow r;
+      r.t = k * 1e-3;
+      r.q_ref = sc.q_ref;
+      r.q = sc.q_ref;
+      r.q[1] += r.t < t_end ? (r.t >= 1.0 ? deflection : 0.0) : deflection * std::exp(-(r.t - t_end) / tau);
+      r.tau = Eigen::VectorXd::Zero(7);
+      run.trace.push_back(r);
+    }
+    run.summary.max_abs_error_rad = Eigen::VectorXd::Constant(7, deflection);
+    return measuresOf(sc, run, 1000.0)[kSettleSurrogate];
+  };
+  EXPECT_NEAR(surrogate(0.5), 0.4 * 0.4 / 4, 2e-3);
+  // Equal up to the smooth maximum's relative bias on the deflection (≤ log(N)/1000 ≈ 0.8 %).
+  EXPECT_NEAR(surrogate(0.5), surrogate(1.5), 1e-3 * surrogate(0.5));
+  // Twin: the error unnormalised (rad²·s²) would differ by the deflection's square, 9×.
+}
+
+}  // namespace
+}  // namespace ecpd::tuning
