@@ -14,4 +14,4 @@ parameters:
 objective: {settle: 1, compliance: 0, peak_torque: 0, excess: 10}
 constraints: {energy: true}
 smooth_max_sharpness: 1000
-limits: {max_iterations: 25, max_wall_s: 110}
+limits: {max_iterations: 40, max_wall_s: 110}

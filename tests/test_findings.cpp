@@ -92,6 +92,12 @@ TEST(Findings, ReportsACrossingWhileTheGainsRecover) {
   ASSERT_NE(over, nullptr);
   EXPECT_DOUBLE_EQ(*over->value, 0.9);
   EXPECT_NE(over->text.find("crosses the limit upward at t = 3.200"), std::string::npos) << over->text;
+  // Over the limit when the push ends, then falling: said so, not "does not cross".
+  ScenarioOutcome falling = recoveryTrace(0.7);
+  falling.run.trace[1].L = 0.9;
+  const Finding* at_end = find(computeFindings({falling}), "energy_while_gains_recover");
+  ASSERT_NE(at_end, nullptr);
+  EXPECT_NE(at_end->text.find("over the limit when the push ends"), std::string::npos) << at_end->text;
   const Finding* under = find(computeFindings({recoveryTrace(0.7)}), "energy_while_gains_recover");
   ASSERT_NE(under, nullptr);
   EXPECT_NE(under->text.find("does not cross"), std::string::npos) << under->text;

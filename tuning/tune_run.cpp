@@ -68,12 +68,16 @@ TuneOutcome runTuning(const TuningSpec& spec, unsigned threads) {
   options.max_iterations = spec.max_iterations;
   options.max_wall_s = spec.max_wall_s;
   options.threads = threads;
-  // One run's measures are accurate to about 100·rtol, not rtol: the integrator restarts at
-  // every disturbance switch and the smooth maxima sum thousands of samples (measured: the
-  // finite-difference noise of the peak energy at rtol 1e-8 is ~1e-7 J). The step follows.
+  // The finite-difference step (black_box_tuner.h: h = cbrt(3 ε_f)·max(|x|, scale)) with
+  // ε_f = rtol, the integrator's relative tolerance: h ≈ 3e-3 relative at rtol 1e-8. Measured
+  // (build/bench/tuning_bench, train-30N, d(smooth peak L)/dβ at the start point): the central
+  // difference is flat to 1e-5 for steps from 3e-3 to 1e-4 relative (the measures are accurate
+  // to ~1e-10, better than rtol), off by 9e-5 at 1e-2 (truncation) and by 6e-4 at 1e-6 (noise).
+  // On scenarios/tune-thesis.yaml, ε_f = 100·rtol (h ≈ 1.4e-2) reached the same point after 25
+  // iterations (objective 0.161666 against 0.161669): the choice is not critical there.
   double rtol = 0.0;
   for (const auto& sc : spec.training) rtol = std::max(rtol, sc.tolerances.rtol);
-  options.function_relative_error = std::max(100.0 * rtol, 1e-10);
+  options.function_relative_error = std::max(rtol, 1e-12);
   options.tolerance = 1e-4;             // the objective is a sum of O(1) normalised terms
   options.acceptable_tolerance = 1e-2;  // the gradients' noise floor (see function_relative_error)
   options.acceptable_iterations = 4;

@@ -86,12 +86,12 @@ std::optional<Finding> energyWhileGainsRecover(const ScenarioOutcome& o) {
   const double end = sc.lastDisturbanceEnd(), limit = sc.controller.law.energy_limit;
   double peak = 0.0, peak_t = end, over = 0.0;
   std::optional<double> first_crossing;
-  bool above_before = false;
+  bool above_before = false, over_at_end = false;
   bool first = true;
   for (std::size_t k = 0; k < tr.size(); ++k) {
     if (tr[k].t < end) continue;
     const bool above = tr[k].L > limit;
-    if (first) above_before = above;
+    if (first) above_before = over_at_end = above;
     else if (above && !above_before && !first_crossing) first_crossing = tr[k].t;
     if (!first && above) over += tr[k].t - tr[k - 1].t;
     if (tr[k].L > peak) peak = tr[k].L, peak_t = tr[k].t;
@@ -105,7 +105,7 @@ std::optional<Finding> energyWhileGainsRecover(const ScenarioOutcome& o) {
       "Time over the limit after the push: {:.3f} s (sampled at the ticks).",
       end, peak, peak_t, limit,
       first_crossing ? fmt::format("it crosses the limit upward at t = {:.3f} s while the gains recover.", *first_crossing)
-                     : std::string(above_before ? "it is over the limit when the push ends." : "it does not cross the limit."),
+                     : std::string(over_at_end ? "it is over the limit when the push ends." : "it does not cross the limit."),
       over);
   return f;
 }
