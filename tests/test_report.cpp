@@ -281,9 +281,13 @@ TEST_F(ReportFromFiles, FindingsAndClaimsAreRenderedEscapedAfterTheVerdictTable)
   EXPECT_EQ(html.find("<departs>"), std::string::npos);
   EXPECT_EQ(html.find("<stays>"), std::string::npos);
   EXPECT_EQ(unbalancedTags(html), "");
-  // Negative twin: with the arrays empty (as verify writes them today) neither section is there.
-  EXPECT_EQ(html_.find("computed findings"), std::string::npos);
-  EXPECT_EQ(html_.find("claims beside"), std::string::npos);
+  // Negative twin: with the arrays empty neither section is there.
+  nlohmann::json empty = json_;
+  empty["findings"] = nlohmann::json::array();
+  empty["claims"] = nlohmann::json::array();
+  const std::string bare = verdictHtml(empty, "");
+  EXPECT_EQ(bare.find("computed findings"), std::string::npos);
+  EXPECT_EQ(bare.find("claims beside"), std::string::npos);
 }
 
 TEST_F(ReportFromFiles, AMissingOrMistypedFieldIsNamed) {
