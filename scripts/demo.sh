@@ -22,7 +22,7 @@ done
 echo
 echo "[demo] traces and summaries: out/simulate/<scenario>/{trace.csv,summary.json}"
 echo
-echo "[demo] the bundled verification campaign (15 thesis scenarios, every property; about 90 s):"
+echo "[demo] the bundled verification campaign (23 scenarios, every property, findings and the thesis's claims; about 60 s):"
 set +e
 build/ecpd verify --out out/verify
 rc=$?
