@@ -1,0 +1,69 @@
+// End to end: `ecpd verify` on the bundled thesis campaign (no argument) passes as its `expect`
+// entries record, writes a report with six panels per scenario, the computed findings and the
+// thesis's claims, and `ecpd report` rebuilds it byte for byte. About a minute on 2 cores.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <sys/wait.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+int run(const std::string& args) {
+  const int status = std::system((std::string(ECPD_BINARY) + " " + args + " >/dev/null 2>&1").c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+std::size_t count(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+TEST(ThesisCampaign, PassesAsRecordedAndReportsFindingsAndClaims) {
+  const fs::path out = fs::temp_directory_path() / ("ecpd_thesis_campaign_" + std::to_string(::getpid()));
+  ASSERT_EQ(run("verify --out " + out.string()), 0);
+  const nlohmann::json v = nlohmann::json::parse(slurp(out / "verification.json"));
+  EXPECT_EQ(v["verdict"], "pass");
+  const std::size_t scenarios = v["scenarios"].size();
+  EXPECT_EQ(scenarios, 23u);
+  const std::string html = slurp(out / "report.html");
+  EXPECT_EQ(count(html, "<svg"), 6 * scenarios);
+
+  // The findings are computed: Algorithm 1 with s < 0 raises the gains on the probe scenario,
+  // and L_ctrl departs from L at the reference step (with energy_feedback: previous).
+  bool algorithm1 = false, lctrl = false;
+  for (const auto& f : v["findings"]) {
+    if (f["id"] == "algorithm1_negative_s" && f["scenario"] == "sim-elbow-adaptive-30N-algorithm1")
+      algorithm1 = f["value"].get<double>() > 0 && f["text"].get<std::string>().find("rose on 0 ") == std::string::npos;
+    if (f["id"] == "lctrl_departure_after_reference_step") lctrl = f["value"].get<double>() > 0.1;
+  }
+  EXPECT_TRUE(algorithm1);
+  EXPECT_TRUE(lctrl);
+  // Every claim is checked on a run, and both outcomes occur (the report is not a rubber stamp).
+  std::size_t holds = 0, fails = 0;
+  for (const auto& c : v["claims"]) (c["holds"].get<bool>() ? holds : fails) += 1;
+  EXPECT_EQ(holds + fails, 18u);
+  EXPECT_GT(holds, 0u);
+  EXPECT_GT(fails, 0u);
+  EXPECT_NE(html.find("The thesis's claims beside ecpd's"), std::string::npos);
+
+  // `ecpd report` rebuilds the same bytes from the files.
+  fs::remove(out / "report.html");
+  ASSERT_EQ(run("report " + out.string()), 0);
+  EXPECT_EQ(slurp(out / "report.html"), html);
+  fs::remove_all(out);
+}
+
+}  // namespace
