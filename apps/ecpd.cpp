@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <filesystem>
 #include <iostream>
 
 #include "apps/cli_values.h"
@@ -163,13 +164,22 @@ struct ReportArgs {
 
 void addReportCommand(CLI::App& app, ReportArgs& args) {
   CLI::App* cmd = app.add_subcommand(
-      "report", "Rebuild DIR/report.html of an earlier `ecpd verify` from DIR's files alone");
-  cmd->add_option("dir", args.dir, "the output folder of ecpd verify (verification.json, one folder per scenario)")
+      "report", "Rebuild DIR/report.html of an earlier `ecpd verify` or `ecpd tune` from DIR's files alone");
+  cmd->add_option("dir", args.dir,
+                  "the output folder of ecpd verify (verification.json, one folder per scenario) or of ecpd tune "
+                  "(tuning.json, verification/, before/)")
       ->required();
   cmd->add_option("--threads", args.threads, "threads drawing the panels (0 = one per core)")->capture_default_str();
 }
 
 int runReport(const ReportArgs& args) {
+  // A tuning folder holds tuning.json and its re-verification in verification/.
+  if (std::filesystem::exists(args.dir + "/tuning.json")) {
+    ecpd::reports::writeReportFromDirectory(args.dir + "/verification", args.threads);
+    ecpd::reports::writeTuningReportFromDirectory(args.dir);
+    std::cout << fmt::format("wrote {}/verification/report.html and {}/report.html\n", args.dir, args.dir);
+    return 0;
+  }
   ecpd::reports::writeReportFromDirectory(args.dir, args.threads);
   std::cout << fmt::format("wrote {}/report.html\n", args.dir);
   return 0;

@@ -6,11 +6,16 @@
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <fstream>
+#include <sstream>
 
 #include "ecpd/version.h"
 #include "reports/atomic_file.h"
 #include "reports/plots.h"
 #include "reports/verification_output.h"
+#include "reports/numeric_csv.h"
+#include "reports/simulation_output.h"
+#include "model/errors.h"
 
 namespace ecpd::reports {
 namespace {
@@ -150,109 +155,190 @@ nlohmann::json tuningJson(const tuning::TuningSpec& spec, const tuning::TuneOutc
 
 namespace {
 
-std::string comparisonPanels(const tuning::ScenarioComparison& c, const verification::Scenario& sc) {
-  const auto& a = c.before.trace;
-  const auto& b = c.after.trace;
-  const std::size_t rows = std::min(a.size(), b.size());
-  if (rows == 0) return "<p>(no trace)</p>";
-  int j = 0;
-  if (sc.settle)
-    for (std::size_t i = 0; i < c.after.joints.size(); ++i)
-      if (c.after.joints[i] == sc.settle->joint) j = static_cast<int>(i);
-  const std::size_t stride = std::max<std::size_t>(1, rows / 800);
-  Panel energy{"Energy L = T + U: " + c.scenario, "t (s)", "J", {}, {{"L before", {}}, {"L tuned", {}}, {"L_lim", {}}}, {}};
-  Panel position{"Position of " + c.after.joints[j], "t (s)", "rad", {},
-                 {{"q before", {}}, {"q tuned", {}}, {"q_ref", {}}}, {}};
-  for (const auto& d : sc.disturbances) energy.shaded.emplace_back(d.start, d.end), position.shaded.emplace_back(d.start, d.end);
-  for (std::size_t i = 0; i < rows; i += stride) {
-    energy.x.push_back(a[i].t);
-    energy.series[0].y.push_back(a[i].L);
-    energy.series[1].y.push_back(b[i].L);
-    energy.series[2].y.push_back(c.energy_limit_J);
-    position.x.push_back(a[i].t);
-    position.series[0].y.push_back(a[i].q[j]);
-    position.series[1].y.push_back(b[i].q[j]);
-    position.series[2].y.push_back(b[i].q_ref[j]);
-  }
-  return "<div class=\"panel\">" + plotSvg(energy) + "</div><div class=\"panel\">" + plotSvg(position) + "</div>";
+// A field of a JSON object, or an InputError naming the file and the field.
+const nlohmann::json& need(const nlohmann::json& j, const std::string& key, const std::string& source,
+                           const std::string& where) {
+  if (!j.is_object() || !j.contains(key))
+    throw InputError(fmt::format("{}: {}{}: missing", source, where.empty() ? "" : where + ".", key));
+  return j.at(key);
 }
 
-std::string tuningHtml(const nlohmann::json& j, const tuning::TuneOutcome& o) {
-  std::string params, margins, feasibility, panels;
-  for (const auto& p : j["parameters"])
-    params += fmt::format("<tr><td>{}</td><td>[{:.6g}, {:.6g}]</td><td>{:.6g}</td><td>{:.6g}</td></tr>\n",
-                          escape(p["name"].get<std::string>()), p["lower"].get<double>(), p["upper"].get<double>(),
-                          p["start"].get<double>(), p["tuned"].get<double>());
-  auto settle = [](const nlohmann::json& v) {
-    return v.is_null() ? std::string("never") : fmt::format("{:.3f} s", v.get<double>());
+template <class T>
+T get(const nlohmann::json& j, const std::string& key, const std::string& source, const std::string& where) {
+  const nlohmann::json& v = need(j, key, source, where);
+  try {
+    return v.get<T>();
+  } catch (const nlohmann::json::exception&) {
+    throw InputError(fmt::format("{}: {}{}: has the wrong type ({})", source, where.empty() ? "" : where + ".", key,
+                                 v.type_name()));
+  }
+}
+
+nlohmann::json readJson(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(fmt::format("{}: cannot open it (expected the output of `ecpd tune`)", path));
+  std::stringstream text;
+  text << in.rdbuf();
+  try {
+    return nlohmann::json::parse(text.str());
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(fmt::format("{}: not JSON: {}", path, e.what()));
+  }
+}
+
+std::string settle(const nlohmann::json& v) {
+  return v.is_null() ? std::string("never") : fmt::format("{:.3f} s", v.get<double>());
+}
+
+}  // namespace
+
+std::string tuningReportFromDirectory(const std::string& dir) {
+  const std::string tuning_path = dir + "/tuning.json", verification_path = dir + "/verification/verification.json";
+  const nlohmann::json j = readJson(tuning_path);
+  const nlohmann::json v = readJson(verification_path);
+  // Every file read and checked first; then the panels drawn.
+  struct Figure {
+    std::string scenario, set, joint;
+    double limit;
+    std::vector<std::pair<double, double>> pushes;
+    NumericCsv before, after;
   };
-  for (const auto& s : j["scenarios"]) {
-    const auto& b = s["before"];
-    const auto& a = s["after"];
+  std::vector<Figure> figures;
+  const auto& scenarios = need(j, "scenarios", tuning_path, "");
+  const auto& listed = need(v, "scenarios", verification_path, "");
+  for (std::size_t k = 0; k < scenarios.size(); ++k) {
+    const std::string where = fmt::format("scenarios[{}]", k);
+    Figure f;
+    f.scenario = get<std::string>(scenarios[k], "scenario", tuning_path, where);
+    f.set = get<std::string>(scenarios[k], "set", tuning_path, where);
+    f.limit = get<double>(scenarios[k], "energy_limit_J", tuning_path, where);
+    const nlohmann::json* entry = nullptr;
+    for (const auto& e : listed)
+      if (e.is_object() && e.value("name", "") == f.scenario) entry = &e;
+    if (!entry) throw InputError(fmt::format("{}: scenarios: '{}' is not listed (tuning.json lists it)", verification_path, f.scenario));
+    f.joint = get<std::string>(*entry, "figure_joint", verification_path, f.scenario);
+    for (const auto& d : need(*entry, "disturbance_intervals_s", verification_path, f.scenario))
+      f.pushes.emplace_back(d.at(0).get<double>(), d.at(1).get<double>());
+    f.before = readNumericCsv(dir + "/before/" + f.scenario + "/trace.csv");
+    f.after = readNumericCsv(dir + "/verification/" + f.scenario + "/trace.csv");
+    for (const NumericCsv* csv : {&f.before, &f.after})
+      for (const std::string& column : {std::string("t"), std::string("L"), "q_" + f.joint, "qref_" + f.joint})
+        csv->column(column);  // throws naming the file and the column
+    figures.push_back(std::move(f));
+  }
+
+  std::string params, margins, feasibility, panels, before_after;
+  for (const auto& p : need(j, "parameters", tuning_path, ""))
+    params += fmt::format("<tr><td>{}</td><td>[{:.6g}, {:.6g}]</td><td>{:.6g}</td><td>{:.6g}</td></tr>\n",
+                          escape(get<std::string>(p, "name", tuning_path, "parameters")),
+                          get<double>(p, "lower", tuning_path, "parameters"), get<double>(p, "upper", tuning_path, "parameters"),
+                          get<double>(p, "start", tuning_path, "parameters"), get<double>(p, "tuned", tuning_path, "parameters"));
+  for (const auto& s : scenarios) {
+    const auto& b = need(s, "before", tuning_path, "scenarios");
+    const auto& a = need(s, "after", tuning_path, "scenarios");
     margins += fmt::format(
         "<tr><td>{}</td><td>{}</td><td>{:.4g}</td><td>{:.4f}</td><td>{:.4f}</td><td>{:.4f}</td><td>{:.4f}</td><td>{}</td><td>{}</td></tr>\n",
         escape(s["scenario"].get<std::string>()), escape(s["set"].get<std::string>()), s["energy_limit_J"].get<double>(),
-        b["peak_energy_J"].get<double>(), a["peak_energy_J"].get<double>(), b["energy_margin_J"].get<double>(),
-        a["energy_margin_J"].get<double>(), settle(b["settle_time_s"]), settle(a["settle_time_s"]));
+        get<double>(b, "peak_energy_J", tuning_path, "before"), get<double>(a, "peak_energy_J", tuning_path, "after"),
+        get<double>(b, "energy_margin_J", tuning_path, "before"), get<double>(a, "energy_margin_J", tuning_path, "after"),
+        settle(need(b, "settle_time_s", tuning_path, "before")), settle(need(a, "settle_time_s", tuning_path, "after")));
   }
-  for (const auto& f : j["feasibility"])
-    feasibility += fmt::format("<li>{}</li>\n", escape(f["message"].get<std::string>()));
+  for (const auto& f : need(j, "feasibility", tuning_path, ""))
+    feasibility += fmt::format("<li>{}</li>\n", escape(get<std::string>(f, "message", tuning_path, "feasibility")));
+
   Panel history{"Convergence: objective per Ipopt iteration", "iteration", "objective (normalised)", {}, {{"objective", {}, "linespoints"}}, {}};
-  Panel violation{"Convergence: constraint violation per iteration", "iteration", "J (inf_pr)", {}, {{"violation", {}, "linespoints"}}, {}};
-  for (const auto& h : o.result.history) {
-    history.x.push_back(h.iteration);
-    history.series[0].y.push_back(h.objective);
-    violation.x.push_back(h.iteration);
-    violation.series[0].y.push_back(h.constraint_violation);
+  Panel violation{"Convergence: Ipopt's primal infeasibility (inf_pr, of its slack form)", "iteration", "inf_pr",
+                  {}, {{"inf_pr", {}, "linespoints"}}, {}};
+  for (const auto& h : need(j, "history", tuning_path, "")) {
+    const auto& obj = need(h, "objective", tuning_path, "history");
+    const auto& inf = need(h, "constraint_violation", tuning_path, "history");
+    history.x.push_back(get<double>(h, "iteration", tuning_path, "history"));
+    history.series[0].y.push_back(obj.is_null() ? NAN : obj.get<double>());
+    violation.x.push_back(history.x.back());
+    violation.series[0].y.push_back(inf.is_null() ? NAN : inf.get<double>());
   }
   if (!history.x.empty())
     panels += "<div class=\"panel\">" + plotSvg(history) + "</div><div class=\"panel\">" + plotSvg(violation) + "</div>";
-  std::string before_after;
-  for (std::size_t k = 0; k < o.comparisons.size(); ++k)
-    before_after += "<h3>" + escape(o.comparisons[k].scenario) + " (" + o.comparisons[k].set + ")</h3><div class=\"panels\">" +
-                    comparisonPanels(o.comparisons[k], o.campaign.scenarios[k]) + "</div>\n";
+  for (const Figure& f : figures) {
+    const std::size_t rows = std::min(f.before.rows(), f.after.rows());
+    const std::size_t stride = std::max<std::size_t>(1, rows / 800);
+    Panel energy{"Energy L = T + U: " + f.scenario, "t (s)", "J", {}, {{"L before", {}}, {"L tuned", {}}, {"L_lim", {}}}, f.pushes};
+    Panel position{"Position of " + f.joint, "t (s)", "rad", {}, {{"q before", {}}, {"q tuned", {}}, {"q_ref", {}}}, f.pushes};
+    const auto &t = f.before.column("t"), &Lb = f.before.column("L"), &La = f.after.column("L");
+    const auto &qb = f.before.column("q_" + f.joint), &qa = f.after.column("q_" + f.joint),
+               &qr = f.after.column("qref_" + f.joint);
+    for (std::size_t i = 0; i < rows; i += stride) {
+      energy.x.push_back(t[i]);
+      energy.series[0].y.push_back(Lb[i]);
+      energy.series[1].y.push_back(La[i]);
+      energy.series[2].y.push_back(f.limit);
+      position.x.push_back(t[i]);
+      position.series[0].y.push_back(qb[i]);
+      position.series[1].y.push_back(qa[i]);
+      position.series[2].y.push_back(qr[i]);
+    }
+    before_after += "<h3>" + escape(f.scenario) + " (" + escape(f.set) + ")</h3><div class=\"panels\">";
+    if (rows > 0)
+      before_after += "<div class=\"panel\">" + plotSvg(energy) + "</div><div class=\"panel\">" + plotSvg(position) + "</div>";
+    before_after += "</div>\n";
+  }
+  const auto& ipopt = need(j, "ipopt", tuning_path, "");
+  const auto& objective = need(j, "objective", tuning_path, "");
+  const bool success = get<bool>(ipopt, "success", tuning_path, "ipopt");
+  const auto& tuned_objective = need(objective, success ? "final" : "best", tuning_path, "objective");
+  const auto& start_objective = need(objective, "start", tuning_path, "objective");
+  auto number = [](const nlohmann::json& x) { return x.is_null() ? std::string("—") : fmt::format("{:.6g}", x.get<double>()); };
   return fmt::format(R"(<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>ecpd tuning: {name}</title>
 <style>body{{font-family:sans-serif;margin:2em}} table{{border-collapse:collapse}}
 td,th{{border:1px solid #999;padding:3px 6px;font-size:13px}} .panels{{display:flex;flex-wrap:wrap}} .panel{{margin:4px}}</style></head>
 <body><h1>ecpd tuning: {name}</h1>
 <p>Ipopt: <b>{status}</b> after {iterations} iterations. {message}</p>
-<p>Re-verification of the tuned parameters on training and validation scenarios: verdict <b>{verdict}</b>
+<p>Re-verification of the tuned parameters on the training and validation scenarios: verdict <b>{verdict}</b>
 (<a href="verification/report.html">its report</a>). {simulations} simulations, {wall:.1f} s.</p>
 <h2>Parameters</h2><table><tr><th>parameter</th><th>bounds</th><th>start</th><th>tuned</th></tr>
 {params}</table>
-<p>Objective (normalised at the start point): {obj_start:.6g} at the start, {obj_tuned:.6g} tuned.</p>
-<h2>Energy margins</h2><p>Margin = L_lim − max L (J; negative: over the limit). Settle: from the end of the last push
-into the scenario's settle band.</p>
+<p>Objective (each term divided by its value at the start point): {obj_start} at the start, {obj_tuned} tuned.</p>
+<h2>Energy margins</h2><p>Margin = L_lim − max L over the run (J, L = T + U; negative: over the limit). Settle: from
+the end of the last push into the scenario's settle band.</p>
 <table><tr><th>scenario</th><th>set</th><th>L_lim (J)</th><th>peak L before</th><th>peak L tuned</th><th>margin before</th><th>margin tuned</th><th>settle before</th><th>settle tuned</th></tr>
 {margins}</table>
 <h2>Feasibility (checked before optimising)</h2><ul>{feasibility}</ul>
 <h2>Convergence</h2><div class="panels">{panels}</div>
 <h2>Before and after</h2>{before_after}
-<p>ecpd {version} ({revision}), {date}; inputs: {source}.</p></body></html>
+<p>ecpd {version} ({revision}), {date}; tuning file: {source}.</p></body></html>
 )",
-                     fmt::arg("name", escape(j["tuning"].get<std::string>())),
-                     fmt::arg("status", escape(o.result.status)), fmt::arg("iterations", o.result.iterations),
-                     fmt::arg("message", escape(o.result.message)),
-                     fmt::arg("verdict", escape(o.verification.verdict)), fmt::arg("simulations", o.simulations),
-                     fmt::arg("wall", o.wall_s), fmt::arg("params", params),
-                     fmt::arg("obj_start", o.result.objective_start),
-                     fmt::arg("obj_tuned", o.optimizer_succeeded ? o.result.objective_final : o.result.objective_best),
+                     fmt::arg("name", escape(get<std::string>(j, "tuning", tuning_path, ""))),
+                     fmt::arg("status", escape(get<std::string>(ipopt, "status", tuning_path, "ipopt"))),
+                     fmt::arg("iterations", get<int>(ipopt, "iterations", tuning_path, "ipopt")),
+                     fmt::arg("message", escape(get<std::string>(ipopt, "message", tuning_path, "ipopt"))),
+                     fmt::arg("verdict", escape(get<std::string>(j, "verdict", tuning_path, ""))),
+                     fmt::arg("simulations", get<std::size_t>(j, "simulations", tuning_path, "")),
+                     fmt::arg("wall", get<double>(j, "wall_s", tuning_path, "")), fmt::arg("params", params),
+                     fmt::arg("obj_start", number(start_objective)), fmt::arg("obj_tuned", number(tuned_objective)),
                      fmt::arg("margins", margins), fmt::arg("feasibility", feasibility), fmt::arg("panels", panels),
-                     fmt::arg("before_after", before_after), fmt::arg("version", kVersion),
-                     fmt::arg("revision", kGitRevision), fmt::arg("date", j["date"].get<std::string>()),
-                     fmt::arg("source", escape(j["source"].get<std::string>())));
+                     fmt::arg("before_after", before_after),
+                     fmt::arg("version", escape(get<std::string>(j, "ecpd_version", tuning_path, ""))),
+                     fmt::arg("revision", escape(get<std::string>(j, "git_revision", tuning_path, ""))),
+                     fmt::arg("date", escape(get<std::string>(j, "date", tuning_path, ""))),
+                     fmt::arg("source", escape(get<std::string>(j, "source", tuning_path, ""))));
 }
 
-}  // namespace
+void writeTuningReportFromDirectory(const std::string& dir) {
+  requireWritableDirectory(dir);
+  writeFileAtomically(dir + "/report.html", tuningReportFromDirectory(dir));
+}
 
 void writeTuning(const std::string& dir, const tuning::TuningSpec& spec, const tuning::TuneOutcome& o) {
   prepareOutputDirectory(dir + "/verification");
   writeVerification(dir + "/verification", o.campaign, o.verification);
-  const nlohmann::json j = tuningJson(spec, o);
+  for (const auto& c : o.comparisons) {
+    prepareOutputDirectory(dir + "/before/" + c.scenario);
+    writeSimulation(dir + "/before/" + c.scenario, c.scenario_before, c.before);
+  }
   writeFileAtomically(dir + "/tuned.yaml", tunedYaml(spec, o));
-  writeFileAtomically(dir + "/tuning.json", j.dump(2) + "\n");
-  writeFileAtomically(dir + "/report.html", tuningHtml(j, o));
+  writeFileAtomically(dir + "/tuning.json", tuningJson(spec, o).dump(2) + "\n");
+  writeTuningReportFromDirectory(dir);
 }
 
 }  // namespace ecpd::reports

@@ -162,6 +162,20 @@ TEST_F(Tuning, TunesBetaUnderTheLimitAndWritesAControllerBlockThatLoadsBack) {
   EXPECT_EQ(reloaded.controller.law.alpha, 10.0);
   EXPECT_EQ(reloaded.controller.law.kd_max[0], 20.0);
 
+  // `ecpd report` rebuilds the tuning report from the folder's files alone, byte for byte; a
+  // missing trace is refused (exit 2, the file named) and the report is left as it was.
+  const std::string html = slurp(out + "/report.html");
+  EXPECT_NE(html.find("Energy margins"), std::string::npos);
+  EXPECT_NE(html.find("<svg"), std::string::npos);
+  fs::remove(out + "/report.html");
+  ASSERT_EQ(ecpd("report " + out, &err), 0) << err;
+  EXPECT_EQ(slurp(out + "/report.html"), html);
+  fs::rename(out + "/before/short-30N/trace.csv", out + "/trace.moved");
+  EXPECT_EQ(ecpd("report " + out, &err), 2);
+  EXPECT_NE(err.find("before/short-30N/trace.csv"), std::string::npos) << err;
+  EXPECT_EQ(slurp(out + "/report.html"), html);
+  fs::rename(out + "/trace.moved", out + "/before/short-30N/trace.csv");
+
   // The same inputs give the same tuning, bit for bit (the evaluations and the tuned block).
   const std::string again = (dir_ / "again").string();
   ecpd("tune " + file + " --out " + again);

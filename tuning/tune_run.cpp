@@ -98,6 +98,7 @@ TuneOutcome runTuning(const TuningSpec& spec, unsigned threads) {
     c.scenario = all[k].name;
     c.set = k < spec.training.size() ? "training" : "validation";
     c.energy_limit_J = all[k].controller.law.energy_limit;
+    c.scenario_before = before_scenarios[k];
     c.before = before[k];
     c.after = out.verification.scenarios[k].run;
     out.comparisons.push_back(std::move(c));

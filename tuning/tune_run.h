@@ -16,6 +16,7 @@ struct ScenarioComparison {
   std::string scenario;
   std::string set;  // training | validation
   double energy_limit_J = 0;
+  verification::Scenario scenario_before;  // with the start point's parameters
   verification::RunResult before, after;
 };
 
