@@ -29,11 +29,14 @@ Feasibility checkFeasibility(const verification::Scenario& sc) {
   Feasibility out;
   out.scenario = sc.name;
   const auto names = robot.chain().jointNames();
+  // The tightest joint is the one with the smallest margin relative to its limit (a 3 N·m
+  // wrist and a 22 N·m shoulder compare by the fraction of their limit left).
   double worst = INFINITY;
   for (int i = 0; i < q0.size(); ++i) {
     JointMargin m{names[i], std::abs(external[i]), std::abs(holding[i]), robot.chain().joints[i].limits.effort, 0.0};
     m.margin_Nm = m.effort_Nm - m.holding_Nm;
-    if (m.margin_Nm < worst) worst = m.margin_Nm, out.worst = m;
+    const double relative = m.margin_Nm / m.effort_Nm;
+    if (relative < worst) worst = relative, out.worst = m;
   }
   out.reachable = !sc.controller.torque_limits || out.worst.margin_Nm >= 0.0;
   if (!sc.controller.torque_limits)

@@ -20,7 +20,7 @@ struct JointMargin {
 struct Feasibility {
   std::string scenario;
   bool reachable = true;  // every joint's margin ≥ 0 (always, without effort limits)
-  JointMargin worst;      // the joint with the smallest margin
+  JointMargin worst;      // the joint with the smallest margin relative to its effort limit
   std::string message;    // one sentence: which joint, how much, and what it means
 };
 
