@@ -68,6 +68,7 @@ nlohmann::json summaryJson(const verification::Scenario& sc, const verification:
   j["peak_torque_Nm"] = vec(s.peak_torque_Nm);
   j["peak_stop_energy_J"] = s.peak_stop_energy_J;
   j["limit_crossings_s"] = s.limit_crossings_s;
+  j["power_budget_integrated"] = run.budgeted;  // budget.csv holds evidence only when true
   j["integrator"] = {{"method", integrators::toString(sc.method)},
                      {"rtol", sc.tolerances.rtol},
                      {"atol", sc.tolerances.atol},

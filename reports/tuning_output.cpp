@@ -333,8 +333,12 @@ void writeTuning(const std::string& dir, const tuning::TuningSpec& spec, const t
   prepareOutputDirectory(dir + "/verification");
   writeVerification(dir + "/verification", o.campaign, o.verification);
   for (const auto& c : o.comparisons) {
-    prepareOutputDirectory(dir + "/before/" + c.scenario);
-    writeSimulation(dir + "/before/" + c.scenario, c.scenario_before, c.before);
+    // The motion with the start point's parameters (integrated without the power budget, so
+    // no budget.csv).
+    const std::string folder = dir + "/before/" + c.scenario;
+    prepareOutputDirectory(folder);
+    writeFileAtomically(folder + "/trace.csv", traceCsv(c.before));
+    writeFileAtomically(folder + "/summary.json", summaryJson(c.scenario_before, c.before).dump(2) + "\n");
   }
   writeFileAtomically(dir + "/tuned.yaml", tunedYaml(spec, o));
   writeFileAtomically(dir + "/tuning.json", tuningJson(spec, o).dump(2) + "\n");

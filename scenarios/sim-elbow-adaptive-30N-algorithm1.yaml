@@ -2,7 +2,7 @@
 # instead of the robot code's rule: what line 8 does when s < 0 (the report's findings).
 name: sim-elbow-adaptive-30N-algorithm1
 role: subject
-expect: {energy_bound: fail, convergence: fail, integrator_agreement: fail}   # what ecpd finds as written
+expect: {energy_bound: fail, stability_condition: fail, convergence: fail, integrator_agreement: fail}   # what ecpd finds as written
 controller: {type: adaptive, kp0: 10, kd0: 6, kd_max: 20, energy_limit: 0.8, alpha: 10, beta: 0.6,
              stability: thesis, eta: 1.0}
 initial: {q: [0, -1, 0, 0, 0, 0, 0]}

@@ -3,7 +3,7 @@
 # The thesis does not give the push duration: 2 s here.
 name: sim-elbow-adaptive-50N-kdmax30
 role: subject
-expect: {energy_bound: fail, stability_condition: fail, integrator_agreement: fail}   # what ecpd finds as written (docs/thesis-comparison.md)
+expect: {energy_bound: fail, stability_condition: fail, convergence: fail, integrator_agreement: fail}   # what ecpd finds as written (docs/thesis-comparison.md)
 controller: {type: adaptive, kp0: 10, kd0: 6, kd_max: 30, energy_limit: 0.8, alpha: 10, beta: 0.6}
 initial: {q: [0, -1, 0, 0, 0, 0, 0]}
 disturbances:

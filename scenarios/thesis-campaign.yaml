@@ -3,7 +3,10 @@
 # proof's idealisation (continuous-time law, no effort limits), the PD runs as baselines, the
 # hardware-like runs, and two probes of the law itself (Algorithm 1; a reference step). Each
 # scenario's `expect` records what ecpd finds (see docs/thesis-comparison.md for why), so the
-# verdict says whether anything changed.
+# verdict says whether anything changed. The as-written 1 kHz runs are chaotic (the wrist's
+# sampled-data limit cycle; integrator_agreement fails on them): their marginal properties
+# (convergence, a single tick of stability_condition) can flip with any change to how they are
+# integrated, even one that leaves the continuous-time runs as they were to 1e-9 rad.
 name: thesis-campaign
 scenarios:
   - sim-pd-15N.yaml

@@ -200,7 +200,7 @@ TEST_F(BadInput, SimulateWritesBothOutputsForAGoodScenario) {  // the positive t
   EXPECT_TRUE(fs::exists(out + "/trace.csv"));
   EXPECT_TRUE(fs::exists(out + "/summary.json"));
   EXPECT_NE(slurp(out + "/trace.csv").find("t,q_arm_right_1_joint"), std::string::npos);
-  EXPECT_EQ(slurp(out + "/budget.csv").rfind("t,dV_flow,dV_gain,dV_reference,damping,gravity_model,sampling,saturation,external,friction,stops,tau_cmd_arm_right_1_joint", 0), 0u);
+  EXPECT_EQ(slurp(out + "/budget.csv").rfind("t,dV_flow,dV_gain,dV_reference,damping,gravity_model,sampling,saturation,external,friction,stops,gain_rate,tau_cmd_arm_right_1_joint", 0), 0u);
 }
 
 TEST_F(BadInput, VerifyRefusesABadCampaignBeforeRunning) {

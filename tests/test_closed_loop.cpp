@@ -186,3 +186,26 @@ TEST(ClosedLoop, AWorldDirectionForceDoesWorkAlongItsDirection) {
 
 }  // namespace
 }  // namespace ecpd::verification
+
+namespace ecpd::verification {
+namespace {
+
+// The power budget's quadratures are integrated as states under the same error control as
+// the motion (so that the identity's evidence is as accurate as the motion, even where the
+// gains run away); they change the steps, but the motion with and without them agrees within
+// the integration error (the tuner, which skips them, optimises the motion the verification
+// checks). Twin: a looser tolerance moves it by more than that bound. (Sampled runs as written
+// are chaotic: there any difference grows to centiradians, so they are not compared.)
+TEST(ClosedLoop, ThePowerBudgetDoesNotChangeTheMotion) {
+  const char* file = "scenarios/ideal-elbow-adaptive-30N.yaml";
+  const Scenario sc = loadScenario(bundled(file), {"duration=3.0"});
+  const RunResult with = runScenario(sc), without = runScenario(sc, {}, false);
+  ASSERT_TRUE(with.budgeted);
+  ASSERT_FALSE(without.budgeted);
+  EXPECT_LT(maxJointDifference(with, without), 1e-8);
+  const RunResult loose = runScenario(loadScenario(bundled(file), {"duration=3.0", "integrator.rtol=1e-6"}), {}, false);
+  EXPECT_GT(maxJointDifference(without, loose), 1e-8);
+}
+
+}  // namespace
+}  // namespace ecpd::verification

@@ -197,3 +197,30 @@ TEST(LyapunovIdentity, AccountsForReferenceStepsOnAndBetweenTicks) {
 
 }  // namespace
 }  // namespace ecpd::verification
+
+namespace ecpd::verification {
+namespace {
+
+// The proof's own case: the continuous-time law, no effort limits. V's change over every 1 ms
+// is −q̇ᵀK_d q̇ + ½q_eᵀK̇_p q_e (eq. 4.10) plus the push's and the stops' work, to integration
+// accuracy. Negative twin: without the gains' motion (the ½q_eᵀK̇_p q_e term a proof with fixed
+// gains would have), the identity does not close.
+TEST(LyapunovIdentity, ClosesForTheContinuousTimeLawWithTheGainsMotion) {
+  const Scenario sc = scenario("ideal-elbow-adaptive-30N.yaml", {"duration=3.5"});
+  const RunResult run = runScenario(sc);
+  ASSERT_TRUE(run.budgeted);
+  const PropertyResult p = lyapunovIdentity(sc, run);
+  EXPECT_TRUE(p.pass) << p.detail;
+  double gain_rate = 0.0;
+  for (const auto& row : run.trace) gain_rate += row.budget[kGainRate];
+  EXPECT_GT(std::abs(gain_rate), 1e-2) << "the gains move";
+  RunResult fixed_gains = run;
+  for (auto& row : fixed_gains.trace) row.budget[kGainRate] = 0.0;
+  EXPECT_FALSE(lyapunovIdentity(sc, fixed_gains).pass);
+  // And a run without the budget says so instead of passing.
+  const PropertyResult none = lyapunovIdentity(sc, runScenario(sc, {}, false));
+  EXPECT_NE(none.detail.find("not evaluated"), std::string::npos) << none.detail;
+}
+
+}  // namespace
+}  // namespace ecpd::verification

@@ -114,7 +114,8 @@ ScenarioTuningProblem::ScenarioTuningProblem(const TuningSpec& spec, std::vector
 
 std::vector<double> ScenarioTuningProblem::evaluateCase(const std::vector<double>& x, std::size_t k) const {
   const verification::Scenario sc = withParameters(spec_.training[k], spec_, x);
-  return measuresOf(sc, verification::runScenario(sc), spec_.smooth_max_sharpness);
+  // No power budget: the tuner needs the motion only (the re-verification integrates it).
+  return measuresOf(sc, verification::runScenario(sc, {}, false), spec_.smooth_max_sharpness);
 }
 
 double ScenarioTuningProblem::objective(const std::vector<double>&, const std::vector<std::vector<double>>& m) const {

@@ -21,7 +21,7 @@ std::vector<verification::RunResult> runAll(const std::vector<verification::Scen
   auto worker = [&] {
     for (std::size_t i = next++; i < scenarios.size(); i = next++) {
       try {
-        out[i] = verification::runScenario(scenarios[i]);
+        out[i] = verification::runScenario(scenarios[i], {}, false);  // the "before" runs: motion only
       } catch (...) {
         errors[i] = std::current_exception();
       }

@@ -80,12 +80,13 @@ class ClosedLoopOde : public integrators::OdeSystem {
     const Eigen::VectorXd qdd = plant_.forwardDynamics(q, qd, tau, forces);
     std::copy(y + n_, y + 2 * n_, ydot);
     std::copy(qdd.data(), qdd.data() + n_, ydot + n_);
-    if (budget_) powers(t, q, qd, forces, ydot + 2 * n_);
+    if (budget_) powers(t, q, qd, qdd, forces, ydot + 2 * n_);
   }
 
-  // The budget's powers (W) at (t, q, q̇); see BudgetTerm.
+  // The budget's powers (W) at (t, q, q̇); see BudgetTerm. q̈ gives the continuous-time law's
+  // K̇_p along the motion.
   void powers(double, const Eigen::Ref<const Eigen::VectorXd>& q,
-              const Eigen::Ref<const Eigen::VectorXd>& qd,
+              const Eigen::Ref<const Eigen::VectorXd>& qd, const Eigen::VectorXd& qdd,
               const std::vector<model::PointForce>& forces, double* P) const {
     Eigen::VectorXd G_ctrl, G_plant;
     double T = 0.0;
@@ -93,14 +94,31 @@ class ClosedLoopOde : public integrators::OdeSystem {
     if (&plant_ == &controller_model_) G_plant = G_ctrl;
     else plant_.gravityAndKineticEnergy(q, qd, G_plant, T);
     const Eigen::VectorXd qe = controller_.positionError(q, q_ref_held_);
-    const Eigen::VectorXd tau_now = -kp_held_.cwiseProduct(qe) - kd_held_.cwiseProduct(qd) + G_ctrl;
-    P[kDamping] = -qd.dot(kd_held_.cwiseProduct(qd));
     P[kGravity] = qd.dot(G_ctrl - G_plant);
-    P[kSampling] = qd.dot(tau_cmd_held_ - tau_now);
-    P[kSaturation] = qd.dot(tau_held_ - tau_cmd_held_);
     P[kExternal] = forces.empty() ? 0.0 : qd.dot(plant_.generalizedForce(q, forces));
     P[kFriction] = qd.dot(frictionTorques(qd));
     P[kStops] = qd.dot(stopTorques(q, qd));
+    if (controller_.sampled()) {
+      const Eigen::VectorXd tau_now = -kp_held_.cwiseProduct(qe) - kd_held_.cwiseProduct(qd) + G_ctrl;
+      P[kDamping] = -qd.dot(kd_held_.cwiseProduct(qd));
+      P[kSampling] = qd.dot(tau_cmd_held_ - tau_now);
+      P[kSaturation] = qd.dot(tau_held_ - tau_cmd_held_);
+      P[kGainRate] = 0.0;  // the gains are held over the tick; their jump is dV_gain
+      return;
+    }
+    // The continuous-time law: no hold, and gains that are functions of the state. K̇_p is the
+    // derivative of K_p(q, q̇) along the motion (q̇, q̈), by a central difference over ±h in time
+    // (h = 1e-6 s: the state moves by ~1e-6 of its scale, so truncation is ~1e-12 and the
+    // consistent-energy solve's rounding ~1e-10 relative).
+    const controller::ControlUpdate u = controller_.evaluate(q, qd, q_ref_held_);
+    P[kDamping] = -qd.dot(u.kd.cwiseProduct(qd));
+    P[kSampling] = 0.0;
+    P[kSaturation] = qd.dot(u.tau - u.tau_cmd);
+    const double h = 1e-6;
+    const Eigen::VectorXd q_plus = q + h * qd, q_minus = q - h * qd;
+    const Eigen::VectorXd kp_plus = controller_.evaluate(q_plus, qd + h * qdd, q_ref_held_).kp;
+    const Eigen::VectorXd kp_minus = controller_.evaluate(q_minus, qd - h * qdd, q_ref_held_).kp;
+    P[kGainRate] = 0.5 * qe.dot(((kp_plus - kp_minus) / (2 * h)).cwiseProduct(qe));
   }
 
   // Everything but gravity that acts on the plant at (t, q, q̇): the controller's torque (held
@@ -303,11 +321,11 @@ void summarize(const Scenario& sc, const model::Chain& chain, RunResult& run, bo
 
 const char* budgetTermName(int term) {
   static const char* names[kBudgetTerms] = {"damping", "gravity_model", "sampling", "saturation",
-                                            "external", "friction", "stops"};
+                                            "external", "friction", "stops", "gain_rate"};
   return term >= 0 && term < kBudgetTerms ? names[term] : "?";
 }
 
-RunResult runScenario(const Scenario& sc, const StopModel& stops) {
+RunResult runScenario(const Scenario& sc, const StopModel& stops, bool power_budget) {
   const auto wall_start = std::chrono::steady_clock::now();
   model::ChainOptions options;
   options.base = sc.base;
@@ -323,10 +341,9 @@ RunResult runScenario(const Scenario& sc, const StopModel& stops) {
   controller::Controller controller(controllerConfig(sc, nominal.chain()), nominal);
   const bool simbody_method = sc.method == integrators::Method::SimbodyRkm ||
                               sc.method == integrators::Method::SimbodyCpodes;
-  // The budget's quadratures ride along as extra ODE states: sampled control only (the
-  // continuous-time law's gains move inside the step), and not with Simbody's integrators,
-  // which integrate Simbody's (q, u) and nothing else.
-  const bool budgeted = controller.sampled() && !simbody_method;
+  // The budget's quadratures ride along as extra ODE states, but not with Simbody's
+  // integrators, which integrate Simbody's (q, u) and nothing else.
+  const bool budgeted = power_budget && !simbody_method;
   ClosedLoopOde ode(sc, plant, nominal, controller, stops, budgeted);
   const double dt = controller.sampled() ? controller.period() : 1e-3;  // output every 1 ms
   std::unique_ptr<integrators::Integrator> integrator;

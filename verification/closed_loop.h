@@ -25,6 +25,7 @@ enum BudgetTerm {
   kExternal,    // q̇ᵀ τ_ext: the pushes
   kFriction,    // q̇ᵀ τ_friction
   kStops,       // q̇ᵀ τ_stops
+  kGainRate,    // ½ q_eᵀ K̇_p q_e: the continuous-time law's gains move with the state (0 when sampled)
   kBudgetTerms
 };
 const char* budgetTermName(int term);
@@ -75,6 +76,8 @@ struct StopModel {
 
 // Runs the scenario; throws InputError for inputs the model rejects. An integrator failure
 // does not throw: the result holds what was computed and summary.failure says why.
-RunResult runScenario(const Scenario& scenario, const StopModel& stops = {});
+// `power_budget`: integrate the power budget's quadratures (lyapunov_identity's evidence); off,
+// the run is 2–3× cheaper for the continuous-time law (the tuner's simulations).
+RunResult runScenario(const Scenario& scenario, const StopModel& stops = {}, bool power_budget = true);
 
 }  // namespace ecpd::verification

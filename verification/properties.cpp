@@ -62,13 +62,11 @@ PropertyResult stabilityCondition(const Scenario& sc, const RunResult& run) {
 
 PropertyResult lyapunovIdentity(const Scenario& sc, const RunResult& run) {
   PropertyResult p{"lyapunov_identity", sc.name, true, 0.0, 1.0, ""};
-  if (sc.controller.rate_hz == 0.0) {
-    p.detail = "not evaluated for the continuous-time law (no budget is integrated)";
-    return p;
-  }
   if (!run.budgeted) {
-    p.detail = "not evaluated: " + integrators::toString(sc.method) +
-               " integrates Simbody's (q, u) only, so no power budget was integrated";
+    const bool simbody = sc.method == integrators::Method::SimbodyRkm || sc.method == integrators::Method::SimbodyCpodes;
+    p.detail = simbody ? "not evaluated: " + integrators::toString(sc.method) +
+                             " integrates Simbody's (q, u) only, so no power budget was integrated"
+                       : std::string("not evaluated: the run integrated no power budget");
     return p;
   }
   double totals[kBudgetTerms] = {};
