@@ -113,6 +113,23 @@ TEST_F(Tuning, TheTuningFileIsValidatedFieldByField) {
   EXPECT_FALSE(fs::exists(dir_ / "o" / "tuning.json"));
 }
 
+// kd_max per joint: one parameter per joint, set back into the scenario's vector in order.
+TEST_F(Tuning, KdMaxPerJointIsOneParameterPerJoint) {
+  const TuningSpec spec = loadTuningSpec(shortProblem("  kd_max: {lower: 0, upper: 60, per_joint: true}\n  beta: {lower: 0.1, upper: 0.7}\n", ""));
+  const std::vector<Parameter> p = parametersOf(spec);
+  ASSERT_EQ(p.size(), 8u);  // beta is read after kd_max in the file, but tuned in the fixed order alpha, beta, kd_max
+  EXPECT_EQ(p[0].name, "beta");
+  EXPECT_EQ(p[1].name, "kd_max[0]");
+  EXPECT_EQ(p[7].name, "kd_max[6]");
+  std::vector<double> x = startOf(spec);
+  for (std::size_t i = 1; i < x.size(); ++i) x[i] = static_cast<double>(i);
+  x[0] = 0.3;
+  const verification::Scenario sc = withParameters(spec.training[0], spec, x);
+  EXPECT_EQ(sc.controller.law.beta, 0.3);
+  for (int j = 0; j < 7; ++j) EXPECT_EQ(sc.controller.law.kd_max[j], j + 1.0);
+  EXPECT_EQ(sc.controller.law.alpha, 10.0);  // untouched
+}
+
 // The example: 50 N at arm_right_5_link's origin puts ≈ 27 N·m on arm_right_2_joint
 // (limit 22.3 N·m) at the thesis's start pose, where gravity needs another 23 N·m.
 TEST_F(Tuning, TheFeasibilityCheckFindsAPushBeyondTheEffortLimits) {
