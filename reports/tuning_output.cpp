@@ -11,6 +11,7 @@
 
 #include "ecpd/version.h"
 #include "reports/atomic_file.h"
+#include "reports/html.h"
 #include "reports/plots.h"
 #include "reports/verification_output.h"
 #include "reports/numeric_csv.h"
@@ -20,19 +21,6 @@
 namespace ecpd::reports {
 namespace {
 
-std::string escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '&': out += "&amp;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 nlohmann::json numberOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
@@ -230,7 +218,7 @@ std::string tuningReportFromDirectory(const std::string& dir) {
   std::string params, margins, feasibility, panels, before_after;
   for (const auto& p : need(j, "parameters", tuning_path, ""))
     params += fmt::format("<tr><td>{}</td><td>[{:.6g}, {:.6g}]</td><td>{:.6g}</td><td>{:.6g}</td></tr>\n",
-                          escape(get<std::string>(p, "name", tuning_path, "parameters")),
+                          escapeHtml(get<std::string>(p, "name", tuning_path, "parameters")),
                           get<double>(p, "lower", tuning_path, "parameters"), get<double>(p, "upper", tuning_path, "parameters"),
                           get<double>(p, "start", tuning_path, "parameters"), get<double>(p, "tuned", tuning_path, "parameters"));
   for (const auto& s : scenarios) {
@@ -238,13 +226,13 @@ std::string tuningReportFromDirectory(const std::string& dir) {
     const auto& a = need(s, "after", tuning_path, "scenarios");
     margins += fmt::format(
         "<tr><td>{}</td><td>{}</td><td>{:.4g}</td><td>{:.4f}</td><td>{:.4f}</td><td>{:.4f}</td><td>{:.4f}</td><td>{}</td><td>{}</td></tr>\n",
-        escape(s["scenario"].get<std::string>()), escape(s["set"].get<std::string>()), s["energy_limit_J"].get<double>(),
+        escapeHtml(s["scenario"].get<std::string>()), escapeHtml(s["set"].get<std::string>()), s["energy_limit_J"].get<double>(),
         get<double>(b, "peak_energy_J", tuning_path, "before"), get<double>(a, "peak_energy_J", tuning_path, "after"),
         get<double>(b, "energy_margin_J", tuning_path, "before"), get<double>(a, "energy_margin_J", tuning_path, "after"),
         settle(need(b, "settle_time_s", tuning_path, "before")), settle(need(a, "settle_time_s", tuning_path, "after")));
   }
   for (const auto& f : need(j, "feasibility", tuning_path, ""))
-    feasibility += fmt::format("<li>{}</li>\n", escape(get<std::string>(f, "message", tuning_path, "feasibility")));
+    feasibility += fmt::format("<li>{}</li>\n", escapeHtml(get<std::string>(f, "message", tuning_path, "feasibility")));
 
   Panel history{"Convergence: objective per Ipopt iteration", "iteration", "objective (normalised)", {}, {{"objective", {}, "linespoints"}}, {}};
   Panel violation{"Convergence: Ipopt's primal infeasibility (inf_pr, of its slack form)", "iteration", "inf_pr",
@@ -277,7 +265,7 @@ std::string tuningReportFromDirectory(const std::string& dir) {
       position.series[1].y.push_back(qa[i]);
       position.series[2].y.push_back(qr[i]);
     }
-    before_after += "<h3>" + escape(f.scenario) + " (" + escape(f.set) + ")</h3><div class=\"panels\">";
+    before_after += "<h3>" + escapeHtml(f.scenario) + " (" + escapeHtml(f.set) + ")</h3><div class=\"panels\">";
     if (rows > 0)
       before_after += "<div class=\"panel\">" + plotSvg(energy) + "</div><div class=\"panel\">" + plotSvg(position) + "</div>";
     before_after += "</div>\n";
@@ -308,20 +296,20 @@ the end of the last push into the scenario's settle band.</p>
 <h2>Before and after</h2>{before_after}
 <p>ecpd {version} ({revision}), {date}; tuning file: {source}.</p></body></html>
 )",
-                     fmt::arg("name", escape(get<std::string>(j, "tuning", tuning_path, ""))),
-                     fmt::arg("status", escape(get<std::string>(ipopt, "status", tuning_path, "ipopt"))),
+                     fmt::arg("name", escapeHtml(get<std::string>(j, "tuning", tuning_path, ""))),
+                     fmt::arg("status", escapeHtml(get<std::string>(ipopt, "status", tuning_path, "ipopt"))),
                      fmt::arg("iterations", get<int>(ipopt, "iterations", tuning_path, "ipopt")),
-                     fmt::arg("message", escape(get<std::string>(ipopt, "message", tuning_path, "ipopt"))),
-                     fmt::arg("verdict", escape(get<std::string>(j, "verdict", tuning_path, ""))),
+                     fmt::arg("message", escapeHtml(get<std::string>(ipopt, "message", tuning_path, "ipopt"))),
+                     fmt::arg("verdict", escapeHtml(get<std::string>(j, "verdict", tuning_path, ""))),
                      fmt::arg("simulations", get<std::size_t>(j, "simulations", tuning_path, "")),
                      fmt::arg("wall", get<double>(j, "wall_s", tuning_path, "")), fmt::arg("params", params),
                      fmt::arg("obj_start", number(start_objective)), fmt::arg("obj_tuned", number(tuned_objective)),
                      fmt::arg("margins", margins), fmt::arg("feasibility", feasibility), fmt::arg("panels", panels),
                      fmt::arg("before_after", before_after),
-                     fmt::arg("version", escape(get<std::string>(j, "ecpd_version", tuning_path, ""))),
-                     fmt::arg("revision", escape(get<std::string>(j, "git_revision", tuning_path, ""))),
-                     fmt::arg("date", escape(get<std::string>(j, "date", tuning_path, ""))),
-                     fmt::arg("source", escape(get<std::string>(j, "source", tuning_path, ""))));
+                     fmt::arg("version", escapeHtml(get<std::string>(j, "ecpd_version", tuning_path, ""))),
+                     fmt::arg("revision", escapeHtml(get<std::string>(j, "git_revision", tuning_path, ""))),
+                     fmt::arg("date", escapeHtml(get<std::string>(j, "date", tuning_path, ""))),
+                     fmt::arg("source", escapeHtml(get<std::string>(j, "source", tuning_path, ""))));
 }
 
 void writeTuningReportFromDirectory(const std::string& dir) {

@@ -1,5 +1,7 @@
 #include "reports/verification_report.h"
 
+#include "reports/html.h"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -23,21 +25,6 @@ namespace {
 
 using nlohmann::json;
 
-std::string escape(const std::string& s) {
-  std::string out;
-  out.reserve(s.size());
-  for (char c : s) {
-    switch (c) {
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '&': out += "&amp;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 // A value inside a JSON document read from `file`, reached by `path` (e.g.
 // "scenarios[1].integrator.rtol"). Every typed read names the file and the path when the value
@@ -128,9 +115,9 @@ std::string propertyRows(const Field& root) {
     const std::string role = p["role"].str(), status = p["status"].str(), expected = p["expected"].str();
     rows += fmt::format(
         "<tr class=\"{}\"><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
-        role == "baseline" ? "baseline" : (status == expected ? "ok" : "bad"), escape(p["scenario"].str()),
-        escape(role), escape(p["id"].str()), escape(status), escape(expected), number(p["value"].numOrNull()),
-        number(p["limit"].numOrNull()), escape(p["detail"].str()));
+        role == "baseline" ? "baseline" : (status == expected ? "ok" : "bad"), escapeHtml(p["scenario"].str()),
+        escapeHtml(role), escapeHtml(p["id"].str()), escapeHtml(status), escapeHtml(expected), number(p["value"].numOrNull()),
+        number(p["limit"].numOrNull()), escapeHtml(p["detail"].str()));
   }
   return rows;
 }
@@ -145,9 +132,9 @@ std::string findingsSection(const Field& root) {
     const std::optional<double> value = f["value"].numOrNull();
     const std::string unit = f["unit"].str();
     html += fmt::format("<tr><td>{} <code>{}</code></td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
-                        escape(f["title"].str()), escape(f["id"].str()), escape(f["scenario"].str()),
-                        value ? escape(number(value) + (unit.empty() ? "" : " " + unit)) : "—",
-                        escape(f["text"].str()));
+                        escapeHtml(f["title"].str()), escapeHtml(f["id"].str()), escapeHtml(f["scenario"].str()),
+                        value ? escapeHtml(number(value) + (unit.empty() ? "" : " " + unit)) : "—",
+                        escapeHtml(f["text"].str()));
   }
   return html + "</table>\n";
 }
@@ -163,9 +150,9 @@ std::string claimsSection(const Field& root) {
     const bool holds = c["holds"].boolean();
     html += fmt::format(
         "<tr class=\"{}\"><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
-        holds ? "claim-holds" : "claim-fails", escape(c["claim"].str()), escape(c["scenario"].str()),
-        escape(c["quantity"].str()), escape(c["condition"].str()), number(c["thesis"].numOrNull()),
-        number(c["ecpd"].numOrNull()), holds ? "holds" : "does not hold here", escape(c["why"].str()));
+        holds ? "claim-holds" : "claim-fails", escapeHtml(c["claim"].str()), escapeHtml(c["scenario"].str()),
+        escapeHtml(c["quantity"].str()), escapeHtml(c["condition"].str()), number(c["thesis"].numOrNull()),
+        number(c["ecpd"].numOrNull()), holds ? "holds" : "does not hold here", escapeHtml(c["why"].str()));
   }
   return html + "</table>\n";
 }
@@ -175,10 +162,10 @@ std::string provenanceSection(const Field& root) {
   std::string html = fmt::format(
       "<h2>Provenance</h2>\n<p>ecpd {} ({}), run {}. The inputs and their SHA-256:</p>\n"
       "<table><tr><th>input file</th><th>SHA-256</th></tr>\n",
-      escape(root["ecpd_version"].str()), escape(root["git_revision"].str()), escape(provenance["date"].str()));
+      escapeHtml(root["ecpd_version"].str()), escapeHtml(root["git_revision"].str()), escapeHtml(provenance["date"].str()));
   for (const Field& f : provenance["inputs"].items())
-    html += fmt::format("<tr><td>{}</td><td><code>{}</code></td></tr>\n", escape(f["file"].str()),
-                        escape(f["sha256"].str()));
+    html += fmt::format("<tr><td>{}</td><td><code>{}</code></td></tr>\n", escapeHtml(f["file"].str()),
+                        escapeHtml(f["sha256"].str()));
   html +=
       "</table>\n<p>The integrator and the controller of each scenario:</p>\n"
       "<table><tr><th>scenario</th><th>integrator</th><th>rtol</th><th>atol</th><th>rate (Hz)</th>"
@@ -190,11 +177,11 @@ std::string provenanceSection(const Field& root) {
     html += fmt::format(
         "<tr><td>{}</td><td>{}</td><td>{:g}</td><td>{:g}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
         "<td>{}</td><td>{:g}</td><td>{:g}</td><td>{:g}</td><td>{}</td><td>{:g}</td><td>{:g}</td><td>{}</td><td>{}</td></tr>\n",
-        escape(s["name"].str()), escape(i["method"].str()), i["rtol"].num(), i["atol"].num(),
-        rate > 0 ? fmt::format("{:g}", rate) : "continuous", escape(c["type"].str()), gains(c["kp0"]),
+        escapeHtml(s["name"].str()), escapeHtml(i["method"].str()), i["rtol"].num(), i["atol"].num(),
+        rate > 0 ? fmt::format("{:g}", rate) : "continuous", escapeHtml(c["type"].str()), gains(c["kp0"]),
         gains(c["kd0"]), gains(c["kd_max"]), c["energy_limit"].num(), c["alpha"].num(), c["beta"].num(),
-        escape(c["stability"].str()), c["eta"].num(), c["gain_rise_rate"].num(),
-        escape(c["energy_feedback"].str()), escape(c["torque_limits"].str()));
+        escapeHtml(c["stability"].str()), c["eta"].num(), c["gain_rise_rate"].num(),
+        escapeHtml(c["energy_feedback"].str()), escapeHtml(c["torque_limits"].str()));
   }
   return html + "</table>\n";
 }
@@ -267,46 +254,28 @@ ScenarioFigures loadFigures(const std::string& dir, const Field& entry) {
   // term integrates over the tick that starts at its row, so the sum at a row counts the
   // ticks before it; a gain change happens at its row, so it counts.
   Panel integrated{"Power budget of V, integrated", "t (s)", "J", t, {}, pushes};
-  for (int b = 0; b < verification::kBudgetTerms; ++b) {
-    const std::vector<double>& term = budget.column(verification::budgetTermName(b));
-    Series s_b{verification::budgetTermName(b), {}, "lines"};
+  // The running sum of a per-row column at the drawn rows: `at_row` counts the row's own value
+  // (a jump at the tick), otherwise only the ticks before it (a flow over the tick it starts).
+  auto runningSum = [&](const std::string& title, const std::vector<double>& column, bool at_row) {
+    Series out{title, {}, "lines"};
     double sum = 0.0;
     for (std::size_t i = 0, next = 0; i < n && next < rows.size(); ++i) {
+      if (at_row) sum += column[i];
       if (i == rows[next]) {
-        s_b.y.push_back(sum);
+        out.y.push_back(sum);
         ++next;
       }
-      sum += term[i];
+      if (!at_row) sum += column[i];
     }
-    integrated.series.push_back(std::move(s_b));
-  }
-  {
-    const std::vector<double>& gain = budget.column("dV_gain");
-    Series s_g{"gain changes", {}, "lines"};
-    double sum = 0.0;
-    for (std::size_t i = 0, next = 0; i < n && next < rows.size(); ++i) {
-      sum += gain[i];
-      if (i == rows[next]) {
-        s_g.y.push_back(sum);
-        ++next;
-      }
-    }
-    integrated.series.push_back(std::move(s_g));
-  }
+    return out;
+  };
+  for (int b = 0; b < verification::kBudgetTerms; ++b)
+    integrated.series.push_back(runningSum(verification::budgetTermName(b), budget.column(verification::budgetTermName(b)), false));
+  integrated.series.push_back(runningSum("gain changes", budget.column("dV_gain"), true));
   // Reference steps inside a tick move V by themselves (q_e jumps); shown where there are any.
-  if (const std::vector<double>& jump = budget.column("dV_reference");
-      std::any_of(jump.begin(), jump.end(), [](double v) { return v != 0.0; })) {
-    Series s_r{"reference steps", {}, "lines"};
-    double sum = 0.0;
-    for (std::size_t i = 0, next = 0; i < n && next < rows.size(); ++i) {
-      if (i == rows[next]) {
-        s_r.y.push_back(sum);
-        ++next;
-      }
-      sum += jump[i];
-    }
-    integrated.series.push_back(std::move(s_r));
-  }
+  const std::vector<double>& jump = budget.column("dV_reference");
+  if (std::any_of(jump.begin(), jump.end(), [](double v) { return v != 0.0; }))
+    integrated.series.push_back(runningSum("reference steps", jump, false));
   fig.panels.push_back(std::move(integrated));
   fig.panels.push_back({"Lyapunov function V (eq. 4.7)", "t (s)", "J", t,
                         {series("V", trace.column("V")), constant("L_lim", limit)}, pushes});
@@ -361,10 +330,10 @@ ecpd {version} ({revision}). Baselines are shown for comparison and do not count
 {rows}</table>
 {findings}{claims}{provenance}{panels}</body></html>
 )",
-                     fmt::arg("campaign", escape(root["campaign"].str())),
-                     fmt::arg("verdict", escape(root["verdict"].str())),
-                     fmt::arg("version", escape(root["ecpd_version"].str())),
-                     fmt::arg("revision", escape(root["git_revision"].str())),
+                     fmt::arg("campaign", escapeHtml(root["campaign"].str())),
+                     fmt::arg("verdict", escapeHtml(root["verdict"].str())),
+                     fmt::arg("version", escapeHtml(root["ecpd_version"].str())),
+                     fmt::arg("revision", escapeHtml(root["git_revision"].str())),
                      fmt::arg("rows", propertyRows(root)), fmt::arg("findings", findingsSection(root)),
                      fmt::arg("claims", claimsSection(root)), fmt::arg("provenance", provenanceSection(root)),
                      fmt::arg("panels", panels));
@@ -387,7 +356,7 @@ std::string reportFromDirectory(const std::string& dir, unsigned threads) {
       continue;
     }
     panels += fmt::format("<h2 id=\"{0}\">{0}</h2><p>{1}; figures for {2}; pushes shaded.</p>\n<div class=\"panels\">",
-                          escape(f.name), escape(f.source), escape(f.joint));
+                          escapeHtml(f.name), escapeHtml(f.source), escapeHtml(f.joint));
     for (std::size_t i = 0; i < f.panels.size(); ++i) panels += "<div class=\"panel\">" + svg[k][i] + "</div>\n";
     panels += "</div>\n";
   }
