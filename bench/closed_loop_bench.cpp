@@ -1,7 +1,8 @@
 // The thesis's adaptive 30 N scenario (8 s simulated, 1 kHz control) for each integrator:
 // wall time, steps, right-hand-side evaluations (per tick), and the largest joint error against
 // a tight-tolerance reference run of the same configuration. Also the continuous-time law, and
-// one controller tick. Figures go in the issue notes; nothing is asserted.
+// one controller tick, and the power budget's cost. Figures go in the issue notes; nothing is
+// asserted.
 // Run: build/bench/closed_loop_bench [--benchmark_filter=...]
 #include <benchmark/benchmark.h>
 
@@ -35,12 +36,12 @@ const verification::RunResult& reference(bool continuous) {
   return it->second;
 }
 
-void closedLoop(benchmark::State& st, const char* method, bool continuous) {
+void closedLoop(benchmark::State& st, const char* method, bool continuous, bool budget = false) {
   std::vector<std::string> o{std::string("integrator.method=") + method};
   if (continuous) o.push_back("controller.rate_hz=0");
   const verification::Scenario sc = scenario(o);
   verification::RunResult run;
-  for (auto _ : st) run = verification::runScenario(sc);
+  for (auto _ : st) run = verification::runScenario(sc, {}, budget);
   const auto& ref = reference(continuous);
   double worst = 0.0;
   for (std::size_t i = 0; i < std::min(run.trace.size(), ref.trace.size()); ++i)
@@ -63,6 +64,12 @@ void registerAll() {
                                    [m](benchmark::State& st) { closedLoop(st, m, true); })
           ->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
   }
+  // The motion alone (above) against the motion with the power budget's quadratures (what
+  // `ecpd verify` integrates): their ratio is the budget's cost.
+  for (const bool continuous : {false, true})
+    benchmark::RegisterBenchmark(continuous ? "ContinuousLawWithBudget/cvode-bdf" : "Sampled1kHzWithBudget/cvode-bdf",
+                                 [continuous](benchmark::State& st) { closedLoop(st, "cvode-bdf", continuous, true); })
+        ->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 }
 
 // One sampled controller tick on TALOS: energies, gains, enforcement, torque.
