@@ -119,8 +119,8 @@ TEST_F(Tuning, KdMaxPerJointIsOneParameterPerJoint) {
   const std::vector<Parameter> p = parametersOf(spec);
   ASSERT_EQ(p.size(), 8u);  // beta is read after kd_max in the file, but tuned in the fixed order alpha, beta, kd_max
   EXPECT_EQ(p[0].name, "beta");
-  EXPECT_EQ(p[1].name, "kd_max[0]");
-  EXPECT_EQ(p[7].name, "kd_max[6]");
+  EXPECT_EQ(p[1].name, "kd_max[arm_right_1_joint]");
+  EXPECT_EQ(p[7].name, "kd_max[arm_right_7_joint]");
   std::vector<double> x = startOf(spec);
   for (std::size_t i = 1; i < x.size(); ++i) x[i] = static_cast<double>(i);
   x[0] = 0.3;

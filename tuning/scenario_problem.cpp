@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "model/errors.h"
+#include "model/urdf_chain.h"
 
 #include <algorithm>
 #include <cmath>
@@ -70,10 +71,19 @@ std::vector<double> measuresOf(const verification::Scenario& sc, const verificat
 
 std::vector<Parameter> parametersOf(const TuningSpec& spec) {
   std::vector<Parameter> out;
+  std::vector<std::string> joints;  // per-joint parameters are named by their joint
+  for (const auto& p : spec.parameters)
+    if (p.per_joint && joints.empty()) {
+      const auto& sc = spec.training.front();
+      model::ChainOptions options;
+      options.base = sc.base;
+      options.tip = sc.tip;
+      joints = model::loadUrdfChain(sc.urdf, options).jointNames();
+    }
   for (const auto& p : spec.parameters) {
     for (std::size_t i = 0; i < p.start.size(); ++i) {
       Parameter q;
-      q.name = p.per_joint ? fmt::format("{}[{}]", p.name, i) : p.name;
+      q.name = p.per_joint ? fmt::format("{}[{}]", p.name, i < joints.size() ? joints[i] : std::to_string(i)) : p.name;
       q.lower = p.lower;
       q.upper = p.upper;
       q.start = p.start[i];

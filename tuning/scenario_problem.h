@@ -28,7 +28,7 @@ std::vector<double> measuresOf(const verification::Scenario& sc, const verificat
 verification::Scenario withParameters(const verification::Scenario& sc, const TuningSpec& spec,
                                       const std::vector<double>& x);
 
-// The flattened parameters (kd_max per joint becomes one per joint, named kd_max[joint]).
+// The flattened parameters (kd_max per joint becomes one per joint, named kd_max[<joint name>]).
 std::vector<Parameter> parametersOf(const TuningSpec& spec);
 std::vector<double> startOf(const TuningSpec& spec);
 
