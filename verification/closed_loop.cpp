@@ -76,18 +76,19 @@ class ClosedLoopOde : public integrators::OdeSystem {
     const Eigen::Map<const Eigen::VectorXd> q(y, n_), qd(y + n_, n_);
     Eigen::VectorXd tau;
     std::vector<model::PointForce> forces;
-    appliedForces(t, q, qd, tau, forces);
+    controller::ControlUpdate law;  // the continuous-time law's update, reused by the budget
+    appliedForces(t, q, qd, tau, forces, &law);
     const Eigen::VectorXd qdd = plant_.forwardDynamics(q, qd, tau, forces);
     std::copy(y + n_, y + 2 * n_, ydot);
     std::copy(qdd.data(), qdd.data() + n_, ydot + n_);
-    if (budget_) powers(t, q, qd, qdd, forces, ydot + 2 * n_);
+    if (budget_) powers(q, qd, qdd, forces, law, ydot + 2 * n_);
   }
 
   // The budget's powers (W) at (t, q, q̇); see BudgetTerm. q̈ gives the continuous-time law's
-  // K̇_p along the motion.
-  void powers(double, const Eigen::Ref<const Eigen::VectorXd>& q,
-              const Eigen::Ref<const Eigen::VectorXd>& qd, const Eigen::VectorXd& qdd,
-              const std::vector<model::PointForce>& forces, double* P) const {
+  // K̇_p along the motion; `law` is that law's update at (q, q̇) (unused when sampled).
+  void powers(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
+              const Eigen::VectorXd& qdd, const std::vector<model::PointForce>& forces,
+              const controller::ControlUpdate& law, double* P) const {
     Eigen::VectorXd G_ctrl, G_plant;
     double T = 0.0;
     controller_model_.gravityAndKineticEnergy(q, qd, G_ctrl, T);
@@ -110,10 +111,9 @@ class ClosedLoopOde : public integrators::OdeSystem {
     // derivative of K_p(q, q̇) along the motion (q̇, q̈), by a central difference over ±h in time
     // (h = 1e-6 s: the state moves by ~1e-6 of its scale, so truncation is ~1e-12 and the
     // consistent-energy solve's rounding ~1e-10 relative).
-    const controller::ControlUpdate u = controller_.evaluate(q, qd, q_ref_held_);
-    P[kDamping] = -qd.dot(u.kd.cwiseProduct(qd));
+    P[kDamping] = -qd.dot(law.kd.cwiseProduct(qd));
     P[kSampling] = 0.0;
-    P[kSaturation] = qd.dot(u.tau - u.tau_cmd);
+    P[kSaturation] = qd.dot(law.tau - law.tau_cmd);
     const double h = 1e-6;
     const Eigen::VectorXd q_plus = q + h * qd, q_minus = q - h * qd;
     const Eigen::VectorXd kp_plus = controller_.evaluate(q_plus, qd + h * qdd, q_ref_held_).kp;
@@ -126,8 +126,14 @@ class ClosedLoopOde : public integrators::OdeSystem {
   // one definition both the SUNDIALS right-hand side and Simbody's own integrators use.
   void appliedForces(double t, const Eigen::Ref<const Eigen::VectorXd>& q,
                      const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::VectorXd& tau,
-                     std::vector<model::PointForce>& forces) const {
-    tau = controller_.sampled() ? tau_held_ : controller_.evaluate(q, qd, q_ref_held_).tau;
+                     std::vector<model::PointForce>& forces, controller::ControlUpdate* law = nullptr) const {
+    if (controller_.sampled()) {
+      tau = tau_held_;
+    } else {
+      controller::ControlUpdate u = controller_.evaluate(q, qd, q_ref_held_);
+      tau = u.tau;
+      if (law) *law = std::move(u);
+    }
     tau += passiveTorques(q, qd);
     forces = pointForces(t);
   }
