@@ -5,13 +5,10 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <atomic>
-#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <optional>
 #include <sstream>
-#include <thread>
 #include <vector>
 
 #include "model/errors.h"
@@ -19,6 +16,7 @@
 #include "reports/numeric_csv.h"
 #include "reports/plots.h"
 #include "verification/closed_loop.h"
+#include "verification/parallel.h"
 
 namespace ecpd::reports {
 namespace {
@@ -287,28 +285,7 @@ ScenarioFigures loadFigures(const std::string& dir, const Field& entry) {
 // timing. The first failure in scenario order is rethrown.
 std::vector<std::vector<std::string>> drawAll(const std::vector<ScenarioFigures>& figures, unsigned threads) {
   std::vector<std::vector<std::string>> svg(figures.size());
-  std::vector<std::exception_ptr> failure(figures.size());
-  std::atomic<std::size_t> next{0};
-  auto work = [&] {
-    for (std::size_t k = next++; k < figures.size(); k = next++) {
-      try {
-        svg[k] = plotSvgs(figures[k].panels);
-      } catch (...) {
-        failure[k] = std::current_exception();
-      }
-    }
-  };
-  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
-  threads = static_cast<unsigned>(std::min<std::size_t>(threads, figures.size()));
-  if (threads <= 1) {
-    work();
-  } else {
-    std::vector<std::thread> pool;
-    for (unsigned i = 0; i < threads; ++i) pool.emplace_back(work);
-    for (auto& th : pool) th.join();
-  }
-  for (const auto& f : failure)
-    if (f) std::rethrow_exception(f);
+  verification::parallelFor(figures.size(), threads, [&](std::size_t k) { svg[k] = plotSvgs(figures[k].panels); });
   return svg;
 }
 

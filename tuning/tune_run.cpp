@@ -3,36 +3,20 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
-#include <exception>
 #include <thread>
 
 #include "tuning/scenario_problem.h"
+#include "verification/parallel.h"
 
 namespace ecpd::tuning {
 namespace {
 
-// Runs every scenario (in parallel, results in order).
+// Runs every scenario (in parallel, results in order): the motion only, no power budget.
 std::vector<verification::RunResult> runAll(const std::vector<verification::Scenario>& scenarios, unsigned threads) {
   std::vector<verification::RunResult> out(scenarios.size());
-  std::vector<std::exception_ptr> errors(scenarios.size());
-  std::atomic<std::size_t> next{0};
-  auto worker = [&] {
-    for (std::size_t i = next++; i < scenarios.size(); i = next++) {
-      try {
-        out[i] = verification::runScenario(scenarios[i], {}, false);  // the "before" runs: motion only
-      } catch (...) {
-        errors[i] = std::current_exception();
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (unsigned k = 1; k < std::min<std::size_t>(threads, scenarios.size()); ++k) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-  for (const auto& e : errors)
-    if (e) std::rethrow_exception(e);
+  verification::parallelFor(out.size(), threads,
+                            [&](std::size_t i) { out[i] = verification::runScenario(scenarios[i], {}, false); });
   return out;
 }
 

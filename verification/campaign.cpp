@@ -1,9 +1,7 @@
 #include "verification/campaign.h"
+#include "verification/parallel.h"
 #include "verification/scenario_list.h"
 
-#include <atomic>
-#include <exception>
-#include <thread>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -199,26 +197,9 @@ CampaignOutcome runCampaign(const Campaign& campaign, unsigned threads) {
   // Scenarios are independent (each builds its own model, controller and integrator), so they
   // run on a small pool; every outcome lands in its own slot, so the result does not depend on
   // the scheduling.
-  const std::size_t count = campaign.scenarios.size();
-  std::vector<ScenarioOutcome> outcomes(count);
-  std::vector<std::exception_ptr> errors(count);
-  std::atomic<std::size_t> next{0};
-  auto worker = [&] {
-    for (std::size_t i = next++; i < count; i = next++) {
-      try {
-        outcomes[i] = runOne(campaign.scenarios[i], agreement);
-      } catch (...) {
-        errors[i] = std::current_exception();
-      }
-    }
-  };
-  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
-  std::vector<std::thread> pool;
-  for (unsigned k = 1; k < std::min<std::size_t>(threads, count); ++k) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-  for (const auto& e : errors)
-    if (e) std::rethrow_exception(e);  // the first failing scenario in campaign order
+  std::vector<ScenarioOutcome> outcomes(campaign.scenarios.size());
+  parallelFor(outcomes.size(), threads,
+              [&](std::size_t i) { outcomes[i] = runOne(campaign.scenarios[i], agreement); });  // first failure rethrown
 
   CampaignOutcome out;
   out.verdict = "pass";
