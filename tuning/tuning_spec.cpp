@@ -1,7 +1,6 @@
 #include "tuning/tuning_spec.h"
 
 #include <fmt/format.h>
-#include <fmt/ranges.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -10,47 +9,10 @@
 
 #include "model/errors.h"
 #include "verification/scenario_list.h"
+#include "verification/yaml_reader.h"
 
 namespace ecpd::tuning {
 namespace {
-
-class SpecReader {
- public:
-  explicit SpecReader(std::string path) : path_(std::move(path)) {}
-
-  [[noreturn]] void fail(const std::string& field, const std::string& what) const {
-    throw InputError(fmt::format("{}: {}: {}", path_, field, what));
-  }
-
-  void onlyKeys(const YAML::Node& map, const std::string& field, const std::set<std::string>& keys) const {
-    if (!map.IsMap()) fail(field, "expected a mapping");
-    for (const auto& kv : map) {
-      const std::string key = kv.first.as<std::string>();
-      if (!keys.count(key))
-        fail(field.empty() ? key : field + "." + key, fmt::format("unknown key (expected one of: {})", fmt::join(keys, ", ")));
-    }
-  }
-
-  double number(const YAML::Node& n, const std::string& field) const {
-    try {
-      const double x = n.as<double>();
-      if (std::isfinite(x)) return x;
-    } catch (const YAML::Exception&) {
-    }
-    fail(field, "expected a finite number");
-  }
-
-  bool boolean(const YAML::Node& n, const std::string& field) const {
-    try {
-      return n.as<bool>();
-    } catch (const YAML::Exception&) {
-      fail(field, "expected true or false");
-    }
-  }
-
- private:
-  std::string path_;
-};
 
 // The law's current value of a parameter in a scenario (the default start point).
 std::vector<double> currentValue(const verification::Scenario& sc, const std::string& name, bool per_joint) {
@@ -75,7 +37,7 @@ TuningSpec loadTuningSpec(const std::string& path) {
   } catch (const YAML::Exception& e) {
     throw InputError(fmt::format("{}: line {}: {}", path, e.mark.line + 1, e.msg));
   }
-  const SpecReader r(path);
+  const verification::Reader r(path);
   r.onlyKeys(root, "", {"name", "training", "validation", "parameters", "objective", "constraints",
                         "smooth_max_sharpness", "limits"});
   TuningSpec spec;

@@ -1,6 +1,7 @@
 #include "verification/campaign.h"
 #include "verification/parallel.h"
 #include "verification/scenario_list.h"
+#include "verification/yaml_reader.h"
 
 
 #include <fmt/format.h>
@@ -63,34 +64,24 @@ std::vector<ClaimSpec> parseClaims(const YAML::Node& list, const Campaign& c, co
     if (!n.IsMap()) throw InputError(where + ": expected a mapping {claim, scenario, quantity, above|below|within, thesis, why}");
     ClaimSpec k;
     int conditions = 0;
+    const Reader r(path);
+    const std::string field_of = fmt::format("claims[{}]", i);
     for (const auto& kv : n) {
       const std::string key = kv.first.as<std::string>();
-      const std::string field = where + "." + key;
-      auto number = [&](const YAML::Node& v) {
-        try {
-          const double x = v.as<double>();
-          if (std::isfinite(x)) return x;
-        } catch (const YAML::Exception&) {
-        }
-        throw InputError(field + ": expected a finite number");
-      };
-      auto text = [&] {
-        if (!kv.second.IsScalar()) throw InputError(field + ": expected text");
-        return kv.second.Scalar();
-      };
-      if (key == "claim") k.claim = text();
-      else if (key == "scenario") k.scenario = text();
-      else if (key == "quantity") k.quantity = text();
-      else if (key == "why") k.why = text();
-      else if (key == "thesis") k.thesis = number(kv.second);
-      else if (key == "above") k.op = key, k.lo = number(kv.second), ++conditions;
-      else if (key == "below") k.op = key, k.hi = number(kv.second), ++conditions;
+      const std::string field = field_of + "." + key;
+      if (key == "claim") k.claim = r.text(kv.second, field);
+      else if (key == "scenario") k.scenario = r.text(kv.second, field);
+      else if (key == "quantity") k.quantity = r.text(kv.second, field);
+      else if (key == "why") k.why = r.text(kv.second, field);
+      else if (key == "thesis") k.thesis = r.number(kv.second, field);
+      else if (key == "above") k.op = key, k.lo = r.number(kv.second, field), ++conditions;
+      else if (key == "below") k.op = key, k.hi = r.number(kv.second, field), ++conditions;
       else if (key == "within") {
-        if (!kv.second.IsSequence() || kv.second.size() != 2) throw InputError(field + ": expected [low, high]");
-        k.op = key, k.lo = number(kv.second[0]), k.hi = number(kv.second[1]), ++conditions;
-        if (k.lo > k.hi) throw InputError(field + ": expected low <= high");
+        if (!kv.second.IsSequence() || kv.second.size() != 2) r.fail(field, "expected [low, high]");
+        k.op = key, k.lo = r.number(kv.second[0], field + "[0]"), k.hi = r.number(kv.second[1], field + "[1]"), ++conditions;
+        if (k.lo > k.hi) r.fail(field, "expected low <= high");
       } else {
-        throw InputError(field + ": unknown key (expected one of: claim, scenario, quantity, above, below, within, thesis, why)");
+        r.fail(field, "unknown key (expected one of: claim, scenario, quantity, above, below, within, thesis, why)");
       }
     }
     if (k.claim.empty()) throw InputError(where + ".claim: missing (the claim, in words)");
