@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "verification/campaign.h"
+#include "verification/properties.h"
 
 namespace ecpd::verification {
 namespace {
@@ -16,12 +17,6 @@ using controller::Stability;
 
 bool sampledAdaptive(const Scenario& sc) {
   return sc.controller.type == ControllerType::Adaptive && sc.controller.rate_hz > 0.0;
-}
-
-// ½ q_eᵀ (K_p,k − K_p,k−1) q_e / dt: the b of eq. 4.15 with the gains actually applied.
-double appliedB(const TraceRow& now, const TraceRow& before) {
-  const Eigen::VectorXd qe = now.q - now.q_ref;
-  return 0.5 * qe.dot((now.kp - before.kp).cwiseProduct(qe)) / (now.t - before.t);
 }
 
 // Algorithm 1 (eq. 4.17) when s < 0: a > 0 and the law lowers K_p (b < 0). Line 8 then sets
@@ -35,7 +30,7 @@ std::optional<Finding> algorithm1NegativeS(const ScenarioOutcome& o) {
   for (std::size_t k = 1; k < tr.size(); ++k) {
     if (!(tr[k].s < 0.0)) continue;
     ++negative;
-    if (appliedB(tr[k], tr[k - 1]) > 0.0) ++rose;
+    if (appliedB(tr[k], tr[k - 1], 1.0 / sc.controller.rate_hz) > 0.0) ++rose;
     const double rise = (tr[k].kp - tr[k - 1].kp).maxCoeff();
     if (rise > largest_rise) largest_rise = rise, largest_rise_t = tr[k].t;
   }

@@ -24,6 +24,11 @@ PropertyResult energyBound(const Scenario& sc, const RunResult& run) {
   return p;
 }
 
+double appliedB(const TraceRow& now, const TraceRow& before, double dt) {
+  const Eigen::VectorXd qe = now.q - now.q_ref;
+  return 0.5 * qe.dot(((now.kp - before.kp) / dt).cwiseProduct(qe));
+}
+
 PropertyResult stabilityCondition(const Scenario& sc, const RunResult& run) {
   PropertyResult p{"stability_condition", sc.name, false, 0.0, 0.0, ""};
   const double dt = sc.controller.rate_hz > 0.0 ? 1.0 / sc.controller.rate_hz : 0.0;
@@ -35,7 +40,7 @@ PropertyResult stabilityCondition(const Scenario& sc, const RunResult& run) {
     if (dt == 0.0) break;  // the continuous-time law has no tick to hold it to
     ++ticks;
     const Eigen::VectorXd qe = row.q - row.q_ref;
-    const double b = 0.5 * qe.dot(((row.kp - before.kp) / dt).cwiseProduct(qe));
+    const double b = appliedB(row, before, dt);
     const double margin = b - row.a;  // > 0: eq. 4.11 does not hold
     // Rounding: the gain difference is exact to ~1e-16 of the gains themselves, so b is known to
     // ~1e-16 · ½ q_eᵀ (|K_p,k| + |K_p,k−1|)/dt q_e; Algorithm 1 with η = 1 lands on b = a exactly.

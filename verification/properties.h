@@ -21,6 +21,10 @@ struct PropertyResult {
   std::string detail;
 };
 
+// b of eq. 4.15 with the gains actually applied over a tick of dt seconds:
+// ½ q_eᵀ (K_p,k − K_p,k−1)/dt q_e, q_e at tick k (W).
+double appliedB(const TraceRow& now, const TraceRow& before, double dt);
+
 // max_t L(t) ≤ L_lim (J): value = peak L, limit = L_lim; detail: time over, first crossing.
 PropertyResult energyBound(const Scenario& sc, const RunResult& run);
 
