@@ -3,9 +3,7 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
-#include <chrono>
 #include <cmath>
-#include <ctime>
 #include <fstream>
 #include <sstream>
 
@@ -46,40 +44,24 @@ nlohmann::json runJson(const verification::RunResult& run, double limit) {
           {"peak_torque_Nm", asVector(s.peak_torque_Nm)}};
 }
 
-std::string isoDate() {
-  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  char date[32];
-  std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
-  return date;
-}
-
 }  // namespace
 
 std::string tunedYaml(const tuning::TuningSpec& spec, const tuning::TuneOutcome& o) {
-  const auto& c = o.campaign.scenarios.front().controller;  // the tuned training scenario's law
-  auto vec = [](const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); };
+  // The tuned training scenario's controller, in the scenario file's key order.
+  const nlohmann::json c = controllerJson(o.campaign.scenarios.front().controller);
   YAML::Emitter e;
   e.SetDoublePrecision(17);  // round-trips every double
   e << YAML::Comment(fmt::format("tuned by ecpd {} ({}) from {}: Ipopt {}, {} iterations", kVersion, kGitRevision,
                                  spec.source, o.result.status, o.result.iterations));
   e << YAML::BeginMap << YAML::Key << "controller" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "type" << YAML::Value << "adaptive";
-  e << YAML::Key << "rate_hz" << YAML::Value << c.rate_hz;
-  e << YAML::Key << "kp0" << YAML::Value << YAML::Flow << vec(c.law.kp0);
-  e << YAML::Key << "kd0" << YAML::Value << YAML::Flow << vec(c.law.kd0);
-  e << YAML::Key << "kd_max" << YAML::Value << YAML::Flow << vec(c.law.kd_max);
-  e << YAML::Key << "energy_limit" << YAML::Value << c.law.energy_limit;
-  e << YAML::Key << "alpha" << YAML::Value << c.law.alpha;
-  e << YAML::Key << "beta" << YAML::Value << c.law.beta;
-  const char* stability = c.stability == controller::Stability::Thesis ? "thesis"
-                          : c.stability == controller::Stability::Ros  ? "ros"
-                                                                       : "none";
-  e << YAML::Key << "stability" << YAML::Value << stability;
-  e << YAML::Key << "eta" << YAML::Value << c.eta;
-  e << YAML::Key << "gain_rise_rate" << YAML::Value << c.gain_rise_rate;
-  e << YAML::Key << "energy_feedback" << YAML::Value
-    << (c.energy_feedback == controller::EnergyFeedback::Previous ? "previous" : "consistent");
-  e << YAML::Key << "torque_limits" << YAML::Value << (c.torque_limits ? "urdf" : "none");
+  for (const char* key : {"type", "rate_hz", "kp0", "kd0", "kd_max", "energy_limit", "alpha", "beta", "stability", "eta",
+                          "gain_rise_rate", "energy_feedback", "torque_limits"}) {
+    const nlohmann::json& v = c.at(key);
+    e << YAML::Key << key << YAML::Value;
+    if (v.is_string()) e << v.get<std::string>();
+    else if (v.is_array()) e << YAML::Flow << v.get<std::vector<double>>();
+    else e << v.get<double>();
+  }
   e << YAML::EndMap << YAML::EndMap;
   return std::string(e.c_str()) + "\n";
 }
@@ -91,27 +73,27 @@ nlohmann::json tuningJson(const tuning::TuningSpec& spec, const tuning::TuneOutc
   j["source"] = spec.source;
   j["ecpd_version"] = kVersion;
   j["git_revision"] = kGitRevision;
-  j["date"] = isoDate();
+  j["date"] = utcTimestamp();
   j["ipopt"] = {{"status", r.status}, {"success", r.success}, {"message", r.message},
                 {"iterations", r.iterations}, {"wall_s", r.wall_s}};
   j["verdict"] = o.verification.verdict;
   j["simulations"] = o.simulations;
   j["wall_s"] = o.wall_s;
+  // Entry i of a result vector, null where a failed evaluation left it empty.
+  auto entry = [](const std::vector<double>& v, std::size_t i) { return numberOrNull(i < v.size() ? v[i] : NAN); };
   nlohmann::json params = nlohmann::json::array();
   for (std::size_t i = 0; i < o.parameters.size(); ++i) {
     const auto& p = o.parameters[i];
     params.push_back({{"name", p.name}, {"lower", p.lower}, {"upper", p.upper}, {"start", p.start},
-                      {"final", numberOrNull(r.x_final.size() > i ? r.x_final[i] : NAN)},
-                      {"best", numberOrNull(r.x_best.size() > i ? r.x_best[i] : NAN)}, {"tuned", o.tuned[i]}});
+                      {"final", entry(r.x_final, i)}, {"best", entry(r.x_best, i)}, {"tuned", o.tuned[i]}});
   }
   j["parameters"] = params;
+  // The constraints at the start and at the tuned point (x_final or x_best, as `tuned`).
+  const std::vector<double>& at_tuned = o.optimizer_succeeded ? r.constraints_final : r.constraints_best;
   nlohmann::json constraints = nlohmann::json::array();
   for (std::size_t i = 0; i < o.constraints.size(); ++i)
     constraints.push_back({{"name", o.constraints[i].name}, {"upper", o.constraints[i].upper},
-                           {"start", numberOrNull(r.constraints_start.size() > i ? r.constraints_start[i] : NAN)},
-                           {"tuned", numberOrNull((o.optimizer_succeeded ? r.constraints_final : r.constraints_best).size() > i
-                                                      ? (o.optimizer_succeeded ? r.constraints_final : r.constraints_best)[i]
-                                                      : NAN)}});
+                           {"start", entry(r.constraints_start, i)}, {"tuned", entry(at_tuned, i)}});
   j["constraints"] = constraints;
   j["objective"] = {{"start", numberOrNull(r.objective_start)},
                     {"final", numberOrNull(r.objective_final)},

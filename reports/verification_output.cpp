@@ -66,6 +66,16 @@ const char* stabilityName(controller::Stability s) {
 }
 
 // The controller as the scenario file writes it (the run adds the URDF's effort limits).
+
+}  // namespace
+
+std::string utcTimestamp() {
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  char date[32];
+  std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  return date;
+}
+
 nlohmann::json controllerJson(const controller::ControllerConfig& c) {
   return {{"type", c.type == controller::ControllerType::Pd ? "pd" : "adaptive"},
           {"rate_hz", c.rate_hz},
@@ -81,8 +91,6 @@ nlohmann::json controllerJson(const controller::ControllerConfig& c) {
           {"energy_feedback", c.energy_feedback == controller::EnergyFeedback::Consistent ? "consistent" : "previous"},
           {"torque_limits", c.torque_limits ? "urdf" : "none"}};
 }
-
-}  // namespace
 
 nlohmann::json verificationJson(const verification::Campaign& campaign,
                                 const verification::CampaignOutcome& outcome) {
@@ -101,10 +109,7 @@ nlohmann::json verificationJson(const verification::Campaign& campaign,
   }
   nlohmann::json inputs = nlohmann::json::array();
   for (const auto& f : files) inputs.push_back({{"file", f}, {"sha256", sha256OfFile(f)}});
-  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  char date[32];
-  std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
-  j["provenance"] = {{"inputs", inputs}, {"date", date}};
+  j["provenance"] = {{"inputs", inputs}, {"date", utcTimestamp()}};
   j["properties"] = nlohmann::json::array();
   j["scenarios"] = nlohmann::json::array();
   for (const auto& o : outcome.scenarios) {

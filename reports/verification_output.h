@@ -8,6 +8,13 @@
 
 namespace ecpd::reports {
 
+// Now, UTC, ISO 8601 to the second: the date of every output's provenance.
+std::string utcTimestamp();
+
+// A controller block with the scenario file's keys and spellings (CONTRACT.md), every
+// parameter explicit: verification.json's provenance and tune's tuned.yaml.
+nlohmann::json controllerJson(const controller::ControllerConfig& c);
+
 nlohmann::json verificationJson(const verification::Campaign& campaign,
                                 const verification::CampaignOutcome& outcome);
 // Writes DIR/<scenario>/{trace.csv, budget.csv, summary.json}, then DIR/verification.json

@@ -196,7 +196,7 @@ namespace {
 // the integration error (the tuner, which skips them, optimises the motion the verification
 // checks). Twin: a looser tolerance moves it by more than that bound. (Sampled runs as written
 // are chaotic: there any difference grows to centiradians, so they are not compared.)
-TEST(ClosedLoop, ThePowerBudgetDoesNotChangeTheMotion) {
+TEST(ClosedLoop, ThePowerBudgetMovesTheMotionLessThanTheIntegrationError) {
   const char* file = "scenarios/ideal-elbow-adaptive-30N.yaml";
   const Scenario sc = loadScenario(bundled(file), {"duration=3.0"});
   const RunResult with = runScenario(sc), without = runScenario(sc, {}, false);

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <thread>
 
 #include "tuning/scenario_problem.h"
 #include "verification/parallel.h"
@@ -24,7 +23,6 @@ std::vector<verification::RunResult> runAll(const std::vector<verification::Scen
 
 TuneOutcome runTuning(const TuningSpec& spec, unsigned threads) {
   const auto wall_start = std::chrono::steady_clock::now();
-  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
   TuneOutcome out;
   std::vector<bool> reachable;
   for (const auto& sc : spec.training) {
