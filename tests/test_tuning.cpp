@@ -221,12 +221,12 @@ TEST_F(Tuning, AnInfeasibleProblemExitsThreeAndStillWritesWhatItFound) {
 // The settle surrogate is in the settle band's unit: an exponential return gives τ²/4 whatever
 // the deflection (a smaller push is not a faster settle).
 TEST(SettleSurrogate, IsIndependentOfTheDeflectionsSize) {
-  auto surrogate = [](double deflection) {
+  auto surrogate = [](double deflection, double tau = 0.4) {
     verification::Scenario sc = verification::loadScenario(bundled("scenarios/tune/train-30N.yaml"));
     verification::RunResult run;
     run.joints = {"arm_right_1_joint", "arm_right_2_joint", "arm_right_3_joint", "arm_right_4_joint",
                   "arm_right_5_joint", "arm_right_6_joint", "arm_right_7_joint"};
-    const double tau = 0.4, t_end = sc.lastDisturbanceEnd();
+    const double t_end = sc.lastDisturbanceEnd();
     for (int k = 0; k <= 10000; ++k) {
       verification::TraceRow r;
       r.t = k * 1e-3;
@@ -242,7 +242,8 @@ TEST(SettleSurrogate, IsIndependentOfTheDeflectionsSize) {
   EXPECT_NEAR(surrogate(0.5), 0.4 * 0.4 / 4, 2e-3);
   // Equal up to the smooth maximum's relative bias on the deflection (≤ log(N)/1000 ≈ 0.8 %).
   EXPECT_NEAR(surrogate(0.5), surrogate(1.5), 1e-3 * surrogate(0.5));
-  // Twin: the error unnormalised (rad²·s²) would differ by the deflection's square, 9×.
+  // Twin: a slower return (τ twice as long) is a larger surrogate, by τ²: about 4×.
+  EXPECT_NEAR(surrogate(0.5, 0.8) / surrogate(0.5), 4.0, 0.1);
 }
 
 }  // namespace
