@@ -15,6 +15,18 @@ constexpr long kMaxStepsPerAdvance = 100000;  // per ERKStepEvolve call, as for 
 // ARKODE's default explicit table of this order: Zonneveld 5(3)4 (ERKSTEP_DEFAULT_4). Set
 // explicitly so that a change of ARKODE's default order does not change ecpd's results.
 constexpr int kOrder = 4;
+// ARKODE ERKStep's calls for detail::advance.
+struct ErkStepApi {
+  static int setStopTime(void* mem, double t) { return ERKStepSetStopTime(mem, t); }
+  static int evolve(void* mem, double t_end, N_Vector y, double* t) { return ERKStepEvolve(mem, t_end, y, t, ARK_NORMAL); }
+  static int rootInfo(void* mem, int* roots) { return ERKStepGetRootInfo(mem, roots); }
+  static const char* flagName(int flag) { return ERKStepGetReturnFlagName(flag); }
+  static constexpr int kRootReturn = ARK_ROOT_RETURN;
+  static constexpr const char* kEvolve = "ERKStepEvolve";
+  static constexpr const char* kSetStopTime = "ERKStepSetStopTime";
+  static constexpr const char* kRootInfo = "ERKStepGetRootInfo";
+};
+
 }  // namespace
 
 struct ArkodeIntegrator::Impl {
@@ -88,51 +100,10 @@ ArkodeIntegrator::ArkodeIntegrator(OdeSystem& system, const Tolerances& toleranc
 
 ArkodeIntegrator::~ArkodeIntegrator() = default;
 
-void ArkodeIntegrator::reset(double t0, const std::vector<double>& y0) {
-  Impl& s = *impl_;
-  detail::requireStateSize(s.name, y0, s.n);
-  detail::copyIn(y0, s.y.get());
-  s.reinit(t0);
-  s.callbacks.pending = nullptr;
-  s.callbacks.last_error.clear();
-  s.started = true;
-  ++s.done.restarts;
-}
+void ArkodeIntegrator::reset(double t0, const std::vector<double>& y0) { detail::restart(*impl_, t0, y0); }
 
-std::vector<double> ArkodeIntegrator::advanceTo(double t_end,
-                                                std::vector<EventCrossing>* crossings) {
-  Impl& s = *impl_;
-  detail::requireAdvance(s.name, s.started, s.t, t_end);
-  if (t_end == s.t) return detail::copyOut(s.y.get());
-  if (s.fresh && detail::belowTimeResolution(s.t, t_end)) {
-    s.reinit(t_end);  // ARKODE would refuse the first step (ARK_TOO_CLOSE)
-    return detail::copyOut(s.y.get());
-  }
-
-  detail::check(ERKStepSetStopTime(s.mem, t_end), "ERKStepSetStopTime", s.name);
-  for (;;) {
-    double t_reached = s.t;
-    const int flag = ERKStepEvolve(s.mem, t_end, s.y.get(), &t_reached, ARK_NORMAL);
-    if (flag < 0) {
-      s.t = t_reached;
-      detail::throwFailure(s.callbacks, s.name, "ERKStepEvolve", t_reached, flag,
-                           ERKStepGetReturnFlagName(flag));
-    }
-    s.fresh = false;
-    s.t = t_reached;
-    if (flag == ARK_ROOT_RETURN) {
-      detail::check(ERKStepGetRootInfo(s.mem, s.roots_found.data()), "ERKStepGetRootInfo",
-                    s.name);
-      for (int i = 0; i < s.n_events; ++i) {
-        const int direction = s.roots_found[static_cast<std::size_t>(i)];
-        if (direction != 0 && crossings) crossings->push_back({t_reached, i, direction});
-      }
-      if (t_reached < t_end) continue;
-    }
-    break;  // ARK_TSTOP_RETURN: at t_end
-  }
-  s.t = t_end;
-  return detail::copyOut(s.y.get());
+std::vector<double> ArkodeIntegrator::advanceTo(double t_end, std::vector<EventCrossing>* crossings) {
+  return detail::advance<ErkStepApi>(*impl_, t_end, crossings);
 }
 
 Statistics ArkodeIntegrator::statistics() const {

@@ -17,6 +17,18 @@ namespace {
 // Per call of CVode (that is, per advance, or per stretch between two located roots). The
 // closed loop advances by a millisecond; this is generous and still ends a runaway.
 constexpr long kMaxStepsPerAdvance = 100000;
+// CVODE's calls for detail::advance.
+struct CvodeApi {
+  static int setStopTime(void* mem, double t) { return CVodeSetStopTime(mem, t); }
+  static int evolve(void* mem, double t_end, N_Vector y, double* t) { return CVode(mem, t_end, y, t, CV_NORMAL); }
+  static int rootInfo(void* mem, int* roots) { return CVodeGetRootInfo(mem, roots); }
+  static const char* flagName(int flag) { return CVodeGetReturnFlagName(flag); }
+  static constexpr int kRootReturn = CV_ROOT_RETURN;
+  static constexpr const char* kEvolve = "CVode";
+  static constexpr const char* kSetStopTime = "CVodeSetStopTime";
+  static constexpr const char* kRootInfo = "CVodeGetRootInfo";
+};
+
 }  // namespace
 
 struct CvodeIntegrator::Impl {
@@ -140,51 +152,10 @@ CvodeIntegrator::~CvodeIntegrator() = default;
 
 Method CvodeIntegrator::method() const { return impl_->method; }
 
-void CvodeIntegrator::reset(double t0, const std::vector<double>& y0) {
-  Impl& s = *impl_;
-  detail::requireStateSize(s.name, y0, s.n);
-  detail::copyIn(y0, s.y.get());
-  s.reinit(t0);
-  s.callbacks.pending = nullptr;
-  s.callbacks.last_error.clear();
-  s.started = true;
-  ++s.done.restarts;
-}
+void CvodeIntegrator::reset(double t0, const std::vector<double>& y0) { detail::restart(*impl_, t0, y0); }
 
-std::vector<double> CvodeIntegrator::advanceTo(double t_end,
-                                               std::vector<EventCrossing>* crossings) {
-  Impl& s = *impl_;
-  detail::requireAdvance(s.name, s.started, s.t, t_end);
-  if (t_end == s.t) return detail::copyOut(s.y.get());
-  if (s.fresh && detail::belowTimeResolution(s.t, t_end)) {
-    // CVODE would refuse this first step (CV_TOO_CLOSE); y does not change measurably.
-    s.reinit(t_end);
-    return detail::copyOut(s.y.get());
-  }
-
-  detail::check(CVodeSetStopTime(s.mem, t_end), "CVodeSetStopTime", s.name);
-  for (;;) {
-    double t_reached = s.t;
-    const int flag = CVode(s.mem, t_end, s.y.get(), &t_reached, CV_NORMAL);
-    if (flag < 0) {
-      s.t = t_reached;
-      detail::throwFailure(s.callbacks, s.name, "CVode", t_reached, flag,
-                           CVodeGetReturnFlagName(flag));
-    }
-    s.fresh = false;
-    s.t = t_reached;
-    if (flag == CV_ROOT_RETURN) {
-      detail::check(CVodeGetRootInfo(s.mem, s.roots_found.data()), "CVodeGetRootInfo", s.name);
-      for (int i = 0; i < s.n_events; ++i) {
-        const int direction = s.roots_found[static_cast<std::size_t>(i)];
-        if (direction != 0 && crossings) crossings->push_back({t_reached, i, direction});
-      }
-      if (t_reached < t_end) continue;  // a root exactly at t_end ends the advance too
-    }
-    break;  // CV_TSTOP_RETURN (or CV_SUCCESS): at t_end
-  }
-  s.t = t_end;
-  return detail::copyOut(s.y.get());
+std::vector<double> CvodeIntegrator::advanceTo(double t_end, std::vector<EventCrossing>* crossings) {
+  return detail::advance<CvodeApi>(*impl_, t_end, crossings);
 }
 
 Statistics CvodeIntegrator::statistics() const {

@@ -10,6 +10,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "integrators/call_checks.h"
 #include "integrators/integrator.h"
 
 namespace ecpd::integrators::detail {
@@ -63,5 +64,54 @@ std::vector<double> copyOut(N_Vector v);
 // 2·unit roundoff·max(|t0|, |tout|). Such an interval (two event times coinciding within
 // roundoff) changes y by |f|·Δt ≈ 1e-16·|t|·|f|: the wrappers restart at t_end instead.
 bool belowTimeResolution(double t0, double t_end);
+
+// The restart and the advance loop both wrappers run over their own solver API. `Solver` is
+// a wrapper's Impl: mem, y, t, n, fresh, started, done, n_events, roots_found, callbacks,
+// name, reinit(t0). `Api` names the solver's calls and return flags:
+//   static int setStopTime(void*, double); static int evolve(void*, double, N_Vector, double*);
+//   static int rootInfo(void*, int*); static const char* flagName(int);
+//   static constexpr int kRootReturn; static constexpr const char* kEvolve, kSetStopTime, kRootInfo.
+template <class Solver>
+void restart(Solver& s, double t0, const std::vector<double>& y0) {
+  requireStateSize(s.name, y0, s.n);
+  copyIn(y0, s.y.get());
+  s.reinit(t0);
+  s.callbacks.pending = nullptr;
+  s.callbacks.last_error.clear();
+  s.started = true;
+  ++s.done.restarts;
+}
+
+template <class Api, class Solver>
+std::vector<double> advance(Solver& s, double t_end, std::vector<EventCrossing>* crossings) {
+  requireAdvance(s.name, s.started, s.t, t_end);
+  if (t_end == s.t) return copyOut(s.y.get());
+  if (s.fresh && belowTimeResolution(s.t, t_end)) {
+    s.reinit(t_end);  // the solver would refuse this first step (…_TOO_CLOSE); y does not change measurably
+    return copyOut(s.y.get());
+  }
+  check(Api::setStopTime(s.mem, t_end), Api::kSetStopTime, s.name);
+  for (;;) {
+    double t_reached = s.t;
+    const int flag = Api::evolve(s.mem, t_end, s.y.get(), &t_reached);
+    if (flag < 0) {
+      s.t = t_reached;
+      throwFailure(s.callbacks, s.name, Api::kEvolve, t_reached, flag, Api::flagName(flag));
+    }
+    s.fresh = false;
+    s.t = t_reached;
+    if (flag == Api::kRootReturn) {
+      check(Api::rootInfo(s.mem, s.roots_found.data()), Api::kRootInfo, s.name);
+      for (int i = 0; i < s.n_events; ++i) {
+        const int direction = s.roots_found[static_cast<std::size_t>(i)];
+        if (direction != 0 && crossings) crossings->push_back({t_reached, i, direction});
+      }
+      if (t_reached < t_end) continue;  // a root exactly at t_end ends the advance too
+    }
+    break;  // the stop time: at t_end
+  }
+  s.t = t_end;
+  return copyOut(s.y.get());
+}
 
 }  // namespace ecpd::integrators::detail
