@@ -77,7 +77,7 @@ struct StopModel {
 // Runs the scenario; throws InputError for inputs the model rejects. An integrator failure
 // does not throw: the result holds what was computed and summary.failure says why.
 // `power_budget`: integrate the power budget's quadratures (lyapunov_identity's evidence); off,
-// the run is 2–3× cheaper for the continuous-time law (the tuner's simulations).
+// the continuous-time law runs 1.7× faster (the tuner's simulations).
 RunResult runScenario(const Scenario& scenario, const StopModel& stops = {}, bool power_budget = true);
 
 }  // namespace ecpd::verification
