@@ -6,7 +6,7 @@
 #include <sstream>
 #include <vector>
 
-#include "model/errors.h"
+#include "common/errors.h"
 
 namespace ecpd::apps {
 

@@ -7,8 +7,8 @@
 
 #include "apps/cli_values.h"
 #include "ecpd/version.h"
-#include "model/errors.h"
-#include "model/paths.h"
+#include "common/errors.h"
+#include "common/paths.h"
 #include "model/robot_model.h"
 #include "model/urdf_chain.h"
 #include "reports/atomic_file.h"
@@ -20,8 +20,8 @@
 #include "tuning/tuning_spec.h"
 #include "tuning/tune_run.h"
 #include "verification/campaign.h"
-#include "verification/closed_loop.h"
-#include "verification/scenario.h"
+#include "simulation/closed_loop.h"
+#include "simulation/scenario.h"
 
 namespace {
 
@@ -93,9 +93,9 @@ void addSimulateCommand(CLI::App& app, SimulateArgs& args) {
 
 int runSimulate(const SimulateArgs& args) {
   using namespace ecpd;
-  const verification::Scenario scenario = verification::loadScenario(args.scenario, args.set);
+  const simulation::Scenario scenario = simulation::loadScenario(args.scenario, args.set);
   reports::prepareOutputDirectory(args.out);
-  const verification::RunResult run = verification::runScenario(scenario);
+  const simulation::RunResult run = simulation::runScenario(scenario);
   reports::writeSimulation(args.out, scenario, run);
   const auto& s = run.summary;
   std::cout << fmt::format("{}: peak L {:.4f} J (limit {:g} J), time over limit {:.3f} s, settle {}\n",

@@ -9,11 +9,11 @@
 #include <map>
 
 #include "controller/controller.h"
-#include "model/paths.h"
+#include "common/paths.h"
 #include "model/robot_model.h"
 #include "model/urdf_chain.h"
-#include "verification/closed_loop.h"
-#include "verification/scenario.h"
+#include "simulation/closed_loop.h"
+#include "simulation/scenario.h"
 
 namespace {
 
@@ -21,17 +21,17 @@ using namespace ecpd;
 
 const char* kMethods[] = {"cvode-bdf", "cvode-adams", "arkode-erk", "simbody-rkm", "simbody-cpodes", "rk4"};
 
-verification::Scenario scenario(const std::vector<std::string>& extra) {
-  return verification::loadScenario(bundledFile("scenarios/sim-adaptive-30N.yaml"), extra);
+simulation::Scenario scenario(const std::vector<std::string>& extra) {
+  return simulation::loadScenario(bundledFile("scenarios/sim-adaptive-30N.yaml"), extra);
 }
 
-const verification::RunResult& reference(bool continuous) {
-  static std::map<bool, verification::RunResult> cache;
+const simulation::RunResult& reference(bool continuous) {
+  static std::map<bool, simulation::RunResult> cache;
   auto it = cache.find(continuous);
   if (it == cache.end()) {
     std::vector<std::string> o{"integrator.method=arkode-erk", "integrator.rtol=1e-12", "integrator.atol=1e-14"};
     if (continuous) o.push_back("controller.rate_hz=0");
-    it = cache.emplace(continuous, verification::runScenario(scenario(o))).first;
+    it = cache.emplace(continuous, simulation::runScenario(scenario(o))).first;
   }
   return it->second;
 }
@@ -39,9 +39,9 @@ const verification::RunResult& reference(bool continuous) {
 void closedLoop(benchmark::State& st, const char* method, bool continuous, bool budget = false) {
   std::vector<std::string> o{std::string("integrator.method=") + method};
   if (continuous) o.push_back("controller.rate_hz=0");
-  const verification::Scenario sc = scenario(o);
-  verification::RunResult run;
-  for (auto _ : st) run = verification::runScenario(sc, {}, budget);
+  const simulation::Scenario sc = scenario(o);
+  simulation::RunResult run;
+  for (auto _ : st) run = simulation::runScenario(sc, {}, budget);
   const auto& ref = reference(continuous);
   double worst = 0.0;
   for (std::size_t i = 0; i < std::min(run.trace.size(), ref.trace.size()); ++i)

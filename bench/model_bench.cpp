@@ -5,7 +5,7 @@
 
 #include <random>
 
-#include "model/paths.h"
+#include "common/paths.h"
 #include "model/robot_model.h"
 #include "model/simbody_system.h"
 #include "model/urdf_chain.h"

@@ -11,7 +11,7 @@
 #include <cmath>
 #include <thread>
 
-#include "model/paths.h"
+#include "common/paths.h"
 #include "tuning/black_box_tuner.h"
 #include "tuning/scenario_problem.h"
 #include "tuning/tuning_spec.h"
@@ -27,7 +27,7 @@ const tuning::TuningSpec& spec() {
 
 double smoothPeak(const std::vector<double>& x) {
   const auto sc = tuning::withParameters(spec().training[0], spec(), x);
-  return tuning::measuresOf(sc, verification::runScenario(sc, {}, false), spec().smooth_max_sharpness)[tuning::kSmoothPeakEnergy];
+  return tuning::measuresOf(sc, simulation::runScenario(sc, {}, false), spec().smooth_max_sharpness)[tuning::kSmoothPeakEnergy];
 }
 
 void stepStudy() {
@@ -69,7 +69,7 @@ void GradientBatch(benchmark::State& st) {
     auto work = [&] {
       for (std::size_t j = next++; j < jobs.size(); j = next++) {
         const auto sc = tuning::withParameters(spec().training[jobs[j].second], spec(), jobs[j].first);
-        benchmark::DoNotOptimize(verification::runScenario(sc, {}, false));
+        benchmark::DoNotOptimize(simulation::runScenario(sc, {}, false));
       }
     };
     std::vector<std::thread> pool;

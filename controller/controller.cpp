@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "model/errors.h"
+#include "common/errors.h"
 
 namespace ecpd::controller {
 

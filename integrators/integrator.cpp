@@ -8,7 +8,7 @@
 #include "integrators/arkode_integrator.h"
 #include "integrators/cvode_integrator.h"
 #include "integrators/rk4_integrator.h"
-#include "model/errors.h"
+#include "common/errors.h"
 
 namespace ecpd::integrators {
 

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "integrators/ode.h"
-#include "model/errors.h"
+#include "common/errors.h"
 
 namespace ecpd::integrators {
 

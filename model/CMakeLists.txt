@@ -2,10 +2,9 @@ add_library(ecpd_model
   mass_properties.cpp
   urdf_chain.cpp
   spatial.cpp
-  robot_model.cpp
-  paths.cpp)
+  robot_model.cpp)
 target_include_directories(ecpd_model PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(ecpd_model
-  PUBLIC Eigen3::Eigen SimTKsimbody SimTKmath SimTKcommon
+  PUBLIC ecpd_common Eigen3::Eigen SimTKsimbody SimTKmath SimTKcommon
   PRIVATE ${urdfdom_LIBRARIES} fmt::fmt)
 target_include_directories(ecpd_model PRIVATE ${urdfdom_INCLUDE_DIRS})

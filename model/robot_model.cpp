@@ -5,7 +5,7 @@
 #include <Eigen/Cholesky>
 #include <cmath>
 
-#include "model/errors.h"
+#include "common/errors.h"
 #include "model/simbody_system.h"
 #include "model/spatial.h"
 #include "model/urdf_chain.h"

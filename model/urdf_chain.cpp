@@ -11,7 +11,7 @@
 #include <set>
 #include <sstream>
 
-#include "model/errors.h"
+#include "common/errors.h"
 
 namespace ecpd::model {
 namespace {

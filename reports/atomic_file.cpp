@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "model/errors.h"
+#include "common/errors.h"
 
 namespace ecpd::reports {
 

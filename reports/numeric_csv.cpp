@@ -6,7 +6,7 @@
 #include <fstream>
 #include <filesystem>
 
-#include "model/errors.h"
+#include "common/errors.h"
 
 namespace ecpd::reports {
 namespace {

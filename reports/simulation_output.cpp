@@ -18,7 +18,7 @@ nlohmann::json optional(const std::optional<T>& v) {
 
 }  // namespace
 
-std::string traceCsv(const verification::RunResult& run) {
+std::string traceCsv(const simulation::RunResult& run) {
   std::string out = "t";
   for (const char* prefix : {"q_", "qd_", "qref_", "tau_", "kp_", "kd_"})
     for (const auto& j : run.joints) out += std::string(",") + prefix + j;
@@ -36,23 +36,23 @@ std::string traceCsv(const verification::RunResult& run) {
   return out + fmt::to_string(b);
 }
 
-std::string budgetCsv(const verification::RunResult& run) {
+std::string budgetCsv(const simulation::RunResult& run) {
   std::string out = "t,dV_flow,dV_gain,dV_reference";
-  for (int b = 0; b < verification::kBudgetTerms; ++b) out += std::string(",") + verification::budgetTermName(b);
+  for (int b = 0; b < simulation::kBudgetTerms; ++b) out += std::string(",") + simulation::budgetTermName(b);
   for (const auto& j : run.joints) out += ",tau_cmd_" + j;
   out += "\n";
   fmt::memory_buffer b;
   for (const auto& row : run.trace) {
     fmt::format_to(std::back_inserter(b), "{:.10g},{:.10g},{:.10g},{:.10g}", row.t, row.dV_flow, row.dV_gain,
                    row.dV_reference);
-    for (int k = 0; k < verification::kBudgetTerms; ++k) fmt::format_to(std::back_inserter(b), ",{:.10g}", row.budget[k]);
+    for (int k = 0; k < simulation::kBudgetTerms; ++k) fmt::format_to(std::back_inserter(b), ",{:.10g}", row.budget[k]);
     for (int i = 0; i < row.tau_cmd.size(); ++i) fmt::format_to(std::back_inserter(b), ",{:.10g}", row.tau_cmd[i]);
     b.push_back('\n');
   }
   return out + fmt::to_string(b);
 }
 
-nlohmann::json summaryJson(const verification::Scenario& sc, const verification::RunResult& run) {
+nlohmann::json summaryJson(const simulation::Scenario& sc, const simulation::RunResult& run) {
   const auto& s = run.summary;
   nlohmann::json j;
   j["scenario"] = sc.name;
@@ -82,8 +82,8 @@ nlohmann::json summaryJson(const verification::Scenario& sc, const verification:
   return j;
 }
 
-void writeSimulation(const std::string& dir, const verification::Scenario& sc,
-                     const verification::RunResult& run) {
+void writeSimulation(const std::string& dir, const simulation::Scenario& sc,
+                     const simulation::RunResult& run) {
   writeFileAtomically(dir + "/trace.csv", traceCsv(run));
   writeFileAtomically(dir + "/budget.csv", budgetCsv(run));
   writeFileAtomically(dir + "/summary.json", summaryJson(sc, run).dump(2) + "\n");

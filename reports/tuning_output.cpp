@@ -14,7 +14,7 @@
 #include "reports/verification_output.h"
 #include "reports/numeric_csv.h"
 #include "reports/simulation_output.h"
-#include "model/errors.h"
+#include "common/errors.h"
 
 namespace ecpd::reports {
 namespace {
@@ -31,9 +31,9 @@ nlohmann::json vectorJson(const std::vector<double>& v) {
 std::vector<double> asVector(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
 
 // The worst excess of L over L_lim (J, 0 when under) of a run.
-double excess(const verification::RunResult& run, double limit) { return std::max(0.0, run.summary.peak_energy_J - limit); }
+double excess(const simulation::RunResult& run, double limit) { return std::max(0.0, run.summary.peak_energy_J - limit); }
 
-nlohmann::json runJson(const verification::RunResult& run, double limit) {
+nlohmann::json runJson(const simulation::RunResult& run, double limit) {
   const auto& s = run.summary;
   return {{"peak_energy_J", s.peak_energy_J},
           {"energy_margin_J", limit - s.peak_energy_J},

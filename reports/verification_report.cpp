@@ -11,12 +11,12 @@
 #include <sstream>
 #include <vector>
 
-#include "model/errors.h"
+#include "common/errors.h"
 #include "reports/atomic_file.h"
 #include "reports/numeric_csv.h"
 #include "reports/plots.h"
-#include "verification/closed_loop.h"
-#include "verification/parallel.h"
+#include "simulation/closed_loop.h"
+#include "common/parallel.h"
 
 namespace ecpd::reports {
 namespace {
@@ -267,8 +267,8 @@ ScenarioFigures loadFigures(const std::string& dir, const Field& entry) {
     }
     return out;
   };
-  for (int b = 0; b < verification::kBudgetTerms; ++b)
-    integrated.series.push_back(runningSum(verification::budgetTermName(b), budget.column(verification::budgetTermName(b)), false));
+  for (int b = 0; b < simulation::kBudgetTerms; ++b)
+    integrated.series.push_back(runningSum(simulation::budgetTermName(b), budget.column(simulation::budgetTermName(b)), false));
   integrated.series.push_back(runningSum("gain changes", budget.column("dV_gain"), true));
   // Reference steps inside a tick move V by themselves (q_e jumps); shown where there are any.
   const std::vector<double>& jump = budget.column("dV_reference");
@@ -285,7 +285,7 @@ ScenarioFigures loadFigures(const std::string& dir, const Field& entry) {
 // timing. The first failure in scenario order is rethrown.
 std::vector<std::vector<std::string>> drawAll(const std::vector<ScenarioFigures>& figures, unsigned threads) {
   std::vector<std::vector<std::string>> svg(figures.size());
-  verification::parallelFor(figures.size(), threads, [&](std::size_t k) { svg[k] = plotSvgs(figures[k].panels); });
+  parallelFor(figures.size(), threads, [&](std::size_t k) { svg[k] = plotSvgs(figures[k].panels); });
   return svg;
 }
 

@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "model/errors.h"
+#include "common/errors.h"
 #include "verification/campaign.h"
 
 #include <fmt/format.h>

@@ -5,11 +5,11 @@
 
 #include <cmath>
 
-#include "model/paths.h"
-#include "verification/closed_loop.h"
-#include "verification/scenario.h"
+#include "common/paths.h"
+#include "simulation/closed_loop.h"
+#include "simulation/scenario.h"
 
-namespace ecpd::verification {
+namespace ecpd::simulation {
 namespace {
 
 std::string bundled(const std::string& f) { return std::string(ECPD_SOURCE_DIR) + "/" + f; }
@@ -99,9 +99,9 @@ TEST(ClosedLoop, EnergyCrossingsOfThePdBaselineAreLocated) {
 }
 
 }  // namespace
-}  // namespace ecpd::verification
+}  // namespace ecpd::simulation
 
-namespace ecpd::verification {
+namespace ecpd::simulation {
 namespace {
 
 // A still arm under PD with gravity compensation from the nominal model.
@@ -149,9 +149,9 @@ TEST(ClosedLoop, UrdfFrictionDissipatesTheFreeArmsEnergy) {
 }
 
 }  // namespace
-}  // namespace ecpd::verification
+}  // namespace ecpd::simulation
 
-namespace ecpd::verification {
+namespace ecpd::simulation {
 namespace {
 
 TEST(ClosedLoop, AReferenceStepMovesTheReferenceAndTheArmFollows) {
@@ -185,9 +185,9 @@ TEST(ClosedLoop, AWorldDirectionForceDoesWorkAlongItsDirection) {
 }
 
 }  // namespace
-}  // namespace ecpd::verification
+}  // namespace ecpd::simulation
 
-namespace ecpd::verification {
+namespace ecpd::simulation {
 namespace {
 
 // The power budget's quadratures are integrated as states under the same error control as
@@ -208,4 +208,4 @@ TEST(ClosedLoop, ThePowerBudgetMovesTheMotionLessThanTheIntegrationError) {
 }
 
 }  // namespace
-}  // namespace ecpd::verification
+}  // namespace ecpd::simulation

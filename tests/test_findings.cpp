@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "model/errors.h"
+#include "common/errors.h"
 #include "verification/campaign.h"
 #include "verification/findings.h"
 
@@ -22,8 +22,8 @@ const Finding* find(const std::vector<Finding>& all, const std::string& id) {
 
 ScenarioOutcome outcomeOf(const std::string& file, const std::vector<std::string>& overrides) {
   ScenarioOutcome o;
-  o.scenario = loadScenario(bundled("scenarios/" + file), overrides);
-  o.run = runScenario(o.scenario);
+  o.scenario = simulation::loadScenario(bundled("scenarios/" + file), overrides);
+  o.run = simulation::runScenario(o.scenario);
   return o;
 }
 
@@ -31,8 +31,8 @@ ScenarioOutcome outcomeOf(const std::string& file, const std::vector<std::string
 // rising (as line 8 makes it) or falling (as the law asked).
 ScenarioOutcome algorithm1Trace(double kp_after) {
   ScenarioOutcome o;
-  o.scenario = loadScenario(bundled("scenarios/sim-elbow-adaptive-30N-algorithm1.yaml"));
-  TraceRow a, b;
+  o.scenario = simulation::loadScenario(bundled("scenarios/sim-elbow-adaptive-30N-algorithm1.yaml"));
+  simulation::TraceRow a, b;
   a.t = 0.0, b.t = 0.001;
   a.q = b.q = Eigen::VectorXd::Constant(7, 0.1);
   a.q_ref = b.q_ref = Eigen::VectorXd::Zero(7);
@@ -77,9 +77,9 @@ TEST(Findings, LctrlDepartsFromLAfterAReferenceStepOnlyWithPreviousFeedback) {
 
 ScenarioOutcome recoveryTrace(double L_after_push) {
   ScenarioOutcome o;
-  o.scenario = loadScenario(bundled("scenarios/sim-elbow-adaptive-30N.yaml"));  // push ends at 3 s, 0.8 J
+  o.scenario = simulation::loadScenario(bundled("scenarios/sim-elbow-adaptive-30N.yaml"));  // push ends at 3 s, 0.8 J
   for (double t : {2.9, 3.0, 3.1, 3.2, 3.3}) {
-    TraceRow r;
+    simulation::TraceRow r;
     r.t = t;
     r.L = t < 3.15 ? 0.5 : L_after_push;
     o.run.trace.push_back(r);

@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "integrators/integrator.h"
-#include "model/errors.h"
+#include "common/errors.h"
 #include "model/simbody_guard.h"
 
 namespace {

@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "verification/parallel.h"
+#include "common/parallel.h"
 
 namespace ecpd::verification {
 namespace {

@@ -9,17 +9,17 @@ namespace {
 
 std::string bundled(const std::string& f) { return std::string(ECPD_SOURCE_DIR) + "/" + f; }
 
-Scenario scenario(const std::string& file, const std::vector<std::string>& o = {}) {
-  return loadScenario(bundled("scenarios/" + file), o);
+simulation::Scenario scenario(const std::string& file, const std::vector<std::string>& o = {}) {
+  return simulation::loadScenario(bundled("scenarios/" + file), o);
 }
 
 TEST(EnergyBound, HoldsForTheAdaptiveLawAndFailsForThePdBaseline) {
-  const Scenario held = scenario("sim-elbow-adaptive-15N.yaml", {"controller.rate_hz=0", "controller.torque_limits=none", "duration=4"});
-  const PropertyResult ok = energyBound(held, runScenario(held));
+  const simulation::Scenario held = scenario("sim-elbow-adaptive-15N.yaml", {"controller.rate_hz=0", "controller.torque_limits=none", "duration=4"});
+  const PropertyResult ok = energyBound(held, simulation::runScenario(held));
   EXPECT_TRUE(ok.pass) << ok.detail;
   EXPECT_LT(ok.value, ok.limit);
-  const Scenario pd = scenario("sim-pd-30N.yaml", {"controller.rate_hz=0", "controller.torque_limits=none", "duration=3"});
-  const PropertyResult broken = energyBound(pd, runScenario(pd));
+  const simulation::Scenario pd = scenario("sim-pd-30N.yaml", {"controller.rate_hz=0", "controller.torque_limits=none", "duration=3"});
+  const PropertyResult broken = energyBound(pd, simulation::runScenario(pd));
   EXPECT_FALSE(broken.pass) << broken.detail;
   EXPECT_GT(broken.value, broken.limit);
   EXPECT_NE(broken.detail.find("first crossing"), std::string::npos);
@@ -27,10 +27,10 @@ TEST(EnergyBound, HoldsForTheAdaptiveLawAndFailsForThePdBaseline) {
 
 // Two ticks by hand: K_p rises from 10 to 10 + ΔK on one joint with q_e = 0.1 rad, dt = 1 ms:
 // b = ½ · 0.01 · ΔK / 0.001 = 5 ΔK W, against a.
-RunResult twoTicks(double dK, double a) {
-  RunResult run;
+simulation::RunResult twoTicks(double dK, double a) {
+  simulation::RunResult run;
   for (int k = 0; k < 2; ++k) {
-    TraceRow row;
+    simulation::TraceRow row;
     row.t = k * 0.001;
     row.q = Eigen::VectorXd::Constant(1, 0.1);
     row.qd = Eigen::VectorXd::Zero(1);
@@ -44,7 +44,7 @@ RunResult twoTicks(double dK, double a) {
 }
 
 TEST(StabilityCondition, FlagsATickWhoseGainRisesFasterThanTheDampingAllows) {
-  Scenario sc;
+  simulation::Scenario sc;
   sc.name = "hand";
   sc.controller.rate_hz = 1000;
   EXPECT_TRUE(stabilityCondition(sc, twoTicks(0.1, 0.6)).pass);   // b = 0.5 < a = 0.6
@@ -63,8 +63,8 @@ TEST(StabilityCondition, Algorithm1HoldsItWhereNoEnforcementDoesNot) {
   auto with = [&](const std::string& stability) {
     auto oo = o;
     oo.push_back("controller.stability=" + stability);
-    const Scenario sc = scenario("sim-elbow-adaptive-30N.yaml", oo);
-    return stabilityCondition(sc, runScenario(sc));
+    const simulation::Scenario sc = scenario("sim-elbow-adaptive-30N.yaml", oo);
+    return stabilityCondition(sc, simulation::runScenario(sc));
   };
   const PropertyResult thesis = with("thesis");
   EXPECT_TRUE(thesis.pass) << thesis.detail;
@@ -74,9 +74,9 @@ TEST(StabilityCondition, Algorithm1HoldsItWhereNoEnforcementDoesNot) {
 }
 
 TEST(GainPositivity, ReportsTheSmallestGainAndFailsAtZero) {
-  Scenario sc;
+  simulation::Scenario sc;
   sc.name = "hand";
-  RunResult run = twoTicks(0.0, 0.0);
+  simulation::RunResult run = twoTicks(0.0, 0.0);
   EXPECT_TRUE(gainPositivity(sc, run).pass);
   EXPECT_DOUBLE_EQ(gainPositivity(sc, run).value, 10.0);
   run.trace[1].kp[0] = 0.0;
@@ -87,19 +87,19 @@ TEST(GainPositivity, ReportsTheSmallestGainAndFailsAtZero) {
 }
 
 TEST(Convergence, PassesWhenTheJointSettlesAndFailsWhenItNeverDoes) {
-  const Scenario settles = scenario("sim-elbow-adaptive-15N.yaml", {"controller.rate_hz=0", "controller.torque_limits=none"});
-  const PropertyResult ok = convergence(settles, runScenario(settles));
+  const simulation::Scenario settles = scenario("sim-elbow-adaptive-15N.yaml", {"controller.rate_hz=0", "controller.torque_limits=none"});
+  const PropertyResult ok = convergence(settles, simulation::runScenario(settles));
   EXPECT_TRUE(ok.pass) << ok.detail;
   EXPECT_GT(ok.value, 0.5);
   // As written, the effort-limit sag keeps arm_right_2_joint outside its 2 % band for good.
-  const Scenario sags = scenario("sim-elbow-pd-15N.yaml", {"duration=4"});
-  const PropertyResult broken = convergence(sags, runScenario(sags));
+  const simulation::Scenario sags = scenario("sim-elbow-pd-15N.yaml", {"duration=4"});
+  const PropertyResult broken = convergence(sags, simulation::runScenario(sags));
   EXPECT_FALSE(broken.pass) << broken.detail;
 }
 
 TEST(StructuralChecks, HoldOnTalosAndFailForAWrongC) {
-  const Scenario sc = scenario("sim-elbow-adaptive-30N.yaml", {"duration=1.5"});
-  const RunResult run = runScenario(sc);
+  const simulation::Scenario sc = scenario("sim-elbow-adaptive-30N.yaml", {"duration=1.5"});
+  const simulation::RunResult run = simulation::runScenario(sc);
   const model::RobotModel robot(model::loadUrdfChain(sc.urdf, {}));
   const StructuralChecks ok = structuralChecks(sc, run, robot, 50, 40);
   EXPECT_TRUE(ok.skew_symmetry.pass) << ok.skew_symmetry.detail;
@@ -120,19 +120,19 @@ namespace {
 
 TEST(LyapunovIdentity, TheBudgetClosesTheProofsFormulaOnARealRun) {
   // A push, effort limits, friction and a 5 % heavier plant: every term of the budget is at work.
-  const Scenario sc = scenario("sim-elbow-adaptive-30N.yaml", {"duration=2.0", "controller.kd0=1", "model.joint_friction=urdf",
+  const simulation::Scenario sc = scenario("sim-elbow-adaptive-30N.yaml", {"duration=2.0", "controller.kd0=1", "model.joint_friction=urdf",
                                                                "model.mass_scale=1.05", "integrator.method=cvode-adams"});
-  const RunResult run = runScenario(sc);
+  const simulation::RunResult run = simulation::runScenario(sc);
   const PropertyResult p = lyapunovIdentity(sc, run);
   EXPECT_TRUE(p.pass) << p.detail;
   for (const char* term : {"external", "friction", "gravity_model", "sampling", "damping"})
     EXPECT_NE(p.detail.find(term), std::string::npos) << term;
   // Negative twins: drop one term of the budget (as a proof that ignores the push would), or
   // corrupt one tick's measured change, and the identity no longer closes.
-  RunResult no_external = run;
-  for (auto& row : no_external.trace) row.budget[kExternal] = 0.0;
+  simulation::RunResult no_external = run;
+  for (auto& row : no_external.trace) row.budget[simulation::kExternal] = 0.0;
   EXPECT_FALSE(lyapunovIdentity(sc, no_external).pass);
-  RunResult corrupted = run;
+  simulation::RunResult corrupted = run;
   corrupted.trace[1500].dV_flow += 1e-3;
   EXPECT_FALSE(lyapunovIdentity(sc, corrupted).pass);
 }
@@ -147,16 +147,16 @@ namespace {
 // quadratures past the end of Simbody's state (a segfault, or garbage budgets); now the run
 // integrates no budget and lyapunov_identity says it was not evaluated.
 TEST(LyapunovIdentity, IsNotEvaluatedWhereTheIntegratorCarriesNoBudget) {
-  const Scenario sc = scenario("sim-elbow-adaptive-30N.yaml", {"duration=0.3", "integrator.method=simbody-rkm",
+  const simulation::Scenario sc = scenario("sim-elbow-adaptive-30N.yaml", {"duration=0.3", "integrator.method=simbody-rkm",
                                                                "integrator.rtol=1e-6", "integrator.atol=1e-8"});
-  const RunResult run = runScenario(sc);
+  const simulation::RunResult run = simulation::runScenario(sc);
   ASSERT_TRUE(run.summary.failure.empty()) << run.summary.failure;
   EXPECT_FALSE(run.budgeted);
   const PropertyResult p = lyapunovIdentity(sc, run);
   EXPECT_NE(p.detail.find("not evaluated"), std::string::npos) << p.detail;
   // Twin: the same run with a SUNDIALS method integrates the budget and evaluates the identity.
-  const Scenario bdf = scenario("sim-elbow-adaptive-30N.yaml", {"duration=0.3"});
-  const RunResult with_budget = runScenario(bdf);
+  const simulation::Scenario bdf = scenario("sim-elbow-adaptive-30N.yaml", {"duration=0.3"});
+  const simulation::RunResult with_budget = simulation::runScenario(bdf);
   EXPECT_TRUE(with_budget.budgeted);
   EXPECT_EQ(lyapunovIdentity(bdf, with_budget).detail.find("not evaluated"), std::string::npos);
 }
@@ -172,9 +172,9 @@ namespace {
 // gain change does); strictly inside a tick it is the tick's dV_reference.
 TEST(LyapunovIdentity, AccountsForReferenceStepsOnAndBetweenTicks) {
   for (const char* at : {"1.0", "1.0004"}) {
-    const Scenario sc = scenario("sim-adaptive-reference-step.yaml",
+    const simulation::Scenario sc = scenario("sim-adaptive-reference-step.yaml",
                                  {"duration=1.3", std::string("reference.steps.0.t=") + at});
-    const RunResult run = runScenario(sc);
+    const simulation::RunResult run = simulation::runScenario(sc);
     const PropertyResult p = lyapunovIdentity(sc, run);
     EXPECT_TRUE(p.pass) << at << ": " << p.detail;
     double jumps = 0.0;
@@ -188,7 +188,7 @@ TEST(LyapunovIdentity, AccountsForReferenceStepsOnAndBetweenTicks) {
     } else {
       EXPECT_GT(std::abs(jumps), 1e-3);
       // Negative twin: without the jump the identity no longer closes on that tick.
-      RunResult no_jump = run;
+      simulation::RunResult no_jump = run;
       for (auto& row : no_jump.trace) row.dV_reference = 0.0;
       EXPECT_FALSE(lyapunovIdentity(sc, no_jump).pass);
     }
@@ -206,19 +206,19 @@ namespace {
 // accuracy. Negative twin: without the gains' motion (the ½q_eᵀK̇_p q_e term a proof with fixed
 // gains would have), the identity does not close.
 TEST(LyapunovIdentity, ClosesForTheContinuousTimeLawWithTheGainsMotion) {
-  const Scenario sc = scenario("ideal-elbow-adaptive-30N.yaml", {"duration=3.5"});
-  const RunResult run = runScenario(sc);
+  const simulation::Scenario sc = scenario("ideal-elbow-adaptive-30N.yaml", {"duration=3.5"});
+  const simulation::RunResult run = simulation::runScenario(sc);
   ASSERT_TRUE(run.budgeted);
   const PropertyResult p = lyapunovIdentity(sc, run);
   EXPECT_TRUE(p.pass) << p.detail;
   double gain_rate = 0.0;
-  for (const auto& row : run.trace) gain_rate += row.budget[kGainRate];
+  for (const auto& row : run.trace) gain_rate += row.budget[simulation::kGainRate];
   EXPECT_GT(std::abs(gain_rate), 1e-2) << "the gains move";
-  RunResult fixed_gains = run;
-  for (auto& row : fixed_gains.trace) row.budget[kGainRate] = 0.0;
+  simulation::RunResult fixed_gains = run;
+  for (auto& row : fixed_gains.trace) row.budget[simulation::kGainRate] = 0.0;
   EXPECT_FALSE(lyapunovIdentity(sc, fixed_gains).pass);
   // And a run without the budget says so instead of passing.
-  const PropertyResult none = lyapunovIdentity(sc, runScenario(sc, {}, false));
+  const PropertyResult none = lyapunovIdentity(sc, simulation::runScenario(sc, {}, false));
   EXPECT_NE(none.detail.find("not evaluated"), std::string::npos) << none.detail;
 }
 

@@ -13,7 +13,7 @@
 #include <set>
 #include <sstream>
 
-#include "model/errors.h"
+#include "common/errors.h"
 #include "reports/numeric_csv.h"
 #include "reports/verification_output.h"
 #include "reports/verification_report.h"
@@ -238,7 +238,7 @@ TEST_F(ReportFromFiles, TheFilesHoldTheNumbersOfTheRunInMemory) {
     bad += !close(trace.column("T")[i], r.T) + !close(trace.column("L")[i], r.L) + !close(trace.column("V")[i], r.V) +
            !close(trace.column("kp_" + j)[i], r.kp[k]) + !close(trace.column("tau_" + j)[i], r.tau[k]) +
            !close(budget.column("tau_cmd_" + j)[i], r.tau_cmd[k]) + !close(budget.column("dV_gain")[i], r.dV_gain) +
-           !close(budget.column("external")[i], r.budget[verification::kExternal]);
+           !close(budget.column("external")[i], r.budget[simulation::kExternal]);
   }
   EXPECT_EQ(bad, 0u);
 }

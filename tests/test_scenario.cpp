@@ -2,10 +2,10 @@
 // overrides apply before validation; the profiles of CONTRACT.md.
 #include <gtest/gtest.h>
 
-#include "model/errors.h"
-#include "verification/scenario.h"
+#include "common/errors.h"
+#include "simulation/scenario.h"
 
-namespace ecpd::verification {
+namespace ecpd::simulation {
 namespace {
 
 const char* kGood = R"(
@@ -110,4 +110,4 @@ TEST(ForceProfiles, StepRampAndPulseAsTheContractDefinesThem) {
 }
 
 }  // namespace
-}  // namespace ecpd::verification
+}  // namespace ecpd::simulation

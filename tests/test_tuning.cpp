@@ -11,7 +11,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "model/errors.h"
+#include "common/errors.h"
 #include "tuning/feasibility.h"
 #include "tuning/scenario_problem.h"
 #include "tuning/tuning_spec.h"
@@ -124,7 +124,7 @@ TEST_F(Tuning, KdMaxPerJointIsOneParameterPerJoint) {
   std::vector<double> x = startOf(spec);
   for (std::size_t i = 1; i < x.size(); ++i) x[i] = static_cast<double>(i);
   x[0] = 0.3;
-  const verification::Scenario sc = withParameters(spec.training[0], spec, x);
+  const simulation::Scenario sc = withParameters(spec.training[0], spec, x);
   EXPECT_EQ(sc.controller.law.beta, 0.3);
   for (int j = 0; j < 7; ++j) EXPECT_EQ(sc.controller.law.kd_max[j], j + 1.0);
   EXPECT_EQ(sc.controller.law.alpha, 10.0);  // untouched
@@ -133,7 +133,7 @@ TEST_F(Tuning, KdMaxPerJointIsOneParameterPerJoint) {
 // The example: 50 N at arm_right_5_link's origin puts ≈ 27 N·m on arm_right_2_joint
 // (limit 22.3 N·m) at the thesis's start pose, where gravity needs another 23 N·m.
 TEST_F(Tuning, TheFeasibilityCheckFindsAPushBeyondTheEffortLimits) {
-  const Feasibility far = checkFeasibility(verification::loadScenario(bundled("scenarios/sim-adaptive-50N.yaml")));
+  const Feasibility far = checkFeasibility(simulation::loadScenario(bundled("scenarios/sim-adaptive-50N.yaml")));
   EXPECT_FALSE(far.reachable);
   EXPECT_EQ(far.worst.joint, "arm_right_2_joint");
   EXPECT_NEAR(far.worst.external_Nm, 27.0, 1.0);
@@ -141,9 +141,9 @@ TEST_F(Tuning, TheFeasibilityCheckFindsAPushBeyondTheEffortLimits) {
   EXPECT_NE(far.message.find("out of reach"), std::string::npos) << far.message;
   // Twins: the same push without effort limits, and the tuning example's 50 N at the elbow
   // from a pose gravity loads less, are reachable.
-  EXPECT_TRUE(checkFeasibility(verification::loadScenario(bundled("scenarios/sim-adaptive-50N.yaml"),
+  EXPECT_TRUE(checkFeasibility(simulation::loadScenario(bundled("scenarios/sim-adaptive-50N.yaml"),
                                                           {"controller.torque_limits=none"})).reachable);
-  const Feasibility near = checkFeasibility(verification::loadScenario(bundled("scenarios/tune/train-50N.yaml")));
+  const Feasibility near = checkFeasibility(simulation::loadScenario(bundled("scenarios/tune/train-50N.yaml")));
   EXPECT_TRUE(near.reachable) << near.message;
   EXPECT_GT(near.worst.margin_Nm, 0.0);
 }
@@ -172,7 +172,7 @@ TEST_F(Tuning, TunesBetaUnderTheLimitAndWritesAControllerBlockThatLoadsBack) {
   scenario["controller"] = tuned["controller"];
   YAML::Emitter e;
   e << scenario;
-  const verification::Scenario reloaded = verification::parseScenario(e.c_str(), "reloaded");
+  const simulation::Scenario reloaded = simulation::parseScenario(e.c_str(), "reloaded");
   const double beta = j["parameters"][0]["tuned"].get<double>();
   EXPECT_NE(beta, 0.6);
   EXPECT_EQ(reloaded.controller.law.beta, beta);
@@ -222,13 +222,13 @@ TEST_F(Tuning, AnInfeasibleProblemExitsThreeAndStillWritesWhatItFound) {
 // the deflection (a smaller push is not a faster settle).
 TEST(SettleSurrogate, IsIndependentOfTheDeflectionsSize) {
   auto surrogate = [](double deflection, double tau = 0.4) {
-    verification::Scenario sc = verification::loadScenario(bundled("scenarios/tune/train-30N.yaml"));
-    verification::RunResult run;
+    simulation::Scenario sc = simulation::loadScenario(bundled("scenarios/tune/train-30N.yaml"));
+    simulation::RunResult run;
     run.joints = {"arm_right_1_joint", "arm_right_2_joint", "arm_right_3_joint", "arm_right_4_joint",
                   "arm_right_5_joint", "arm_right_6_joint", "arm_right_7_joint"};
     const double t_end = sc.lastDisturbanceEnd();
     for (int k = 0; k <= 10000; ++k) {
-      verification::TraceRow r;
+      simulation::TraceRow r;
       r.t = k * 1e-3;
       r.q_ref = sc.q_ref;
       r.q = sc.q_ref;

@@ -8,7 +8,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "model/errors.h"
+#include "common/errors.h"
 #include "model/urdf_chain.h"
 
 namespace ecpd::model {

@@ -7,7 +7,7 @@
 
 namespace ecpd::tuning {
 
-Feasibility checkFeasibility(const verification::Scenario& sc) {
+Feasibility checkFeasibility(const simulation::Scenario& sc) {
   model::ChainOptions options;
   options.base = sc.base;
   options.tip = sc.tip;

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "verification/scenario.h"
+#include "simulation/scenario.h"
 
 namespace ecpd::tuning {
 
@@ -26,6 +26,6 @@ struct Feasibility {
 
 // At the start pose, for the scenario's pushes together at their peak magnitude (a tangent
 // push's direction taken at the start pose). Throws InputError for a scenario the model rejects.
-Feasibility checkFeasibility(const verification::Scenario& scenario);
+Feasibility checkFeasibility(const simulation::Scenario& scenario);
 
 }  // namespace ecpd::tuning

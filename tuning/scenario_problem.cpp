@@ -2,7 +2,7 @@
 
 #include <fmt/format.h>
 
-#include "model/errors.h"
+#include "common/errors.h"
 #include "model/urdf_chain.h"
 
 #include <algorithm>
@@ -25,7 +25,7 @@ double smoothMax(const std::vector<double>& v, double kappa) {
 // softplus with width w: a smooth max(0, z), within w·log 2 of it.
 double softplus(double z, double w) { return z > 30 * w ? z : w * std::log1p(std::exp(z / w)); }
 
-int settleJoint(const verification::Scenario& sc, const verification::RunResult& run) {
+int settleJoint(const simulation::Scenario& sc, const simulation::RunResult& run) {
   if (sc.settle)
     for (std::size_t i = 0; i < run.joints.size(); ++i)
       if (run.joints[i] == sc.settle->joint) return static_cast<int>(i);
@@ -34,7 +34,7 @@ int settleJoint(const verification::Scenario& sc, const verification::RunResult&
 
 }  // namespace
 
-std::vector<double> measuresOf(const verification::Scenario& sc, const verification::RunResult& run, double sharpness) {
+std::vector<double> measuresOf(const simulation::Scenario& sc, const simulation::RunResult& run, double sharpness) {
   if (!run.summary.failure.empty()) throw NumericalError(sc.name + ": " + run.summary.failure);
   const auto& tr = run.trace;
   const double limit = sc.controller.law.energy_limit;
@@ -62,7 +62,7 @@ std::vector<double> measuresOf(const verification::Scenario& sc, const verificat
   // error in the band's unit, so that a smaller deflection does not pass for a faster settle:
   // for an exponential return e^(−t/τ) the surrogate is τ²/4 whatever the deflection.
   double unit = 1.0;
-  if (sc.settle && sc.settle->relative_to == verification::SettleRelativeTo::Deflection) unit = m[kDeflection];
+  if (sc.settle && sc.settle->relative_to == simulation::SettleRelativeTo::Deflection) unit = m[kDeflection];
   else if (sc.settle && j >= 0 && std::abs(sc.q_ref[j]) > 0.0) unit = std::abs(sc.q_ref[j]);
   m[kSettleSurrogate] = settle / (unit * unit);
   m[kPeakTorque] = smoothMax(torque, 100.0);       // per N·m
@@ -101,9 +101,9 @@ std::vector<double> startOf(const TuningSpec& spec) {
   return x;
 }
 
-verification::Scenario withParameters(const verification::Scenario& sc, const TuningSpec& spec,
+simulation::Scenario withParameters(const simulation::Scenario& sc, const TuningSpec& spec,
                                       const std::vector<double>& x) {
-  verification::Scenario out = sc;
+  simulation::Scenario out = sc;
   auto& c = out.controller;
   std::size_t at = 0;
   for (const auto& p : spec.parameters) {
@@ -123,9 +123,9 @@ ScenarioTuningProblem::ScenarioTuningProblem(const TuningSpec& spec, std::vector
     : spec_(spec), reachable_(std::move(reachable)), at_start_(std::move(at_start)) {}
 
 std::vector<double> ScenarioTuningProblem::evaluateCase(const std::vector<double>& x, std::size_t k) const {
-  const verification::Scenario sc = withParameters(spec_.training[k], spec_, x);
+  const simulation::Scenario sc = withParameters(spec_.training[k], spec_, x);
   // No power budget: the tuner needs the motion only (the re-verification integrates it).
-  return measuresOf(sc, verification::runScenario(sc, {}, false), spec_.smooth_max_sharpness);
+  return measuresOf(sc, simulation::runScenario(sc, {}, false), spec_.smooth_max_sharpness);
 }
 
 double ScenarioTuningProblem::objective(const std::vector<double>&, const std::vector<std::vector<double>>& m) const {

@@ -6,7 +6,7 @@
 #include "tuning/black_box_tuner.h"
 #include "tuning/feasibility.h"
 #include "tuning/tuning_spec.h"
-#include "verification/closed_loop.h"
+#include "simulation/closed_loop.h"
 
 namespace ecpd::tuning {
 
@@ -22,10 +22,10 @@ enum Measure {
 };
 
 // The measures of one run (sharpness: κ·L_lim of the energy's smooth maximum).
-std::vector<double> measuresOf(const verification::Scenario& sc, const verification::RunResult& run, double sharpness);
+std::vector<double> measuresOf(const simulation::Scenario& sc, const simulation::RunResult& run, double sharpness);
 
 // The scenario with the tuning file's parameters set to x (layout of parametersOf).
-verification::Scenario withParameters(const verification::Scenario& sc, const TuningSpec& spec,
+simulation::Scenario withParameters(const simulation::Scenario& sc, const TuningSpec& spec,
                                       const std::vector<double>& x);
 
 // The flattened parameters (kd_max per joint becomes one per joint, named kd_max[<joint name>]).

@@ -6,16 +6,16 @@
 #include <chrono>
 
 #include "tuning/scenario_problem.h"
-#include "verification/parallel.h"
+#include "common/parallel.h"
 
 namespace ecpd::tuning {
 namespace {
 
 // Runs every scenario (in parallel, results in order): the motion only, no power budget.
-std::vector<verification::RunResult> runAll(const std::vector<verification::Scenario>& scenarios, unsigned threads) {
-  std::vector<verification::RunResult> out(scenarios.size());
-  verification::parallelFor(out.size(), threads,
-                            [&](std::size_t i) { out[i] = verification::runScenario(scenarios[i], {}, false); });
+std::vector<simulation::RunResult> runAll(const std::vector<simulation::Scenario>& scenarios, unsigned threads) {
+  std::vector<simulation::RunResult> out(scenarios.size());
+  parallelFor(out.size(), threads,
+                            [&](std::size_t i) { out[i] = simulation::runScenario(scenarios[i], {}, false); });
   return out;
 }
 
@@ -32,12 +32,12 @@ TuneOutcome runTuning(const TuningSpec& spec, unsigned threads) {
 
   // The start point, on every scenario: the "before" of the report, and the objective's
   // normalisation on the training set.
-  std::vector<verification::Scenario> all = spec.training;
+  std::vector<simulation::Scenario> all = spec.training;
   all.insert(all.end(), spec.validation.begin(), spec.validation.end());
   const std::vector<double> x0 = startOf(spec);
-  std::vector<verification::Scenario> before_scenarios;
+  std::vector<simulation::Scenario> before_scenarios;
   for (const auto& sc : all) before_scenarios.push_back(withParameters(sc, spec, x0));
-  const std::vector<verification::RunResult> before = runAll(before_scenarios, threads);
+  const std::vector<simulation::RunResult> before = runAll(before_scenarios, threads);
   out.simulations += before.size();
   std::vector<std::vector<double>> at_start;
   for (std::size_t k = 0; k < spec.training.size(); ++k)

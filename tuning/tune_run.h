@@ -16,8 +16,8 @@ struct ScenarioComparison {
   std::string scenario;
   std::string set;  // training | validation
   double energy_limit_J = 0;
-  verification::Scenario scenario_before;  // with the start point's parameters
-  verification::RunResult before, after;
+  simulation::Scenario scenario_before;  // with the start point's parameters
+  simulation::RunResult before, after;
 };
 
 struct TuneOutcome {

@@ -7,15 +7,15 @@
 #include <filesystem>
 #include <set>
 
-#include "model/errors.h"
-#include "verification/scenario_list.h"
-#include "verification/yaml_reader.h"
+#include "common/errors.h"
+#include "simulation/scenario_list.h"
+#include "common/yaml_reader.h"
 
 namespace ecpd::tuning {
 namespace {
 
 // The law's current value of a parameter in a scenario (the default start point).
-std::vector<double> currentValue(const verification::Scenario& sc, const std::string& name, bool per_joint) {
+std::vector<double> currentValue(const simulation::Scenario& sc, const std::string& name, bool per_joint) {
   const auto& c = sc.controller;
   if (name == "alpha") return {c.law.alpha};
   if (name == "beta") return {c.law.beta};
@@ -37,14 +37,14 @@ TuningSpec loadTuningSpec(const std::string& path) {
   } catch (const YAML::Exception& e) {
     throw InputError(fmt::format("{}: line {}: {}", path, e.mark.line + 1, e.msg));
   }
-  const verification::Reader r(path);
+  const Reader r(path);
   r.onlyKeys(root, "", {"name", "training", "validation", "parameters", "objective", "constraints",
                         "smooth_max_sharpness", "limits"});
   TuningSpec spec;
   spec.source = path;
   spec.name = root["name"] ? root["name"].as<std::string>() : std::filesystem::path(path).stem().string();
-  spec.training = verification::scenarioList(root["training"], path, "training");
-  if (root["validation"]) spec.validation = verification::scenarioList(root["validation"], path, "validation");
+  spec.training = simulation::scenarioList(root["training"], path, "training");
+  if (root["validation"]) spec.validation = simulation::scenarioList(root["validation"], path, "validation");
 
   for (const auto& sc : spec.training)
     if (sc.controller.type != controller::ControllerType::Adaptive)
@@ -61,7 +61,7 @@ TuningSpec loadTuningSpec(const std::string& path) {
   double smallest_limit = INFINITY;
   for (const auto& sc : spec.training) smallest_limit = std::min(smallest_limit, sc.controller.law.energy_limit);
   for (const auto& sc : spec.validation) smallest_limit = std::min(smallest_limit, sc.controller.law.energy_limit);
-  const verification::Scenario& first = spec.training.front();
+  const simulation::Scenario& first = spec.training.front();
   const int n = static_cast<int>(first.q0.size());
   for (const char* name : {"alpha", "beta", "kd_max", "eta", "gain_rise_rate"}) {
     const YAML::Node p = params[name];

@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "verification/scenario.h"
+#include "simulation/scenario.h"
 
 namespace ecpd::tuning {
 
@@ -41,7 +41,7 @@ struct ObjectiveWeights {
 struct TuningSpec {
   std::string source;
   std::string name;
-  std::vector<verification::Scenario> training, validation;
+  std::vector<simulation::Scenario> training, validation;
   std::vector<TunedParameter> parameters;
   ObjectiveWeights weights;
   bool energy_constraint = true;

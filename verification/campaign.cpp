@@ -1,7 +1,7 @@
 #include "verification/campaign.h"
-#include "verification/parallel.h"
-#include "verification/scenario_list.h"
-#include "verification/yaml_reader.h"
+#include "common/parallel.h"
+#include "simulation/scenario_list.h"
+#include "common/yaml_reader.h"
 
 
 #include <fmt/format.h>
@@ -14,25 +14,20 @@
 #include <fstream>
 #include <sstream>
 
-#include "model/errors.h"
+#include "common/errors.h"
 #include "model/robot_model.h"
 #include "model/urdf_chain.h"
 
 namespace ecpd::verification {
 namespace {
 
-std::string dump(const YAML::Node& node) {
-  YAML::Emitter out;
-  out << node;
-  return out.c_str();
-}
 
-PropertyResult integratorAgreement(const Scenario& sc, const RunResult& run, double tolerance) {
-  Scenario second = sc;
+PropertyResult integratorAgreement(const simulation::Scenario& sc, const simulation::RunResult& run, double tolerance) {
+  simulation::Scenario second = sc;
   if (sc.method == integrators::Method::Rk4) second.method = integrators::Method::ArkodeErk;
   else if (sc.controller.rate_hz > 0.0) second.method = integrators::Method::Rk4;
   else second.method = integrators::Method::CvodeAdams;
-  const RunResult other = runScenario(second);
+  const simulation::RunResult other = simulation::runScenario(second);
   double worst = 0.0, at = 0.0;
   const std::size_t rows = std::min(run.trace.size(), other.trace.size());
   for (std::size_t i = 0; i < rows; ++i) {
@@ -90,7 +85,7 @@ std::vector<ClaimSpec> parseClaims(const YAML::Node& list, const Campaign& c, co
     if (std::find(q.begin(), q.end(), k.quantity) == q.end())
       throw InputError(fmt::format("{}.quantity: '{}' is not one of: {}", where, k.quantity, fmt::join(q, ", ")));
     const bool known = std::any_of(c.scenarios.begin(), c.scenarios.end(),
-                                   [&](const Scenario& sc) { return sc.name == k.scenario; });
+                                   [&](const simulation::Scenario& sc) { return sc.name == k.scenario; });
     if (!known) throw InputError(fmt::format("{}.scenario: '{}' is not a scenario of this campaign", where, k.scenario));
     out.push_back(k);
   }
@@ -98,24 +93,6 @@ std::vector<ClaimSpec> parseClaims(const YAML::Node& list, const Campaign& c, co
 }
 
 }  // namespace
-
-std::vector<Scenario> scenarioList(const YAML::Node& list, const std::string& path, const std::string& key,
-                                   const std::vector<std::string>& overrides) {
-  if (!list || !list.IsSequence() || list.size() == 0)
-    throw InputError(fmt::format("{}: {}: expected a non-empty list of scenario files or scenarios", path, key));
-  const auto folder = std::filesystem::path(path).parent_path();
-  std::vector<Scenario> out;
-  for (std::size_t i = 0; i < list.size(); ++i) {
-    if (list[i].IsScalar()) {
-      out.push_back(loadScenario((folder / list[i].Scalar()).string(), overrides));
-    } else if (list[i].IsMap()) {
-      out.push_back(parseScenario(dump(list[i]), fmt::format("{}: {}[{}]", path, key, i), overrides));
-    } else {
-      throw InputError(fmt::format("{}: {}[{}]: expected a file name or a scenario", path, key, i));
-    }
-  }
-  return out;
-}
 
 Campaign loadCampaign(const std::string& path, const std::vector<std::string>& overrides) {
   std::ifstream in(path);
@@ -135,7 +112,7 @@ Campaign loadCampaign(const std::string& path, const std::vector<std::string>& o
   Campaign c;
   c.source = path;
   c.name = root["name"] ? root["name"].as<std::string>() : std::filesystem::path(path).stem().string();
-  c.scenarios = scenarioList(root["scenarios"], path, "scenarios", overrides);
+  c.scenarios = simulation::scenarioList(root["scenarios"], path, "scenarios", overrides);
   if (const YAML::Node t = root["thresholds"]) {
     if (!t.IsMap()) throw InputError(fmt::format("{}: thresholds: expected a mapping property: {{name: value}}", path));
     for (const auto& prop : t)
@@ -154,10 +131,10 @@ Campaign loadCampaign(const std::string& path, const std::vector<std::string>& o
 
 namespace {
 
-ScenarioOutcome runOne(const Scenario& sc, double agreement) {
+ScenarioOutcome runOne(const simulation::Scenario& sc, double agreement) {
   ScenarioOutcome o;
   o.scenario = sc;
-  o.run = runScenario(sc);
+  o.run = simulation::runScenario(sc);
   model::ChainOptions options;
   options.base = sc.base;
   options.tip = sc.tip;

@@ -6,17 +6,17 @@
 #include <string>
 #include <vector>
 
-#include "verification/closed_loop.h"
+#include "simulation/closed_loop.h"
 #include "verification/findings.h"
 #include "verification/properties.h"
-#include "verification/scenario.h"
+#include "simulation/scenario.h"
 
 namespace ecpd::verification {
 
 struct Campaign {
   std::string source;
   std::string name;
-  std::vector<Scenario> scenarios;
+  std::vector<simulation::Scenario> scenarios;
   // Per-property thresholds overriding the defaults of properties.h, by property id:
   // integrator_agreement's tolerance_rad (default 1e-4 rad) is the one used so far.
   std::map<std::string, std::map<std::string, double>> thresholds;
@@ -28,8 +28,8 @@ struct Campaign {
 Campaign loadCampaign(const std::string& path, const std::vector<std::string>& overrides = {});
 
 struct ScenarioOutcome {
-  Scenario scenario;
-  RunResult run;
+  simulation::Scenario scenario;
+  simulation::RunResult run;
   std::vector<PropertyResult> properties;
   std::vector<std::string> expected;  // per property: "pass" | "fail"
 };

@@ -15,14 +15,14 @@ using controller::ControllerType;
 using controller::EnergyFeedback;
 using controller::Stability;
 
-bool sampledAdaptive(const Scenario& sc) {
+bool sampledAdaptive(const simulation::Scenario& sc) {
   return sc.controller.type == ControllerType::Adaptive && sc.controller.rate_hz > 0.0;
 }
 
 // Algorithm 1 (eq. 4.17) when s < 0: a > 0 and the law lowers K_p (b < 0). Line 8 then sets
 // K_p = η(s K_pc + (1 − s) K_pp), which for s < 0 lies beyond K_pp on the side away from K_pc.
 std::optional<Finding> algorithm1NegativeS(const ScenarioOutcome& o) {
-  const Scenario& sc = o.scenario;
+  const simulation::Scenario& sc = o.scenario;
   if (!sampledAdaptive(sc) || sc.controller.stability != Stability::Thesis) return std::nullopt;
   const auto& tr = o.run.trace;
   long negative = 0, rose = 0;
@@ -51,7 +51,7 @@ std::optional<Finding> algorithm1NegativeS(const ScenarioOutcome& o) {
 // With energy_feedback: previous, r is computed from U with the last tick's gains: right after
 // a reference step the error jumps and the energy the law sees (L_ctrl) departs from L.
 std::optional<Finding> lctrlDeparture(const ScenarioOutcome& o) {
-  const Scenario& sc = o.scenario;
+  const simulation::Scenario& sc = o.scenario;
   if (!sampledAdaptive(sc) || sc.reference_steps.empty()) return std::nullopt;
   const auto& tr = o.run.trace;
   double worst = 0.0, worst_t = 0.0, L_at = 0.0, Lctrl_at = 0.0;
@@ -75,7 +75,7 @@ std::optional<Finding> lctrlDeparture(const ScenarioOutcome& o) {
 // After the last push the energy drops, r rises towards 1 and K_p recovers to K_po: does L
 // cross L_lim while it does?
 std::optional<Finding> energyWhileGainsRecover(const ScenarioOutcome& o) {
-  const Scenario& sc = o.scenario;
+  const simulation::Scenario& sc = o.scenario;
   if (sc.controller.type != ControllerType::Adaptive || sc.disturbances.empty()) return std::nullopt;
   const auto& tr = o.run.trace;
   const double end = sc.lastDisturbanceEnd(), limit = sc.controller.law.energy_limit;
@@ -112,7 +112,7 @@ const ScenarioOutcome* findScenario(const std::vector<ScenarioOutcome>& all, con
 }
 
 std::optional<double> quantity(const ScenarioOutcome& o, const std::string& q) {
-  const RunSummary& s = o.run.summary;
+  const simulation::RunSummary& s = o.run.summary;
   if (q == "peak_energy_J") return s.peak_energy_J;
   if (q == "peak_potential_J") return s.peak_potential_J;
   if (q == "time_over_limit_s") return s.time_over_limit_s;

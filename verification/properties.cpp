@@ -10,8 +10,8 @@
 
 namespace ecpd::verification {
 
-PropertyResult energyBound(const Scenario& sc, const RunResult& run) {
-  const RunSummary& s = run.summary;
+PropertyResult energyBound(const simulation::Scenario& sc, const simulation::RunResult& run) {
+  const simulation::RunSummary& s = run.summary;
   PropertyResult p{"energy_bound", sc.name, false, s.peak_energy_J, sc.controller.law.energy_limit, ""};
   p.pass = s.time_over_limit_s == 0.0 && s.peak_energy_J <= sc.controller.law.energy_limit;
   p.detail = fmt::format("peak L = T + U {:.4f} J (T {:.4f} J, U {:.4f} J) against L_lim {:g} J; "
@@ -24,19 +24,19 @@ PropertyResult energyBound(const Scenario& sc, const RunResult& run) {
   return p;
 }
 
-double appliedB(const TraceRow& now, const TraceRow& before, double dt) {
+double appliedB(const simulation::TraceRow& now, const simulation::TraceRow& before, double dt) {
   const Eigen::VectorXd qe = now.q - now.q_ref;
   return 0.5 * qe.dot(((now.kp - before.kp) / dt).cwiseProduct(qe));
 }
 
-PropertyResult stabilityCondition(const Scenario& sc, const RunResult& run) {
+PropertyResult stabilityCondition(const simulation::Scenario& sc, const simulation::RunResult& run) {
   PropertyResult p{"stability_condition", sc.name, false, 0.0, 0.0, ""};
   const double dt = sc.controller.rate_hz > 0.0 ? 1.0 / sc.controller.rate_hz : 0.0;
   long ticks = 0, violated = 0, rose = 0;
   double worst = 0.0, worst_t = 0.0;
   for (std::size_t k = 1; k < run.trace.size(); ++k) {
-    const TraceRow& row = run.trace[k];
-    const TraceRow& before = run.trace[k - 1];
+    const simulation::TraceRow& row = run.trace[k];
+    const simulation::TraceRow& before = run.trace[k - 1];
     if (dt == 0.0) break;  // the continuous-time law has no tick to hold it to
     ++ticks;
     const Eigen::VectorXd qe = row.q - row.q_ref;
@@ -65,7 +65,7 @@ PropertyResult stabilityCondition(const Scenario& sc, const RunResult& run) {
   return p;
 }
 
-PropertyResult lyapunovIdentity(const Scenario& sc, const RunResult& run) {
+PropertyResult lyapunovIdentity(const simulation::Scenario& sc, const simulation::RunResult& run) {
   PropertyResult p{"lyapunov_identity", sc.name, true, 0.0, 1.0, ""};
   if (!run.budgeted) {
     const bool simbody = sc.method == integrators::Method::SimbodyRkm || sc.method == integrators::Method::SimbodyCpodes;
@@ -74,15 +74,15 @@ PropertyResult lyapunovIdentity(const Scenario& sc, const RunResult& run) {
                        : std::string("not evaluated: the run integrated no power budget");
     return p;
   }
-  double totals[kBudgetTerms] = {};
+  double totals[simulation::kBudgetTerms] = {};
   double gain_jumps = 0.0, reference_jumps = 0.0, worst_abs = 0.0, worst_t = 0.0;
   long checked = 0;
   for (std::size_t k = 0; k + 1 < run.trace.size(); ++k) {
-    const TraceRow& row = run.trace[k];
+    const simulation::TraceRow& row = run.trace[k];
     gain_jumps += run.trace[k + 1].dV_gain;
     double sum = row.dV_reference, scale = std::abs(row.dV_flow) + std::abs(row.dV_reference);
     reference_jumps += row.dV_reference;
-    for (int b = 0; b < kBudgetTerms; ++b) {
+    for (int b = 0; b < simulation::kBudgetTerms; ++b) {
       sum += row.budget[b];
       scale += std::abs(row.budget[b]);
       totals[b] += row.budget[b];
@@ -102,8 +102,8 @@ PropertyResult lyapunovIdentity(const Scenario& sc, const RunResult& run) {
   }
   p.pass = p.value <= p.limit;
   std::string terms;
-  for (int b = 0; b < kBudgetTerms; ++b)
-    terms += fmt::format("{}{} {:.4g} J", b ? ", " : "", budgetTermName(b), totals[b]);
+  for (int b = 0; b < simulation::kBudgetTerms; ++b)
+    terms += fmt::format("{}{} {:.4g} J", b ? ", " : "", simulation::budgetTermName(b), totals[b]);
   p.detail = fmt::format("over {} ticks the largest |ΔV − Σ budget| is {:.3g} times its tolerance "
                          "(1e4·rtol of the tick's Σ|terms| + 100·atol; {:.3g} J at t = {:.3f} s). "
                          "Totals over the run: {}; gain changes ½q_eᵀΔK_p q_e {:.4g} J; reference steps "
@@ -112,7 +112,7 @@ PropertyResult lyapunovIdentity(const Scenario& sc, const RunResult& run) {
   return p;
 }
 
-PropertyResult gainPositivity(const Scenario& sc, const RunResult& run) {
+PropertyResult gainPositivity(const simulation::Scenario& sc, const simulation::RunResult& run) {
   PropertyResult p{"gain_positivity", sc.name, false, INFINITY, 0.0, ""};
   double kd_min = INFINITY, t_kp = 0.0;
   for (const auto& row : run.trace) {
@@ -128,7 +128,7 @@ PropertyResult gainPositivity(const Scenario& sc, const RunResult& run) {
   return p;
 }
 
-PropertyResult convergence(const Scenario& sc, const RunResult& run) {
+PropertyResult convergence(const simulation::Scenario& sc, const simulation::RunResult& run) {
   PropertyResult p{"convergence", sc.name, true, 0.0, 0.0, ""};
   if (!sc.settle) {
     p.detail = "no settle band in the scenario";
@@ -144,7 +144,7 @@ PropertyResult convergence(const Scenario& sc, const RunResult& run) {
   return p;
 }
 
-StructuralChecks structuralChecks(const Scenario& sc, const RunResult& run,
+StructuralChecks structuralChecks(const simulation::Scenario& sc, const simulation::RunResult& run,
                                   const model::RobotModel& robot, int stride, int random_configs,
                                   const CoriolisMatrixFn& coriolis_matrix) {
   const CoriolisMatrixFn C_of = coriolis_matrix ? coriolis_matrix

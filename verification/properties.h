@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "model/robot_model.h"
-#include "verification/closed_loop.h"
-#include "verification/scenario.h"
+#include "simulation/closed_loop.h"
+#include "simulation/scenario.h"
 
 namespace ecpd::verification {
 
@@ -23,15 +23,15 @@ struct PropertyResult {
 
 // b of eq. 4.15 with the gains actually applied over a tick of dt seconds:
 // ½ q_eᵀ (K_p,k − K_p,k−1)/dt q_e, q_e at tick k (W).
-double appliedB(const TraceRow& now, const TraceRow& before, double dt);
+double appliedB(const simulation::TraceRow& now, const simulation::TraceRow& before, double dt);
 
 // max_t L(t) ≤ L_lim (J): value = peak L, limit = L_lim; detail: time over, first crossing.
-PropertyResult energyBound(const Scenario& sc, const RunResult& run);
+PropertyResult energyBound(const simulation::Scenario& sc, const simulation::RunResult& run);
 
 // a > b at every tick (eq. 4.11) with the gains actually applied: b = ½ q_eᵀ (K_p,k − K_p,k−1)/dt q_e.
 // value = ticks where b > a (beyond rounding), limit 0; detail: how often, how
 // badly (largest b − a, W), and in how many of them V rose over the tick.
-PropertyResult stabilityCondition(const Scenario& sc, const RunResult& run);
+PropertyResult stabilityCondition(const simulation::Scenario& sc, const simulation::RunResult& run);
 
 // The Lyapunov identity along the run (sampled control): over every tick, V's change with the
 // gains held equals the power budget of closed_loop.h integrated over the tick — the proof's
@@ -39,16 +39,16 @@ PropertyResult stabilityCondition(const Scenario& sc, const RunResult& run);
 // its tolerance (1e4·rtol of the tick's Σ|terms| + 100·atol J), limit 1;
 // detail: the totals of each term over the run and of the gain jumps, i.e. which assumption of
 // the proof the run breaks and by how much. Ticks with a reference step inside are skipped.
-PropertyResult lyapunovIdentity(const Scenario& sc, const RunResult& run);
+PropertyResult lyapunovIdentity(const simulation::Scenario& sc, const simulation::RunResult& run);
 
 // K_p ≻ 0 and K_d ⪰ 0 at every tick: value = the smallest K_p seen (N·m/rad), limit 0.
 // V bounds the error only while K_p stays away from 0.
-PropertyResult gainPositivity(const Scenario& sc, const RunResult& run);
+PropertyResult gainPositivity(const simulation::Scenario& sc, const simulation::RunResult& run);
 
 // The error is back inside the settle band after the last disturbance: value = settle time (s),
 // limit = the time left after the last disturbance ended. Fails when it never settles; passes
 // trivially (value 0) for a scenario without `settle`.
-PropertyResult convergence(const Scenario& sc, const RunResult& run);
+PropertyResult convergence(const simulation::Scenario& sc, const simulation::RunResult& run);
 
 // Structural checks of the model along the trajectory (every `stride`-th tick) and at
 // `random_configs` configurations inside the joint limits (fixed seed): skew symmetry of
@@ -60,7 +60,7 @@ struct StructuralChecks {
   PropertyResult coriolis_consistency;  // value = largest ‖Cq̇ − c‖/max(‖Cq̇‖, ‖c‖), limit 1e-9
   PropertyResult mass_matrix_pd;        // value = smallest eigenvalue of M (kg·m²), limit 0
 };
-StructuralChecks structuralChecks(const Scenario& sc, const RunResult& run,
+StructuralChecks structuralChecks(const simulation::Scenario& sc, const simulation::RunResult& run,
                                   const model::RobotModel& robot, int stride = 20,
                                   int random_configs = 100,
                                   const CoriolisMatrixFn& coriolis_matrix = nullptr);

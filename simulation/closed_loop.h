@@ -8,9 +8,9 @@
 #include <vector>
 
 #include "integrators/integrator.h"
-#include "verification/scenario.h"
+#include "simulation/scenario.h"
 
-namespace ecpd::verification {
+namespace ecpd::simulation {
 
 // One row of trace.csv (CONTRACT.md): a control tick (or an output instant, continuous law).
 // The power budget of V = ½ q̇ᵀ M q̇ + ½ q_eᵀ K_p q_e over one tick (J): with the gains held and
@@ -80,4 +80,4 @@ struct StopModel {
 // the continuous-time law runs 1.7× faster (the tuner's simulations).
 RunResult runScenario(const Scenario& scenario, const StopModel& stops = {}, bool power_budget = true);
 
-}  // namespace ecpd::verification
+}  // namespace ecpd::simulation

@@ -10,7 +10,7 @@
 #include <thread>
 #include <vector>
 
-namespace ecpd::verification {
+namespace ecpd {
 
 // Runs job(i) for every i on `threads` threads (0 = one per core; the calling thread takes
 // part). An exception from a job does not stop the others; the first one in index order is
@@ -37,4 +37,4 @@ void parallelFor(std::size_t count, unsigned threads, Job job) {
     if (e) std::rethrow_exception(e);
 }
 
-}  // namespace ecpd::verification
+}  // namespace ecpd

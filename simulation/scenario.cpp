@@ -1,4 +1,4 @@
-#include "verification/scenario.h"
+#include "simulation/scenario.h"
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
@@ -10,12 +10,12 @@
 #include <set>
 #include <sstream>
 
-#include "model/errors.h"
-#include "model/paths.h"
+#include "common/errors.h"
+#include "common/paths.h"
 #include "model/urdf_chain.h"
-#include "verification/yaml_reader.h"
+#include "common/yaml_reader.h"
 
-namespace ecpd::verification {
+namespace ecpd::simulation {
 namespace {
 
 // --set a.b.0.c=VALUE on the YAML tree (VALUE parsed as YAML).
@@ -335,4 +335,4 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
   return parseScenario(text.str(), path, overrides);
 }
 
-}  // namespace ecpd::verification
+}  // namespace ecpd::simulation

@@ -1,4 +1,4 @@
-#include "verification/closed_loop.h"
+#include "simulation/closed_loop.h"
 
 #include <fmt/format.h>
 
@@ -10,11 +10,11 @@
 #include "controller/controller.h"
 #include "integrators/simbody_integrator.h"
 #include "model/simbody_system.h"
-#include "model/errors.h"
+#include "common/errors.h"
 #include "model/robot_model.h"
 #include "model/urdf_chain.h"
 
-namespace ecpd::verification {
+namespace ecpd::simulation {
 namespace {
 
 // Coulomb friction is smoothed with tanh(q̇ / v_s) so that the right-hand side stays smooth
@@ -474,4 +474,4 @@ RunResult runScenario(const Scenario& sc, const StopModel& stops, bool power_bud
   return run;
 }
 
-}  // namespace ecpd::verification
+}  // namespace ecpd::simulation

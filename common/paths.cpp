@@ -1,4 +1,4 @@
-#include "model/paths.h"
+#include "common/paths.h"
 
 #include <cstdlib>
 #include <filesystem>

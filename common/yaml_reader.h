@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "model/errors.h"
+#include "common/errors.h"
 
-namespace ecpd::verification {
+namespace ecpd {
 
 class Reader {
  public:
@@ -103,4 +103,4 @@ class Reader {
   std::string source_;
 };
 
-}  // namespace ecpd::verification
+}  // namespace ecpd

@@ -10,7 +10,7 @@
 #include "controller/controller.h"
 #include "integrators/integrator.h"
 
-namespace ecpd::verification {
+namespace ecpd::simulation {
 
 enum class ForceProfile {
   Step,   // full magnitude on [start, end), after an optional linear rise of `rise` seconds
@@ -89,4 +89,4 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
 Scenario parseScenario(const std::string& yaml_text, const std::string& source,
                        const std::vector<std::string>& overrides = {});
 
-}  // namespace ecpd::verification
+}  // namespace ecpd::simulation
