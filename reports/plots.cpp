@@ -12,13 +12,18 @@
 namespace ecpd::reports {
 namespace {
 
-std::string quoted(const std::string& s) {  // a gnuplot string literal
-  std::string out = "\"";
+// A gnuplot string literal that stays data whatever the text holds. Gnuplot expands backquotes
+// (shell commands) and backslash escapes inside double quotes, never inside single quotes, where
+// the only special character is the quote itself, written twice. A control character would end
+// the command line and start a new one, so it becomes a space.
+std::string quoted(const std::string& s) {
+  std::string out = "'";
   for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
+    if (c == '\'') out += "''";
+    else if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) out += ' ';
+    else out += c;
   }
-  return out + "\"";
+  return out + "'";
 }
 
 std::string slurp(const std::filesystem::path& p) {
