@@ -7,7 +7,9 @@
 
 #include "apps/cli_values.h"
 #include "ecpd/version.h"
+#include "common/cleanup.h"
 #include "common/errors.h"
+#include "common/input_file.h"
 #include "common/paths.h"
 #include "model/robot_model.h"
 #include "model/urdf_chain.h"
@@ -94,9 +96,10 @@ void addSimulateCommand(CLI::App& app, SimulateArgs& args) {
 int runSimulate(const SimulateArgs& args) {
   using namespace ecpd;
   const simulation::Scenario scenario = simulation::loadScenario(args.scenario, args.set);
-  reports::prepareOutputDirectory(args.out);
+  reports::OutputFolder out(args.out);
   const simulation::RunResult run = simulation::runScenario(scenario);
-  reports::writeSimulation(args.out, scenario, run);
+  reports::writeSimulation(out.staging(), scenario, run);
+  out.commit();
   const auto& s = run.summary;
   std::cout << fmt::format("{}: peak L {:.4f} J (limit {:g} J), time over limit {:.3f} s, settle {}\n",
                            scenario.name, s.peak_energy_J, scenario.controller.law.energy_limit, s.time_over_limit_s,
@@ -130,9 +133,10 @@ int runVerify(const VerifyArgs& args) {
   using namespace ecpd;
   const std::string file = args.campaign.empty() ? bundledFile("scenarios/thesis-campaign.yaml") : args.campaign;
   const verification::Campaign campaign = verification::loadCampaign(file, args.set);
-  reports::prepareOutputDirectory(args.out);
+  reports::OutputFolder out(args.out);
   const verification::CampaignOutcome outcome = verification::runCampaign(campaign);
-  reports::writeVerification(args.out, campaign, outcome);
+  reports::writeVerification(out.staging(), campaign, outcome);
+  out.commit();
   int unexpected = 0, total = 0;
   for (const auto& o : outcome.scenarios)
     for (std::size_t i = 0; i < o.properties.size(); ++i) {
@@ -200,9 +204,10 @@ void addTuneCommand(CLI::App& app, TuneArgs& args) {
 int runTune(const TuneArgs& args) {
   using namespace ecpd;
   const tuning::TuningSpec spec = tuning::loadTuningSpec(args.file);
-  reports::prepareOutputDirectory(args.out);
+  reports::OutputFolder out(args.out);
   const tuning::TuneOutcome outcome = tuning::runTuning(spec);
-  reports::writeTuning(args.out, spec, outcome);
+  reports::writeTuning(out.staging(), spec, outcome);
+  out.commit();
   for (const auto& f : outcome.feasibility) std::cout << "feasibility: " << f.message << "\n";
   std::cout << fmt::format("{}: Ipopt {} after {} iterations; objective {:.6g} -> {:.6g}; re-verification {}; "
                            "{} simulations, {:.1f} s; wrote {}/tuned.yaml, {}/tuning.json and {}/report.html\n",
@@ -223,7 +228,12 @@ int runTune(const TuneArgs& args) {
 
 }  // namespace
 
+// Every message is one line: a newline or a control character from a file or a library
+// would otherwise break it (or reach the terminal as an escape sequence).
+std::string oneLine(const std::string& message) { return ecpd::printableForMessage(message, 2000); }
+
 int main(int argc, char** argv) {
+  ecpd::removeTemporariesOnSignals();  // before any thread starts
   CLI::App app{"ecpd: verification, tuning and reports for energy-limiting adaptive PD control"};
   app.set_version_flag("--version", fmt::format("ecpd {} ({})", ecpd::kVersion, ecpd::kGitRevision));
   app.require_subcommand(1);
@@ -237,11 +247,31 @@ int main(int argc, char** argv) {
   addTuneCommand(app, tune_args);
   ReportArgs report_args;
   addReportCommand(app, report_args);
+  std::string names;
+  bool known = false;
+  for (const auto* sub : app.get_subcommands({})) {
+    names += (names.empty() ? "" : ", ") + sub->get_name();
+    known = known || (argc > 1 && sub->get_name() == argv[1]);
+  }
+  if (argc > 1 && argv[1][0] != '-' && !known) {
+    std::cerr << "ecpd: unknown command '" << oneLine(argv[1]) << "'; expected one of: " << names
+              << " (ecpd --help)\n";
+    return 2;
+  }
   try {
     app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);  // prints help / version / the usage error
-    return rc == 0 ? 0 : 2;
+    const CLI::App* sub = nullptr;
+    for (const auto* s : app.get_subcommands()) sub = s;
+    std::cerr << "ecpd" << (sub ? " " + sub->get_name() : std::string()) << ": " << oneLine(e.what()) << " (ecpd "
+              << (sub ? sub->get_name() + " " : std::string()) << "--help)\n";
+    return 2;
   }
   try {
     if (app.got_subcommand("model")) return runModel(model_args);
@@ -250,13 +280,19 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("tune")) return runTune(tune_args);
     if (app.got_subcommand("report")) return runReport(report_args);
   } catch (const ecpd::InputError& e) {
-    std::cerr << "ecpd: " << e.what() << "\n";
+    std::cerr << "ecpd: " << oneLine(e.what()) << "\n";
     return 2;
   } catch (const ecpd::NumericalError& e) {
-    std::cerr << "ecpd: numerical failure: " << e.what() << "\n";
+    std::cerr << "ecpd: numerical failure: " << oneLine(e.what()) << "\n";
+    return 3;
+  } catch (const std::filesystem::filesystem_error& e) {
+    std::cerr << "ecpd: " << oneLine(e.path1().string()) << ": " << oneLine(e.code().message()) << "\n";
+    return 2;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "ecpd: out of memory\n";
     return 3;
   } catch (const std::exception& e) {
-    std::cerr << "ecpd: internal error: " << e.what() << "\n";
+    std::cerr << "ecpd: internal error: " << oneLine(e.what()) << "\n";
     return 3;
   }
   return 2;

@@ -269,8 +269,15 @@ void RobotModel::checkJointVector(const Eigen::VectorXd& v, const char* what) co
                                    chain_.joints[i].name, v[i]));
 }
 
+void RobotModel::checkState(const Eigen::VectorXd& v, const char* what) const {
+  if (v.size() != dof()) checkJointVector(v, what);  // the length message
+  for (int i = 0; i < v.size(); ++i)
+    if (!std::isfinite(v[i]))
+      throw NumericalError(fmt::format("{}[{}] ({}) became {}", what, i, chain_.joints[i].name, v[i]));
+}
+
 Eigen::MatrixXd RobotModel::massMatrix(const Eigen::VectorXd& q) const {
-  checkJointVector(q, "q");
+  checkState(q, "q");
   impl_->setPosition(q);
   SimTK::Matrix M;
   impl_->matter.calcM(impl_->state, M);
@@ -281,7 +288,7 @@ Eigen::MatrixXd RobotModel::massMatrix(const Eigen::VectorXd& q) const {
 }
 
 Eigen::VectorXd RobotModel::gravity(const Eigen::VectorXd& q) const {
-  checkJointVector(q, "q");
+  checkState(q, "q");
   impl_->setPosition(q);
   SimTK::Vector_<SimTK::SpatialVec> forces_G;
   impl_->gravityForces(impl_->state, forces_G);
@@ -293,8 +300,8 @@ Eigen::VectorXd RobotModel::gravity(const Eigen::VectorXd& q) const {
 }
 
 double RobotModel::kineticEnergy(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const {
-  checkJointVector(q, "q");
-  checkJointVector(qd, "qd");
+  checkState(q, "q");
+  checkState(qd, "qd");
   // Position kinematics and spatial algebra: cheaper than realizing Simbody's Velocity stage
   // for calcKineticEnergy (tests hold it to ½ q̇ᵀ M q̇ with Simbody's M).
   impl_->setPositionKinematics(q);
@@ -304,8 +311,8 @@ double RobotModel::kineticEnergy(const Eigen::VectorXd& q, const Eigen::VectorXd
 
 void RobotModel::gravityAndKineticEnergy(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                                          Eigen::VectorXd& G, double& T) const {
-  checkJointVector(q, "q");
-  checkJointVector(qd, "qd");
+  checkState(q, "q");
+  checkState(qd, "qd");
   impl_->setPositionKinematics(q);
   impl_->spatialChain(impl_->screws, impl_->inertias);
   G = biasTorquesOfSerialChain(impl_->screws, impl_->inertias, Eigen::VectorXd::Zero(dof()),
@@ -314,8 +321,8 @@ void RobotModel::gravityAndKineticEnergy(const Eigen::VectorXd& q, const Eigen::
 }
 
 Eigen::VectorXd RobotModel::coriolis(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const {
-  checkJointVector(q, "q");
-  checkJointVector(qd, "qd");
+  checkState(q, "q");
+  checkState(qd, "qd");
   impl_->setPositionAndVelocity(q, qd);
   SimTK::Vector residual;
   // With no applied force and q̈ = 0 the residual of M q̈ + c − f is c(q, q̇) itself.
@@ -326,7 +333,7 @@ Eigen::VectorXd RobotModel::coriolis(const Eigen::VectorXd& q, const Eigen::Vect
 }
 
 std::vector<Eigen::MatrixXd> RobotModel::massMatrixPartials(const Eigen::VectorXd& q) const {
-  checkJointVector(q, "q");
+  checkState(q, "q");
   impl_->setPositionKinematics(q);
   std::vector<Motion> screws;
   std::vector<SpatialInertia> inertias;
@@ -336,7 +343,7 @@ std::vector<Eigen::MatrixXd> RobotModel::massMatrixPartials(const Eigen::VectorX
 
 Eigen::MatrixXd RobotModel::massMatrixDerivative(const Eigen::VectorXd& q,
                                                  const Eigen::VectorXd& qd) const {
-  checkJointVector(qd, "qd");
+  checkState(qd, "qd");
   const auto dM = massMatrixPartials(q);
   Eigen::MatrixXd Mdot = Eigen::MatrixXd::Zero(dof(), dof());
   for (int k = 0; k < dof(); ++k) Mdot += dM[k] * qd[k];
@@ -345,16 +352,16 @@ Eigen::MatrixXd RobotModel::massMatrixDerivative(const Eigen::VectorXd& q,
 
 Eigen::MatrixXd RobotModel::coriolisMatrix(const Eigen::VectorXd& q,
                                            const Eigen::VectorXd& qd) const {
-  checkJointVector(qd, "qd");
+  checkState(qd, "qd");
   return christoffelCoriolisMatrix(massMatrixPartials(q), qd);
 }
 
 Eigen::VectorXd RobotModel::forwardDynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                                             const Eigen::VectorXd& tau,
                                             const std::vector<PointForce>& forces) const {
-  checkJointVector(q, "q");
-  checkJointVector(qd, "qd");
-  checkJointVector(tau, "tau");
+  checkState(q, "q");
+  checkState(qd, "qd");
+  checkState(tau, "tau");
   impl_->setPositionKinematics(q);
   return toEigen(impl_->accelerations(qd, tau, forces));
 }
@@ -372,7 +379,7 @@ const LinkPlacement& placementOf(const Chain& chain, const std::string& link) {
 
 Eigen::MatrixXd RobotModel::pointJacobian(const Eigen::VectorXd& q, const std::string& link,
                                           const Eigen::Vector3d& point_in_link) const {
-  checkJointVector(q, "q");
+  checkState(q, "q");
   const LinkPlacement& at = placementOf(chain_, link);
   if (at.body < 0) return Eigen::MatrixXd::Zero(3, dof());  // on the fixed base
   impl_->setPosition(q);
@@ -387,7 +394,7 @@ Eigen::MatrixXd RobotModel::pointJacobian(const Eigen::VectorXd& q, const std::s
 
 Eigen::Vector3d RobotModel::pointPosition(const Eigen::VectorXd& q, const std::string& link,
                                           const Eigen::Vector3d& point_in_link) const {
-  checkJointVector(q, "q");
+  checkState(q, "q");
   const LinkPlacement& at = placementOf(chain_, link);
   const Eigen::Vector3d in_body = at.X_body_link * point_in_link;
   if (at.body < 0) return in_body;
@@ -407,7 +414,7 @@ PointForce RobotModel::pointOnBody(const std::string& link,
 
 Eigen::VectorXd RobotModel::generalizedForce(const Eigen::VectorXd& q,
                                              const std::vector<PointForce>& forces) const {
-  checkJointVector(q, "q");
+  checkState(q, "q");
   impl_->setPositionKinematics(q);
   impl_->spatialChain(impl_->screws, impl_->inertias);  // reused when q is the last one
   std::vector<Motion> external;

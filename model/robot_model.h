@@ -70,13 +70,18 @@ class RobotModel : public Dynamics {
   Eigen::Vector3d pointPosition(const Eigen::VectorXd& q, const std::string& link,
                                 const Eigen::Vector3d& point_in_link) const;
 
-  // Throws InputError unless v has dof() finite entries; `what` names it ("q", "qd").
+  // A joint vector the user gave: throws InputError unless v has dof() finite entries; `what`
+  // names it ("--q", "initial.q").
   void checkJointVector(const Eigen::VectorXd& v, const char* what) const;
 
   struct Impl;  // the Simbody system (model/simbody_system.h)
   Impl& impl() const { return *impl_; }
 
  private:
+  // A state the queries are asked about: a wrong length is the caller's input error, a
+  // non-finite entry a numerical failure (a run that diverged), NumericalError (exit 3).
+  void checkState(const Eigen::VectorXd& v, const char* what) const;
+
   Chain chain_;
   std::unique_ptr<Impl> impl_;
 };

@@ -5,6 +5,7 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <functional>
 #include <mutex>
@@ -12,6 +13,8 @@
 #include <sstream>
 
 #include "common/errors.h"
+#include "common/input_file.h"
+#include "common/names.h"
 
 namespace ecpd::model {
 namespace {
@@ -59,6 +62,55 @@ ParsedUrdf parseQuietly(const std::string& xml, const std::string& source) {
     throw InputError(fmt::format("{}: not a valid URDF: {}", source, why));
   }
   return {model, handler.warnings};
+}
+
+// The deepest element nesting of an XML text, found by a scanner that follows only tags,
+// comments, CDATA and quoted attribute values: TinyXML (under urdfdom) recurses per level, so a
+// file nested 50,000 deep would exhaust the stack before any check could run.
+int xmlNestingDepth(const std::string& xml) {
+  int depth = 0, deepest = 0;
+  const std::size_t n = xml.size();
+  auto skipPast = [&](std::size_t from, const char* end) {
+    const std::size_t at = xml.find(end, from);
+    return at == std::string::npos ? n : at + std::strlen(end);
+  };
+  for (std::size_t i = 0; i < n;) {
+    if (xml[i] != '<') {
+      ++i;
+      continue;
+    }
+    if (xml.compare(i, 4, "<!--") == 0) { i = skipPast(i + 4, "-->"); continue; }
+    if (xml.compare(i, 9, "<![CDATA[") == 0) { i = skipPast(i + 9, "]]>"); continue; }
+    if (xml.compare(i, 2, "<?") == 0) { i = skipPast(i + 2, "?>"); continue; }
+    if (xml.compare(i, 2, "<!") == 0) { i = skipPast(i + 2, ">"); continue; }
+    const bool closing = i + 1 < n && xml[i + 1] == '/';
+    std::size_t j = i + 1;
+    char quote = 0;
+    for (; j < n; ++j) {
+      if (quote) {
+        if (xml[j] == quote) quote = 0;
+      } else if (xml[j] == '"' || xml[j] == '\'') {
+        quote = xml[j];
+      } else if (xml[j] == '>') {
+        break;
+      }
+    }
+    const bool self_closing = j < n && j > i + 1 && xml[j - 1] == '/';
+    if (closing) --depth;
+    else if (!self_closing) deepest = std::max(deepest, ++depth);
+    i = j + 1;
+  }
+  return deepest;
+}
+
+// Every name of the file ends up in CSV headers, reports or a terminal (common/names.h).
+void checkNames(const urdf::ModelInterface& urdf, const std::string& source) {
+  for (const auto& [name, link] : urdf.links_)
+    if (const auto why = modelNameProblem(name))
+      throw InputError(fmt::format("{}: link '{}': the name {}", source, printableForMessage(name, 80), *why));
+  for (const auto& [name, joint] : urdf.joints_)
+    if (const auto why = modelNameProblem(name))
+      throw InputError(fmt::format("{}: joint '{}': the name {}", source, printableForMessage(name, 80), *why));
 }
 
 // --- every number urdfdom hands back is checked here (it accepts nan and inf) -------------
@@ -394,19 +446,21 @@ Chain chainFromUrdf(const urdf::ModelInterface& urdf, const std::string& source,
 
 Chain parseUrdfChain(const std::string& xml, const std::string& source,
                      const ChainOptions& options) {
+  if (const int depth = xmlNestingDepth(xml); depth > kMaxXmlDepth)
+    throw InputError(fmt::format("{}: elements nested {} deep; a URDF nests a few levels, the limit is {}",
+                                 source, depth, kMaxXmlDepth));
   const ParsedUrdf parsed = parseQuietly(xml, source);
+  checkNames(*parsed.model, source);
   Chain chain = chainFromUrdf(*parsed.model, source, options);
+  if (chain.dof() > kMaxJoints)
+    throw InputError(fmt::format("{}: the chain {} -> {} has {} moving joints; the limit is {}", source,
+                                 options.base, options.tip, chain.dof(), kMaxJoints));
   for (const auto& w : parsed.warnings) chain.notes.push_back("urdfdom: " + w);
   return chain;
 }
 
 Chain loadUrdfChain(const std::string& path, const ChainOptions& options) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(fmt::format("{}: cannot open the URDF file", path));
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw InputError(fmt::format("{}: cannot read the URDF file", path));
-  return parseUrdfChain(text.str(), path, options);
+  return parseUrdfChain(readInputFile(path, "URDF file", kMaxUrdfBytes), path, options);
 }
 
 }  // namespace ecpd::model

@@ -12,6 +12,10 @@ class ModelInterface;
 
 namespace ecpd::model {
 
+// Limits on a URDF (README, "Limits"): its file size is common/input_file.h's kMaxUrdfBytes.
+inline constexpr int kMaxXmlDepth = 32;  // element nesting; a URDF nests about five
+inline constexpr int kMaxJoints = 64;    // moving joints on the chain
+
 struct ChainOptions {
   std::string base = "torso_2_link";
   std::string tip = "arm_right_7_link";

@@ -1,6 +1,12 @@
 #pragma once
-// Outputs are written whole or not at all: to a temporary file beside the target, then renamed
-// over it (rename is atomic within a file system).
+// Outputs are written whole or not at all.
+// - A file: written to a temporary file beside it, created exclusively under a random name
+//   (never through a link someone planted), flushed to disk, then renamed over the target.
+// - A run's output folder: written whole into a new folder beside it, which then takes the old
+//   folder's place in one atomic exchange, so the folder never holds a new trace.csv beside an
+//   old summary.json. The old content is removed afterwards. Until then the old folder is
+//   untouched; a staging folder left by an error or a signal is removed (common/cleanup.h), and
+//   one left by a process that was killed outright is removed by the next run.
 #include <string>
 
 namespace ecpd::reports {
@@ -8,8 +14,27 @@ namespace ecpd::reports {
 // Writes `content` to `path` atomically. Throws InputError naming the path on failure.
 void writeFileAtomically(const std::string& path, const std::string& content);
 
-// Creates `dir` (and parents) and checks that a file can be written in it, before any work is
-// done. Throws InputError naming the folder and the reason.
+class OutputFolder {
+ public:
+  // Checks `dir` before any work is done: it must be absent, empty, or an earlier output of
+  // ecpd (ecpd replaces it whole, so a folder of other files is refused), and its parent
+  // writable. Creates the staging folder. Throws InputError naming --out and the reason.
+  explicit OutputFolder(const std::string& dir);
+  ~OutputFolder();  // removes the staging folder unless committed
+  OutputFolder(const OutputFolder&) = delete;
+  OutputFolder& operator=(const OutputFolder&) = delete;
+
+  // Where the run writes its files now.
+  const std::string& staging() const { return staging_; }
+  // Puts the staged folder in place of `dir`, all at once.
+  void commit();
+
+ private:
+  std::string dir_, staging_;
+  bool committed_ = false;
+};
+
+// Creates a folder (and its parents) inside an output being written. Throws InputError.
 void prepareOutputDirectory(const std::string& dir);
 
 // Checks that `dir` exists, is a folder and is writable (it is not created: it holds the

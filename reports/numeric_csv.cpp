@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "common/errors.h"
+#include "common/input_file.h"
 
 namespace ecpd::reports {
 namespace {
@@ -86,16 +87,7 @@ NumericCsv parseNumericCsv(const std::string& text, const std::string& path) {
 }
 
 NumericCsv readNumericCsv(const std::string& path) {
-  std::error_code ec;
-  std::ifstream in(path, std::ios::binary);
-  if (!std::filesystem::is_regular_file(path, ec) || !in)
-    throw InputError(fmt::format("{}: cannot open the file (expected a CSV written by ecpd)", path));
-  const std::uintmax_t size = std::filesystem::file_size(path, ec);
-  if (ec) throw InputError(fmt::format("{}: cannot read the file ({})", path, ec.message()));
-  std::string text(static_cast<std::size_t>(size), '\0');
-  in.read(text.data(), static_cast<std::streamsize>(text.size()));
-  if (!in) throw InputError(fmt::format("{}: cannot read the file (expected a CSV written by ecpd)", path));
-  return parseNumericCsv(text, path);
+  return parseNumericCsv(readInputFile(path, "file", kMaxCsvBytes), path);
 }
 
 }  // namespace ecpd::reports

@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include "common/cleanup.h"
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -40,9 +42,20 @@ std::string plotSvg(const Panel& panel) { return plotSvgs({panel}).front(); }
 std::vector<std::string> plotSvgs(const std::vector<Panel>& panels) {
   namespace fs = std::filesystem;
   if (panels.empty()) return {};
-  char pattern[] = "/tmp/ecpd_plot_XXXXXX";
-  if (!::mkdtemp(pattern)) throw std::runtime_error("cannot make a temporary folder for gnuplot");
+  const fs::path tmp = fs::temp_directory_path();
+  removeStaleTemporaries(tmp.string(), "ecpd_plot_");
+  std::string pattern = (tmp / (temporaryPrefix("ecpd_plot_") + "XXXXXX")).string();
+  if (!::mkdtemp(pattern.data())) throw std::runtime_error("cannot make a temporary folder for gnuplot");
   const fs::path dir(pattern);
+  registerTemporary(pattern);
+  struct Remove {  // on every way out of here, an exception included
+    std::string path;
+    ~Remove() {
+      std::error_code ec;
+      fs::remove_all(path, ec);
+      unregisterTemporary(path);
+    }
+  } remove{pattern};
   std::string script;
   for (std::size_t p = 0; p < panels.size(); ++p) {
     const Panel& panel = panels[p];
@@ -77,7 +90,6 @@ std::vector<std::string> plotSvgs(const std::vector<Panel>& panels) {
   std::vector<std::string> svgs;
   for (std::size_t p = 0; p < panels.size(); ++p) svgs.push_back(slurp(dir / fmt::format("out{}.svg", p)));
   const std::string err = slurp(dir / "err.txt");
-  fs::remove_all(dir);
   for (std::size_t p = 0; p < panels.size(); ++p) {
     if (rc != 0 || svgs[p].empty())
       throw std::runtime_error("gnuplot could not draw '" + panels[p].title + "': " + err);

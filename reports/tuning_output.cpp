@@ -15,6 +15,7 @@
 #include "reports/numeric_csv.h"
 #include "reports/simulation_output.h"
 #include "common/errors.h"
+#include "common/input_file.h"
 
 namespace ecpd::reports {
 namespace {
@@ -145,14 +146,11 @@ T get(const nlohmann::json& j, const std::string& key, const std::string& source
 }
 
 nlohmann::json readJson(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(fmt::format("{}: cannot open it (expected the output of `ecpd tune`)", path));
-  std::stringstream text;
-  text << in.rdbuf();
+  const std::string text = readInputFile(path, "file (expected the output of `ecpd tune`)", kMaxJsonBytes);
   try {
-    return nlohmann::json::parse(text.str());
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(fmt::format("{}: not JSON: {}", path, e.what()));
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {  // a syntax error, or a number out of range (1e400)
+    throw InputError(fmt::format("{}: not valid JSON: {}", path, e.what()));
   }
 }
 

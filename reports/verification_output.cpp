@@ -4,6 +4,7 @@
 
 #include <filesystem>
 
+#include "common/input_file.h"
 #include "ecpd/version.h"
 #include "reports/atomic_file.h"
 #include "reports/simulation_output.h"
@@ -21,10 +22,7 @@ namespace ecpd::reports {
 namespace {
 
 std::string sha256OfFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  const std::string bytes = text.str();
+  const std::string bytes = readInputFile(path, "input file", kMaxUrdfBytes);
   unsigned char digest[EVP_MAX_MD_SIZE];
   unsigned int length = 0;
   EVP_Digest(bytes.data(), bytes.size(), digest, &length, EVP_sha256(), nullptr);

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "common/errors.h"
+#include "common/input_file.h"
 #include "reports/atomic_file.h"
 #include "reports/numeric_csv.h"
 #include "reports/plots.h"
@@ -79,15 +80,10 @@ class Field {
 };
 
 json readJson(const std::string& path, const std::string& expected) {
-  std::error_code ec;
-  std::ifstream in(path, std::ios::binary);
-  if (!std::filesystem::is_regular_file(path, ec) || !in)
-    throw InputError(fmt::format("{}: cannot open the file (expected {})", path, expected));
-  std::stringstream text;
-  text << in.rdbuf();
+  const std::string text = readInputFile(path, "file (expected " + expected + ")", kMaxJsonBytes);
   try {
-    return json::parse(text.str());
-  } catch (const json::parse_error& e) {
+    return json::parse(text);
+  } catch (const json::exception& e) {  // a syntax error, or a number out of range (1e400)
     std::string why = e.what();
     if (const auto at = why.find("] "); why.rfind("[json.exception", 0) == 0 && at != std::string::npos)
       why = why.substr(at + 2);

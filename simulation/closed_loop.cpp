@@ -351,7 +351,7 @@ RunResult runScenario(const Scenario& sc, const StopModel& stops, bool power_bud
   // integrators, which integrate Simbody's (q, u) and nothing else.
   const bool budgeted = power_budget && !simbody_method;
   ClosedLoopOde ode(sc, plant, nominal, controller, stops, budgeted);
-  const double dt = controller.sampled() ? controller.period() : 1e-3;  // output every 1 ms
+  const double dt = sc.outputPeriod();
   std::unique_ptr<integrators::Integrator> integrator;
   if (simbody_method) {
     plant.impl().applied_forces = [&ode](double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
@@ -372,7 +372,7 @@ RunResult runScenario(const Scenario& sc, const StopModel& stops, bool power_bud
   controller.reset(sc.q0, sc.referenceAt(0.0));
 
   const std::vector<double> switches = switchTimesOf(sc);
-  const long ticks = std::lround(sc.duration / dt);
+  const long ticks = sc.ticks();
   std::vector<integrators::EventCrossing> crossings;
   Eigen::VectorXd kp_before = sc.controller.law.kp0;
   double V_before = 0.0, L_before_tick = 0.0;
@@ -448,6 +448,10 @@ RunResult runScenario(const Scenario& sc, const StopModel& stops, bool power_bud
       }
     } catch (const integrators::IntegrationFailure& e) {
       run.summary.failure = e.what();
+      break;
+    } catch (const NumericalError& e) {  // the motion diverged: a non-finite state reached the model
+      run.summary.failure = fmt::format("{}: the state became non-finite between t = {} s and {} s ({})",
+                                        integrators::toString(sc.method), t, t_next, e.what());
       break;
     }
     if (!std::all_of(y.begin(), y.end(), [](double v) { return std::isfinite(v); })) {

@@ -11,6 +11,8 @@
 #include <sstream>
 
 #include "common/errors.h"
+#include "common/input_file.h"
+#include "common/names.h"
 #include "common/paths.h"
 #include "model/urdf_chain.h"
 #include "common/yaml_reader.h"
@@ -18,57 +20,69 @@
 namespace ecpd::simulation {
 namespace {
 
-// --set a.b.0.c=VALUE on the YAML tree (VALUE parsed as YAML).
+// --set a.b.0.c=VALUE on the YAML tree (VALUE parsed as YAML). Every step of the path must
+// exist up to the last, which may be new.
 void applyOverride(YAML::Node root, const std::string& assignment, const std::string& source) {
   const auto eq = assignment.find('=');
+  const std::string shown = printableForMessage(assignment, 120);
   if (eq == std::string::npos || eq == 0)
-    throw InputError(fmt::format("--set '{}': expected KEY=VALUE, e.g. controller.kd_max=30",
-                                 assignment));
+    throw InputError(fmt::format("--set '{}': expected KEY=VALUE, e.g. controller.kd_max=30", shown));
   const std::string path = assignment.substr(0, eq);
-  YAML::Node value;
-  try {
-    value = YAML::Load(assignment.substr(eq + 1));
-  } catch (const YAML::Exception& e) {
-    throw InputError(fmt::format("--set '{}': the value is not valid YAML: {}", assignment, e.msg));
-  }
+  const YAML::Node value = loadYaml(assignment.substr(eq + 1), fmt::format("--set '{}': the value", shown));
   std::vector<std::string> parts;
   std::size_t from = 0;
   for (std::size_t dot; (dot = path.find('.', from)) != std::string::npos; from = dot + 1)
     parts.push_back(path.substr(from, dot - from));
   parts.push_back(path.substr(from));
-  std::vector<YAML::Node> chain{root};
-  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
-    YAML::Node here = chain.back();
+  for (const auto& part : parts)
+    if (part.empty()) throw InputError(fmt::format("--set '{}': an empty step in the dotted path", shown));
+  const std::string where = printableForMessage(path, 120);
+  auto listIndex = [&](const YAML::Node& list, const std::string& key) {
+    if (key.empty() || key.size() > 9 || key.find_first_not_of("0123456789") != std::string::npos)
+      throw InputError(fmt::format("--set {}: '{}' indexes a list, expected a number", where, printableForMessage(key)));
+    const std::size_t index = std::stoul(key);
+    if (index >= list.size())
+      throw InputError(fmt::format("--set {}: {}: index {} out of range (the list has {})", where,
+                                   printableForMessage(source), index, list.size()));
+    return index;
+  };
+  YAML::Node here = root;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
     const std::string& key = parts[i];
+    const bool last = i + 1 == parts.size();
     if (here.IsSequence()) {
-      std::size_t index = 0;
-      try {
-        index = std::stoul(key);
-      } catch (const std::exception&) {
-        throw InputError(fmt::format("--set {}: '{}' indexes a list, expected a number", path, key));
-      }
-      if (index >= here.size())
-        throw InputError(fmt::format("--set {}: {}: index {} out of range (the list has {})",
-                                     path, source, index, here.size()));
-      chain.push_back(here[index]);
+      const std::size_t index = listIndex(here, key);
+      if (last) here[index] = value;
+      else here.reset(here[index]);
+    } else if (here.IsMap() || (here.IsNull() && i == 0)) {
+      if (last) here[key] = value;
+      else if (!here[key].IsDefined() || here[key].IsNull())
+        here[key] = YAML::Node(YAML::NodeType::Map), here.reset(here[key]);
+      else here.reset(here[key]);
     } else {
-      chain.push_back(here[key]);
+      throw InputError(fmt::format("--set {}: '{}' is a value, not a mapping or a list; expected a path to a field",
+                                   where, i == 0 ? std::string("(top level)") : printableForMessage(parts[i - 1])));
     }
   }
-  YAML::Node last = chain.back();
-  if (last.IsSequence()) {
-    std::size_t index = 0;
-    try {
-      index = std::stoul(parts.back());
-    } catch (const std::exception&) {
-      throw InputError(fmt::format("--set {}: '{}' indexes a list, expected a number", path, parts.back()));
-    }
-    if (index >= last.size())
-      throw InputError(fmt::format("--set {}: index {} out of range", path, index));
-    last[index] = value;
-  } else {
-    last[parts.back()] = value;
-  }
+}
+
+// A run is a whole number of output periods (control ticks, or the continuous-time law's
+// output instants), each a row of trace.csv held in memory: counted in floating point, so that
+// no overflow turns a huge run into an empty one, and bounded.
+void checkTickCount(const Scenario& sc, int n, const Reader& r) {
+  const double period = sc.outputPeriod();
+  const double ticks = sc.duration / period;
+  const std::string what = sc.controller.rate_hz > 0.0 ? fmt::format("control periods of {:g} s (rate_hz {:g})", period, sc.controller.rate_hz)
+                                                       : fmt::format("output periods of {:g} s (the continuous-time law)", period);
+  if (!(ticks >= 1.0 - 1e-9)) r.fail("duration", fmt::format("{:g} s is shorter than one of the {}", sc.duration, what));
+  if (ticks > static_cast<double>(kMaxTicks))
+    r.fail("duration", fmt::format("{:g} s is {:.4g} {}; the limit is {} rows of trace", sc.duration, ticks, what, kMaxTicks));
+  if (std::fabs(ticks - std::round(ticks)) > 1e-9 * ticks)
+    r.fail("duration", fmt::format("{:g} s is not a whole number of {}; expected a multiple of {:g} s", sc.duration, what, period));
+  const double bytes = (std::round(ticks) + 1.0) * traceRowBytes(n);
+  if (bytes > kMaxTraceBytes)
+    r.fail("duration", fmt::format("{:g} s at {} joints holds about {:.1f} GiB of trace in memory; the limit is {:.0f} GiB",
+                                   sc.duration, n, bytes / (1u << 30), kMaxTraceBytes / (1u << 30)));
 }
 
 controller::Stability stabilityFrom(const std::string& s) {
@@ -100,6 +114,14 @@ std::vector<double> ForceDisturbance::switchTimes() const {
   return times;
 }
 
+double Scenario::outputPeriod() const {
+  return controller.rate_hz > 0.0 ? 1.0 / controller.rate_hz : kContinuousOutputPeriod_s;
+}
+
+long Scenario::ticks() const { return std::lround(duration / outputPeriod()); }
+
+double traceRowBytes(int n) { return 7.0 * (8.0 * n + 32.0) + 256.0; }
+
 const Eigen::VectorXd& Scenario::referenceAt(double t) const {
   const Eigen::VectorXd* q = &q_ref;
   for (const auto& step : reference_steps)
@@ -115,12 +137,7 @@ double Scenario::lastDisturbanceEnd() const {
 
 Scenario parseScenario(const std::string& yaml_text, const std::string& source,
                        const std::vector<std::string>& overrides) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::ParserException& e) {
-    throw InputError(fmt::format("{}: line {}: not valid YAML: {}", source, e.mark.line + 1, e.msg));
-  }
+  YAML::Node root = loadYaml(yaml_text, source);
   for (const auto& o : overrides) applyOverride(root, o, source);
   const Reader r(source);
   if (!root.IsMap()) r.fail("(top level)", "expected a mapping of scenario fields");
@@ -130,6 +147,8 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source,
   sc.source = source;
   sc.name = root["name"] ? r.text(root["name"], "name")
                          : std::filesystem::path(source).stem().string();
+  if (const auto why = fileNameProblem(sc.name))
+    r.fail("name", fmt::format("'{}' {}", printableForMessage(sc.name, 60), *why));
   sc.role = r.choice(root, "role", "role", {"subject", "baseline"}, "subject");
   if (const YAML::Node e = root["expect"]) {
     if (!e.IsMap()) r.fail("expect", "expected a mapping of property: pass | fail");
@@ -137,7 +156,7 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source,
                                              "skew_symmetry", "coriolis_consistency", "mass_matrix_pd",
                                              "gain_positivity", "convergence", "integrator_agreement"};
     for (const auto& kv : e) {
-      const std::string prop = kv.first.as<std::string>();
+      const std::string prop = kv.first.Scalar();
       if (!known.count(prop)) {
         std::string list;
         for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
@@ -185,7 +204,9 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source,
                 ? controller::ControllerType::Pd
                 : controller::ControllerType::Adaptive;
   sc.controller.rate_hz = r.number(c, "rate_hz", "controller.rate_hz", 1000.0);
-  if (sc.controller.rate_hz < 0.0) r.fail("controller.rate_hz", "expected ≥ 0 (0 = continuous-time law)");
+  if (sc.controller.rate_hz < 0.0 || sc.controller.rate_hz > kMaxRate_hz)
+    r.fail("controller.rate_hz", fmt::format("{} Hz, expected 0 (the continuous-time law) or a rate up to {:g} Hz",
+                                             sc.controller.rate_hz, kMaxRate_hz));
   sc.controller.law.kp0 = c["kp0"] ? r.jointVector(c["kp0"], "controller.kp0", n) : Eigen::VectorXd::Constant(n, 10.0);
   sc.controller.law.kd0 = c["kd0"] ? r.jointVector(c["kd0"], "controller.kd0", n) : Eigen::VectorXd::Constant(n, 6.0);
   sc.controller.law.kd_max = c["kd_max"] ? r.jointVector(c["kd_max"], "controller.kd_max", n) : Eigen::VectorXd::Constant(n, 20.0);
@@ -293,6 +314,7 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source,
   if (!root["duration"]) r.fail("duration", "missing (seconds of simulated time)");
   sc.duration = r.number(root["duration"], "duration");
   if (!(sc.duration > 0.0)) r.fail("duration", "expected > 0 s");
+  checkTickCount(sc, n, r);
 
   if (const YAML::Node s = root["settle"]) {
     r.onlyKeys(s, "settle", {"joint", "band", "relative_to"});
@@ -328,11 +350,7 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source,
 }
 
 Scenario loadScenario(const std::string& path, const std::vector<std::string>& overrides) {
-  std::ifstream in(path);
-  if (!in) throw InputError(fmt::format("{}: cannot open the scenario file", path));
-  std::stringstream text;
-  text << in.rdbuf();
-  return parseScenario(text.str(), path, overrides);
+  return parseScenario(readInputFile(path, "scenario file", kMaxYamlBytes), path, overrides);
 }
 
 }  // namespace ecpd::simulation

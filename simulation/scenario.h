@@ -12,6 +12,14 @@
 
 namespace ecpd::simulation {
 
+// Limits on a run (README, "Limits"), checked when the scenario is read.
+inline constexpr double kMaxRate_hz = 1e6;              // control ticks of 1 µs at the fastest
+inline constexpr long kMaxTicks = 2000000;              // rows of trace.csv (2000 s at 1 kHz)
+inline constexpr double kMaxTraceBytes = 2.0 * (1u << 30);  // the trace held in memory
+inline constexpr double kContinuousOutputPeriod_s = 1e-3;   // the continuous-time law's rows
+// The memory one row of the trace takes for an n-joint chain (an estimate, bytes).
+double traceRowBytes(int n);
+
 enum class ForceProfile {
   Step,   // full magnitude on [start, end), after an optional linear rise of `rise` seconds
   Ramp,   // linear from 0 at start to the magnitude at end, then off (the gradual push)
@@ -75,6 +83,10 @@ struct Scenario {
   integrators::Method method = integrators::Method::CvodeBdf;
   integrators::Tolerances tolerances;
 
+  // Seconds between rows of the trace: the control period, or kContinuousOutputPeriod_s for
+  // the continuous-time law; the run has ticks() of them (duration is a whole number of them).
+  double outputPeriod() const;
+  long ticks() const;
   // The reference in force at time t (steps apply from their time on).
   const Eigen::VectorXd& referenceAt(double t) const;
   // The end of the last disturbance (0 with none): settle time counts from here.

@@ -29,20 +29,13 @@ std::vector<double> currentValue(const simulation::Scenario& sc, const std::stri
 }  // namespace
 
 TuningSpec loadTuningSpec(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw InputError(fmt::format("{}: cannot open the tuning file", path));
-  } catch (const YAML::Exception& e) {
-    throw InputError(fmt::format("{}: line {}: {}", path, e.mark.line + 1, e.msg));
-  }
+  const YAML::Node root = loadYamlFile(path, "tuning file");
   const Reader r(path);
   r.onlyKeys(root, "", {"name", "training", "validation", "parameters", "objective", "constraints",
                         "smooth_max_sharpness", "limits"});
   TuningSpec spec;
   spec.source = path;
-  spec.name = root["name"] ? root["name"].as<std::string>() : std::filesystem::path(path).stem().string();
+  spec.name = root["name"] ? r.text(root["name"], "name") : std::filesystem::path(path).stem().string();
   spec.training = simulation::scenarioList(root["training"], path, "training");
   if (root["validation"]) spec.validation = simulation::scenarioList(root["validation"], path, "validation");
 
@@ -136,9 +129,7 @@ TuningSpec loadTuningSpec(const std::string& path) {
   if (const YAML::Node l = root["limits"]) {
     r.onlyKeys(l, "limits", {"max_iterations", "max_wall_s"});
     if (l["max_iterations"]) {
-      const double it = r.number(l["max_iterations"], "limits.max_iterations");
-      if (it < 0 || it != std::floor(it)) r.fail("limits.max_iterations", "expected a whole number ≥ 0");
-      spec.max_iterations = static_cast<int>(it);
+      spec.max_iterations = static_cast<int>(r.integer(l["max_iterations"], "limits.max_iterations", 0, 100000));
     }
     if (l["max_wall_s"]) {
       spec.max_wall_s = r.number(l["max_wall_s"], "limits.max_wall_s");

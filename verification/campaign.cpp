@@ -12,6 +12,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "common/errors.h"
@@ -49,6 +50,25 @@ PropertyResult integratorAgreement(const simulation::Scenario& sc, const simulat
 
 namespace {
 
+// `thresholds`: per property, the named thresholds it takes (only integrator_agreement's
+// tolerance_rad so far), each a finite number > 0.
+std::map<std::string, std::map<std::string, double>> parseThresholds(const YAML::Node& t, const Reader& r) {
+  static const std::map<std::string, std::set<std::string>> known{{"integrator_agreement", {"tolerance_rad"}}};
+  std::map<std::string, std::map<std::string, double>> out;
+  r.onlyKeys(t, "thresholds", {"integrator_agreement"});
+  for (const auto& prop : t) {
+    const std::string id = prop.first.Scalar();
+    const std::string field = "thresholds." + id;
+    r.onlyKeys(prop.second, field, known.at(id));
+    for (const auto& kv : prop.second) {
+      const double v = r.number(kv.second, field + "." + kv.first.Scalar());
+      if (!(v > 0.0)) r.fail(field + "." + kv.first.Scalar(), fmt::format("{}, expected a number > 0", v));
+      out[id][kv.first.Scalar()] = v;
+    }
+  }
+  return out;
+}
+
 // `claims`: the thesis's claims the report checks (findings.h has the entry's shape).
 std::vector<ClaimSpec> parseClaims(const YAML::Node& list, const Campaign& c, const std::string& path) {
   if (!list.IsSequence()) throw InputError(fmt::format("{}: claims: expected a list of claims", path));
@@ -62,7 +82,7 @@ std::vector<ClaimSpec> parseClaims(const YAML::Node& list, const Campaign& c, co
     const Reader r(path);
     const std::string field_of = fmt::format("claims[{}]", i);
     for (const auto& kv : n) {
-      const std::string key = kv.first.as<std::string>();
+      const std::string key = kv.first.Scalar();
       const std::string field = field_of + "." + key;
       if (key == "claim") k.claim = r.text(kv.second, field);
       else if (key == "scenario") k.scenario = r.text(kv.second, field);
@@ -95,36 +115,14 @@ std::vector<ClaimSpec> parseClaims(const YAML::Node& list, const Campaign& c, co
 }  // namespace
 
 Campaign loadCampaign(const std::string& path, const std::vector<std::string>& overrides) {
-  std::ifstream in(path);
-  if (!in) throw InputError(fmt::format("{}: cannot open the campaign file", path));
-  YAML::Node root;
-  try {
-    root = YAML::Load(in);
-  } catch (const YAML::ParserException& e) {
-    throw InputError(fmt::format("{}: line {}: not valid YAML: {}", path, e.mark.line + 1, e.msg));
-  }
-  if (!root.IsMap()) throw InputError(fmt::format("{}: expected a mapping with name and scenarios", path));
-  for (const auto& kv : root) {
-    const std::string key = kv.first.as<std::string>();
-    if (key != "name" && key != "scenarios" && key != "thresholds" && key != "claims")
-      throw InputError(fmt::format("{}: {}: unknown key (expected one of: name, scenarios, thresholds, claims)", path, key));
-  }
+  const YAML::Node root = loadYamlFile(path, "campaign file");
+  const Reader r(path);
+  r.onlyKeys(root, "", {"name", "scenarios", "thresholds", "claims"});
   Campaign c;
   c.source = path;
-  c.name = root["name"] ? root["name"].as<std::string>() : std::filesystem::path(path).stem().string();
+  c.name = root["name"] ? r.text(root["name"], "name") : std::filesystem::path(path).stem().string();
   c.scenarios = simulation::scenarioList(root["scenarios"], path, "scenarios", overrides);
-  if (const YAML::Node t = root["thresholds"]) {
-    if (!t.IsMap()) throw InputError(fmt::format("{}: thresholds: expected a mapping property: {{name: value}}", path));
-    for (const auto& prop : t)
-      for (const auto& kv : prop.second) {
-        try {
-          c.thresholds[prop.first.as<std::string>()][kv.first.as<std::string>()] = kv.second.as<double>();
-        } catch (const YAML::Exception&) {
-          throw InputError(fmt::format("{}: thresholds.{}.{}: expected a number", path,
-                                       prop.first.as<std::string>(), kv.first.as<std::string>()));
-        }
-      }
-  }
+  if (const YAML::Node t = root["thresholds"]) c.thresholds = parseThresholds(t, r);
   if (const YAML::Node claims = root["claims"]) c.claims = parseClaims(claims, c, path);
   return c;
 }
