@@ -269,7 +269,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     const CLI::App* sub = nullptr;
     for (const auto* s : app.get_subcommands()) sub = s;
-    std::cerr << "ecpd" << (sub ? " " + sub->get_name() : std::string()) << ": " << oneLine(e.what()) << " (ecpd "
+    std::cerr << "ecpd: " << (sub ? sub->get_name() + ": " : std::string()) << oneLine(e.what()) << " (see ecpd "
               << (sub ? sub->get_name() + " " : std::string()) << "--help)\n";
     return 2;
   }

@@ -1,5 +1,7 @@
 #include "common/yaml_reader.h"
 
+#include <yaml-cpp/depthguard.h>
+
 #include <utility>
 
 namespace ecpd {
@@ -49,6 +51,8 @@ YAML::Node loadYaml(const std::string& text, const std::string& source) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
+  } catch (const YAML::DeepRecursion& e) {
+    failAt(source, e.mark, fmt::format("nested too deep for the YAML parser; expected at most {} levels", kMaxYamlDepth));
   } catch (const YAML::Exception& e) {
     failAt(source, e.mark, "not valid YAML: " + printableForMessage(e.msg, 200));
   }

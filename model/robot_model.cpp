@@ -229,8 +229,16 @@ RobotModel::RobotModel(Chain chain) : chain_(std::move(chain)) {
   try {
     impl_ = std::make_unique<Impl>(chain_);
   } catch (const std::exception& e) {
-    throw InputError(fmt::format("{}: Simbody cannot build the chain: {}", chain_.source,
-                                 e.what()));
+    // Simbody's messages run over several lines ("SimTK Exception thrown at FILE:LINE:", the
+    // reason, a request to file a bug): keep the reason.
+    std::string why = e.what();
+    if (why.rfind("SimTK Exception thrown at", 0) == 0) {
+      const auto from = why.find('\n');
+      why = from == std::string::npos ? why : why.substr(from + 1);
+      why = why.substr(0, why.find('\n'));
+      why.erase(0, why.find_first_not_of(' '));
+    }
+    throw InputError(fmt::format("{}: Simbody cannot build the chain: {}", chain_.source, why));
   }
   // A massless or inertia-free end of the chain leaves M singular: refuse it now, naming
   // the joint, rather than fail later inside an integrator. Checked at the middle of the
@@ -273,7 +281,8 @@ void RobotModel::checkState(const Eigen::VectorXd& v, const char* what) const {
   if (v.size() != dof()) checkJointVector(v, what);  // the length message
   for (int i = 0; i < v.size(); ++i)
     if (!std::isfinite(v[i]))
-      throw NumericalError(fmt::format("{}[{}] ({}) became {}", what, i, chain_.joints[i].name, v[i]));
+      throw NumericalError(fmt::format("{}[{}] ({}) became {}", what, i, chain_.joints[i].name,
+                                       std::isnan(v[i]) ? "nan" : v[i] > 0 ? "inf" : "-inf"));
 }
 
 Eigen::MatrixXd RobotModel::massMatrix(const Eigen::VectorXd& q) const {

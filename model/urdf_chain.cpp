@@ -377,6 +377,10 @@ class ChainBuilder {
       for (const auto& link_name : body.links) {
         const auto link = urdf_.getLink(link_name);
         const MassProperties own = linkMassProperties(*link);
+        if (own.mass == 0.0 && !own.inertia_about_com.isZero(0.0))  // Simbody asserts on it
+          throw InputError(fmt::format("{}: link '{}' <inertial>: the mass is 0 but the inertia is not; expected a "
+                                       "mass > 0 with an inertia, or neither",
+                                       source_, link_name));
         if (own.mass > 0.0 && own.inertia_about_com.isZero(0.0))
           chain_.notes.push_back(fmt::format("link '{}' is a point mass ({} kg, no rotational "
                                              "inertia)", link_name, own.mass));

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 #include "reports/atomic_file.h"
 
 namespace ecpd::reports {
@@ -16,6 +18,14 @@ nlohmann::json optional(const std::optional<T>& v) {
   return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
 }
 
+// One CSV number, after a comma unless it opens the row. fmt writes a NaN with its sign bit
+// ("-nan"); the CSVs say "nan" whatever the sign (the law's s is NaN where a = b = 0).
+void put(fmt::memory_buffer& b, double x, bool first = false) {
+  if (!first) b.push_back(',');
+  if (std::isnan(x)) fmt::format_to(std::back_inserter(b), "nan");
+  else fmt::format_to(std::back_inserter(b), "{:.10g}", x);
+}
+
 }  // namespace
 
 std::string traceCsv(const simulation::RunResult& run) {
@@ -25,12 +35,12 @@ std::string traceCsv(const simulation::RunResult& run) {
   out += ",T,U,L,L_ctrl,r,r_T,a,b,s,V,Vdot_formula,Vdot_measured,P_ext\n";
   fmt::memory_buffer b;
   for (const auto& row : run.trace) {
-    fmt::format_to(std::back_inserter(b), "{:.10g}", row.t);
+    put(b, row.t, true);
     for (const Eigen::VectorXd* v : {&row.q, &row.qd, &row.q_ref, &row.tau, &row.kp, &row.kd})
-      for (int i = 0; i < v->size(); ++i) fmt::format_to(std::back_inserter(b), ",{:.10g}", (*v)[i]);
+      for (int i = 0; i < v->size(); ++i) put(b, (*v)[i]);
     for (double x : {row.T, row.U, row.L, row.L_ctrl, row.r, row.r_T, row.a, row.b, row.s, row.V,
                      row.Vdot_formula, row.Vdot_measured, row.P_ext})
-      fmt::format_to(std::back_inserter(b), ",{:.10g}", x);
+      put(b, x);
     b.push_back('\n');
   }
   return out + fmt::to_string(b);
@@ -43,10 +53,10 @@ std::string budgetCsv(const simulation::RunResult& run) {
   out += "\n";
   fmt::memory_buffer b;
   for (const auto& row : run.trace) {
-    fmt::format_to(std::back_inserter(b), "{:.10g},{:.10g},{:.10g},{:.10g}", row.t, row.dV_flow, row.dV_gain,
-                   row.dV_reference);
-    for (int k = 0; k < simulation::kBudgetTerms; ++k) fmt::format_to(std::back_inserter(b), ",{:.10g}", row.budget[k]);
-    for (int i = 0; i < row.tau_cmd.size(); ++i) fmt::format_to(std::back_inserter(b), ",{:.10g}", row.tau_cmd[i]);
+    put(b, row.t, true);
+    for (double x : {row.dV_flow, row.dV_gain, row.dV_reference}) put(b, x);
+    for (int k = 0; k < simulation::kBudgetTerms; ++k) put(b, row.budget[k]);
+    for (int i = 0; i < row.tau_cmd.size(); ++i) put(b, row.tau_cmd[i]);
     b.push_back('\n');
   }
   return out + fmt::to_string(b);

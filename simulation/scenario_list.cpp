@@ -31,6 +31,11 @@ std::vector<Scenario> scenarioList(const YAML::Node& list, const std::string& pa
     } else {
       throw InputError(fmt::format("{}: {}[{}]: expected a file name or a scenario", path, key, i));
     }
+    // Each scenario's output folder is named after it: two of one name would overwrite each other.
+    for (std::size_t j = 0; j + 1 < out.size(); ++j)
+      if (out[j].name == out.back().name)
+        throw InputError(fmt::format("{}: {}[{}]: the name '{}' is taken by {}[{}]; expected each scenario once", path,
+                                     key, i, out.back().name, key, j));
   }
   return out;
 }

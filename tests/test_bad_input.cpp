@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "tests/cli_fixture.h"
 #include "tests/urdf_writer.h"
 
 namespace ecpd {
@@ -16,68 +17,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct ProgramRun {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-class BadInput : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("ecpd_bad_input_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-    talos_ = slurp(std::string(ECPD_SOURCE_DIR) + "/model/talos/talos_right_arm.urdf");
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string write(const std::string& name, const std::string& text) {
-    const fs::path p = dir_ / name;
-    std::ofstream(p) << text;
-    return p.string();
-  }
-
-  // The bundled URDF with one piece of text replaced (which must exist).
-  std::string talosWith(const std::string& from, const std::string& to) {
-    std::string text = talos_;
-    const auto at = text.find(from);
-    EXPECT_NE(at, std::string::npos) << from;
-    if (at != std::string::npos) text.replace(at, from.size(), to);
-    return write("edited.urdf", text);
-  }
-
-  ProgramRun ecpd(const std::string& args) {
-    const fs::path out = dir_ / "stdout", err = dir_ / "stderr";
-    const std::string cmd = std::string(ECPD_BINARY) + " " + args + " >" + out.string() + " 2>" + err.string();
-    const int status = std::system(cmd.c_str());
-    ProgramRun r;
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    r.out = slurp(out);
-    r.err = slurp(err);
-    return r;
-  }
-
-  // Exit 2, nothing on stdout, one line on stderr that starts "ecpd: " and says `expected`.
-  void expectRejected(const std::string& args, const std::string& expected) {
-    const ProgramRun r = ecpd(args);
-    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.err;
-    EXPECT_EQ(r.out, "") << args;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "not one line:\n" << r.err;
-    EXPECT_EQ(r.err.rfind("ecpd: ", 0), 0u) << r.err;
-    EXPECT_NE(r.err.find(expected), std::string::npos) << "expected '" << expected << "' in:\n" << r.err;
-  }
-
-  fs::path dir_;
-  std::string talos_;
-};
+class BadInput : public testing::CliFixture {};
+using testing::ProgramRun;
+using testing::slurp;
 
 TEST_F(BadInput, TheBundledModelIsAccepted) {  // the positive twin of every case below
   const ProgramRun r = ecpd("model --q 0,-1,0,0,0,0,0 --json");
