@@ -21,6 +21,13 @@ endforeach()
 string(REPLACE "-O3" "-O2" CMAKE_CXX_FLAGS_RELEASE "${CMAKE_CXX_FLAGS_RELEASE}")
 
 add_compile_options(-Wall -Wextra)
+# libFuzzer programs for the parsers (tests/fuzz; README, "Fuzzing"): a clang build with
+# coverage instrumentation and AddressSanitizer everywhere.
+option(ECPD_FUZZ "Build the libFuzzer programs (configure with CMAKE_CXX_COMPILER=clang++)" OFF)
+if(ECPD_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address)
+endif()
 option(ECPD_WERROR "Treat warnings as errors" ON)
 if(ECPD_WERROR)
   add_compile_options(-Werror)

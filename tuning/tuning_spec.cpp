@@ -29,7 +29,11 @@ std::vector<double> currentValue(const simulation::Scenario& sc, const std::stri
 }  // namespace
 
 TuningSpec loadTuningSpec(const std::string& path) {
-  const YAML::Node root = loadYamlFile(path, "tuning file");
+  return parseTuningSpec(readInputFile(path, "tuning file", kMaxYamlBytes), path);
+}
+
+TuningSpec parseTuningSpec(const std::string& text, const std::string& path) {
+  const YAML::Node root = loadYaml(text, path);
   const Reader r(path);
   r.onlyKeys(root, "", {"name", "training", "validation", "parameters", "objective", "constraints",
                         "smooth_max_sharpness", "limits"});

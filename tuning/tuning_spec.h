@@ -54,5 +54,7 @@ struct TuningSpec {
 // Reads and validates (bounds: α > 1, 0 < β < L_lim of every scenario, 0 ≤ kd_max, 0 < η ≤ 1,
 // gain_rise_rate ≥ 0; start inside the bounds). Throws InputError naming the file and field.
 TuningSpec loadTuningSpec(const std::string& path);
+// The same from the file's text; `path` names it and locates its scenario files.
+TuningSpec parseTuningSpec(const std::string& text, const std::string& path);
 
 }  // namespace ecpd::tuning

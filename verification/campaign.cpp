@@ -115,7 +115,11 @@ std::vector<ClaimSpec> parseClaims(const YAML::Node& list, const Campaign& c, co
 }  // namespace
 
 Campaign loadCampaign(const std::string& path, const std::vector<std::string>& overrides) {
-  const YAML::Node root = loadYamlFile(path, "campaign file");
+  return parseCampaign(readInputFile(path, "campaign file", kMaxYamlBytes), path, overrides);
+}
+
+Campaign parseCampaign(const std::string& text, const std::string& path, const std::vector<std::string>& overrides) {
+  const YAML::Node root = loadYaml(text, path);
   const Reader r(path);
   r.onlyKeys(root, "", {"name", "scenarios", "thresholds", "claims"});
   Campaign c;

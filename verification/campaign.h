@@ -26,6 +26,8 @@ struct Campaign {
 // Scenario files are relative to the campaign file's folder; inline scenarios are allowed.
 // `overrides` (--set) apply to every scenario. Throws InputError naming the file and field.
 Campaign loadCampaign(const std::string& path, const std::vector<std::string>& overrides = {});
+// The same from the file's text; `path` names it and locates its scenario files.
+Campaign parseCampaign(const std::string& text, const std::string& path, const std::vector<std::string>& overrides = {});
 
 struct ScenarioOutcome {
   simulation::Scenario scenario;
