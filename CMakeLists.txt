@@ -5,6 +5,8 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# The Python module (python/) links every library into a shared object.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 # --- Optimised, but never -DNDEBUG ------------------------------------------------------
 # Debian's Simbody 3.7 was built without NDEBUG and its headers change class layout under it
@@ -60,3 +62,10 @@ add_subdirectory(apps)
 enable_testing()
 add_subdirectory(tests)
 add_subdirectory(bench)
+
+# The Python module (pybind11, for /usr/bin/python3) and its tests; the CMake package.
+option(ECPD_PYTHON "Build the Python module ecpd (python/)" ON)
+if(ECPD_PYTHON)
+  add_subdirectory(python)
+endif()
+include(cmake/ecpdPackage.cmake)

@@ -14,6 +14,8 @@ packages=(
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev
   libssl-dev            # SHA-256 of input files (report provenance)
   gnuplot-nox           # the report's plots
+  pybind11-dev python3-pybind11 python3-dev   # the Python module ecpd (python/), for /usr/bin/python3
+  python3-numpy python3-pytest python3-matplotlib python3-pandas   # its tests and examples/
 )
 
 missing=()

@@ -1,0 +1,220 @@
+// The C++ half of the Python package `ecpd` (CONTRACT.md, "Python"): each function translates
+// its arguments to a library call and the result back; python/ecpd/__init__.py builds the
+// user-facing objects (dicts, numpy columns, pandas) around it. Errors: ecpd's InputError is
+// Python's ValueError with the same message, NumericalError is ecpd.NumericalError. The GIL is
+// released while a scenario, a campaign or a tuning runs.
+#include <fmt/format.h>
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "common/errors.h"
+#include "common/paths.h"
+#include "ecpd/version.h"
+#include "model/robot_model.h"
+#include "model/urdf_chain.h"
+#include "reports/atomic_file.h"
+#include "reports/numeric_csv.h"
+#include "reports/simulation_output.h"
+#include "reports/tuning_output.h"
+#include "reports/verification_output.h"
+#include "simulation/closed_loop.h"
+#include "simulation/scenario.h"
+#include "tuning/tune_run.h"
+#include "tuning/tuning_spec.h"
+#include "verification/campaign.h"
+
+namespace py = pybind11;
+using ecpd::model::RobotModel;
+
+namespace {
+
+// A 1-D float64 copy of an array-like; ValueError naming the argument otherwise. Lengths and
+// finiteness are the library's checks (RobotModel::checkJointVector).
+Eigen::VectorXd vectorArgument(const py::handle& value, const char* name) {
+  auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(value);
+  if (!a) throw py::value_error(fmt::format("{}: expected a 1-D sequence of numbers", name));
+  if (a.ndim() != 1) {
+    std::vector<std::string> shape;
+    for (py::ssize_t d = 0; d < a.ndim(); ++d) shape.push_back(std::to_string(a.shape(d)));
+    throw py::value_error(fmt::format("{}: expected a 1-D array, got shape ({})", name, fmt::join(shape, ", ")));
+  }
+  return Eigen::Map<const Eigen::VectorXd>(a.data(), a.size());
+}
+
+Eigen::VectorXd jointArgument(const RobotModel& robot, const py::handle& value, const char* name) {
+  Eigen::VectorXd v = vectorArgument(value, name);
+  robot.checkJointVector(v, name);
+  return v;
+}
+
+Eigen::Vector3d pointArgument(const py::handle& value, const char* name) {
+  const Eigen::VectorXd v = vectorArgument(value, name);
+  if (v.size() != 3 || !v.allFinite())
+    throw py::value_error(fmt::format("{}: {} values, expected 3 finite numbers (x, y, z in m, in the link's frame)",
+                                      name, v.size()));
+  return v;
+}
+
+std::unique_ptr<RobotModel> makeModel(const std::optional<std::string>& urdf, const std::string& base,
+                                      const std::string& tip, const py::object& armature, const py::handle& gravity) {
+  // Issue 14 brings armature to the library; until then only the default is accepted.
+  if (!armature.is_none()) throw py::value_error("armature is not supported yet");
+  ecpd::model::ChainOptions options;
+  options.base = base;
+  options.tip = tip;
+  const Eigen::VectorXd g = vectorArgument(gravity, "gravity");
+  if (g.size() != 3 || !g.allFinite())
+    throw py::value_error(fmt::format("gravity: {} values, expected 3 finite numbers (x, y, z in m/s²)", g.size()));
+  options.gravity = g;
+  return ecpd::model::loadRobotModel(urdf ? *urdf : ecpd::bundledFile(ecpd::kBundledUrdf), options);
+}
+
+// Columns of a CSV the library writes, as numpy arrays by name (the values exactly as in the
+// file the command line writes).
+py::dict columns(const ecpd::reports::NumericCsv& csv) {
+  py::dict out;
+  for (std::size_t k = 0; k < csv.names.size(); ++k)
+    out[py::str(csv.names[k])] = py::array_t<double>(csv.columns[k].size(), csv.columns[k].data());
+  return out;
+}
+
+ecpd::simulation::Scenario scenarioArgument(const std::string& text, bool is_path,
+                                            const std::vector<std::string>& overrides) {
+  return is_path ? ecpd::simulation::loadScenario(text, overrides)
+                 : ecpd::simulation::parseScenario(text, "<dict>", overrides);
+}
+
+// Returns (trace columns, budget columns, summary.json text, failure or "").
+py::tuple simulate(const std::string& scenario_text, bool is_path, const std::vector<std::string>& overrides,
+                   const std::optional<std::string>& out) {
+  ecpd::reports::NumericCsv trace, budget;
+  std::string summary, failure;
+  {
+    py::gil_scoped_release release;
+    const ecpd::simulation::Scenario scenario = scenarioArgument(scenario_text, is_path, overrides);
+    if (out) ecpd::reports::prepareOutputDirectory(*out);
+    const ecpd::simulation::RunResult run = ecpd::simulation::runScenario(scenario);
+    if (out) ecpd::reports::writeSimulation(*out, scenario, run);
+    trace = ecpd::reports::parseNumericCsv(ecpd::reports::traceCsv(run), "trace.csv");
+    budget = ecpd::reports::parseNumericCsv(ecpd::reports::budgetCsv(run), "budget.csv");
+    summary = ecpd::reports::summaryJson(scenario, run).dump();
+    failure = run.summary.failure;
+  }
+  return py::make_tuple(columns(trace), columns(budget), summary, failure);
+}
+
+// Returns (verification.json text, whether an integrator gave up somewhere).
+std::tuple<std::string, bool> verify(const std::string& path, const std::vector<std::string>& overrides,
+                                     const std::optional<std::string>& out, unsigned threads) {
+  py::gil_scoped_release release;
+  const ecpd::verification::Campaign campaign = ecpd::verification::loadCampaign(path, overrides);
+  if (out) ecpd::reports::prepareOutputDirectory(*out);
+  const ecpd::verification::CampaignOutcome outcome = ecpd::verification::runCampaign(campaign, threads);
+  if (out) ecpd::reports::writeVerification(*out, campaign, outcome);
+  return {ecpd::reports::verificationJson(campaign, outcome).dump(), outcome.numerical_failure};
+}
+
+// Returns (tuning.json text, what went wrong numerically or "").
+std::tuple<std::string, std::string> tune(const std::string& path, const std::optional<std::string>& out,
+                                                       unsigned threads) {
+  py::gil_scoped_release release;
+  const ecpd::tuning::TuningSpec spec = ecpd::tuning::loadTuningSpec(path);
+  if (out) ecpd::reports::prepareOutputDirectory(*out);
+  const ecpd::tuning::TuneOutcome outcome = ecpd::tuning::runTuning(spec, threads);
+  if (out) ecpd::reports::writeTuning(*out, spec, outcome);
+  std::string failure;
+  if (!outcome.optimizer_succeeded)
+    failure = fmt::format("the optimization did not succeed: Ipopt {}: {}", outcome.result.status, outcome.result.message);
+  else if (outcome.verification.numerical_failure)
+    failure = "numerical failure in the re-verification";
+  return {ecpd::reports::tuningJson(spec, outcome).dump(), failure};
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_ecpd, m) {
+  m.doc() = "ecpd's library: the robot model's dynamics, scenarios, campaigns, tuning";
+  m.attr("__version__") = ecpd::kVersion;
+  m.attr("git_revision") = ecpd::kGitRevision;
+
+  static py::exception<ecpd::NumericalError> numerical_error(m, "NumericalError", PyExc_RuntimeError);
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const ecpd::InputError& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    } catch (const ecpd::NumericalError& e) {
+      numerical_error(e.what());
+    }
+  });
+
+  py::class_<RobotModel>(m, "Model", "A URDF chain from base to tip as a rigid-body model (SI units, rad)")
+      .def(py::init(&makeModel), py::arg("urdf") = py::none(), py::arg("base") = "torso_2_link",
+           py::arg("tip") = "arm_right_7_link", py::arg("armature") = py::none(),
+           py::arg("gravity") = std::vector<double>{0.0, 0.0, -9.81},
+           "Loads the URDF (default: the bundled TALOS right arm) between base and tip")
+      .def_property_readonly("joints",
+                             [](const RobotModel& r) {
+                               std::vector<std::string> names;
+                               for (const auto& j : r.chain().joints) names.push_back(j.name);
+                               return names;
+                             })
+      .def_property_readonly("dof", &RobotModel::dof)
+      .def(
+          "mass_matrix", [](const RobotModel& r, py::handle q) { return r.massMatrix(jointArgument(r, q, "q")); },
+          py::arg("q"), "M(q), n×n, kg·m²")
+      .def(
+          "gravity", [](const RobotModel& r, py::handle q) { return r.gravity(jointArgument(r, q, "q")); },
+          py::arg("q"), "G(q), the joint torques that hold the chain against gravity, N·m")
+      .def(
+          "coriolis",
+          [](const RobotModel& r, py::handle q, py::handle qd) {
+            return r.coriolis(jointArgument(r, q, "q"), jointArgument(r, qd, "qd"));
+          },
+          py::arg("q"), py::arg("qd"), "C(q, qd)·qd, Coriolis and centrifugal torques, N·m")
+      .def(
+          "coriolis_matrix",
+          [](const RobotModel& r, py::handle q, py::handle qd) {
+            return r.coriolisMatrix(jointArgument(r, q, "q"), jointArgument(r, qd, "qd"));
+          },
+          py::arg("q"), py::arg("qd"), "the Christoffel-consistent C(q, qd), n×n (Ṁ − 2C skew)")
+      .def(
+          "kinetic_energy",
+          [](const RobotModel& r, py::handle q, py::handle qd) {
+            return r.kineticEnergy(jointArgument(r, q, "q"), jointArgument(r, qd, "qd"));
+          },
+          py::arg("q"), py::arg("qd"), "T = ½ qdᵀ M(q) qd, J")
+      .def(
+          "forward_dynamics",
+          [](const RobotModel& r, py::handle q, py::handle qd, py::handle tau) {
+            return r.forwardDynamics(jointArgument(r, q, "q"), jointArgument(r, qd, "qd"),
+                                     jointArgument(r, tau, "tau"));
+          },
+          py::arg("q"), py::arg("qd"), py::arg("tau"), "qdd from joint torques tau (N·m) under gravity")
+      .def(
+          "jacobian",
+          [](const RobotModel& r, const std::string& link, py::handle point, py::handle q) {
+            return r.pointJacobian(jointArgument(r, q, "q"), link, pointArgument(point, "point"));
+          },
+          py::arg("link"), py::arg("point"), py::arg("q"),
+          "3×n Jacobian of a point fixed on a link (point in the link frame, m): its world velocity is J·qd")
+      .def(
+          "point_position",
+          [](const RobotModel& r, const std::string& link, py::handle point, py::handle q) {
+            return r.pointPosition(jointArgument(r, q, "q"), link, pointArgument(point, "point"));
+          },
+          py::arg("link"), py::arg("point"), py::arg("q"), "the world position of a point fixed on a link, m");
+
+  m.def("_simulate", &simulate, py::arg("scenario"), py::arg("is_path"), py::arg("overrides"), py::arg("out"));
+  m.def("_verify", &verify, py::arg("campaign"), py::arg("overrides"), py::arg("out"), py::arg("threads"));
+  m.def("_tune", &tune, py::arg("tuning"), py::arg("out"), py::arg("threads"));
+  // Issue 13 adds `_falsify` here (falsify spec → falsification.json text), beside _tune.
+}
