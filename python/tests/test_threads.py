@@ -34,15 +34,23 @@ def test_two_threads_simulate_concurrently_with_the_results_of_one(ecpd, monkeyp
                threading.Thread(target=run, args=("b",), kwargs={"disturbances__0__magnitude": -20}, name="b")]
     for t in threads:
         t.start()
+    # Meanwhile this thread runs Python, noting when: were the GIL held by a running
+    # simulation, no note could fall inside its library call.
+    notes = []
+    while any(t.is_alive() for t in threads):
+        notes.append(time.perf_counter())
     for t in threads:
         t.join()
     assert not errors, errors
-    # Concurrent: the two library calls overlap for most of the shorter one. Were the GIL held
-    # during a run, the second call could only begin as the first returned (an overlap of one
-    # thread switch at most).
+    # Concurrent: the two library calls overlap, and this thread ran all through each: its
+    # longest pause inside a call is a small part of the call. (A recorded span may end late,
+    # when another thread takes the GIL first, so the overlap alone would not show it.)
     (a0, a1), (b0, b1) = spans["a"], spans["b"]
-    overlap = min(a1, b1) - max(a0, b0)
-    assert overlap > 0.5 * min(a1 - a0, b1 - b0), spans
+    assert min(a1, b1) > max(a0, b0), spans
+    for start, end in spans.values():
+        inside = [start] + [n for n in notes if start < n < end] + [end]
+        longest_pause = max(later - earlier for earlier, later in zip(inside, inside[1:]))
+        assert longest_pause < 0.5 * (end - start), (longest_pause, end - start)
     for key, expected in (("a", alone), ("b", alone_pushed)):
         for name, column in expected.trace.items():
             np.testing.assert_array_equal(results[key].trace[name], column, err_msg=f"{key}: {name}")
