@@ -38,8 +38,7 @@ endforeach()
 
 install(TARGETS ${targets} EXPORT ecpdTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-        INCLUDES DESTINATION ${ECPD_INSTALL_INCLUDEDIR})
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS ecpd RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # The headers of the libraries. model/simbody_system.h and model/simbody_guard.h include

@@ -47,6 +47,15 @@ class Simulation:
                 f"peak L {s['peak_energy_J']:.4g} J, limit {s['energy_limit_J']:g} J>")
 
 
+def _json_text(value):
+    """JSON text (which is YAML) of a value; numpy arrays and scalars as their lists and numbers."""
+    def plain(o):
+        if hasattr(o, "tolist"):
+            return o.tolist()
+        raise TypeError(f"{type(o).__name__} is not a number, string, list or dict")
+    return _json.dumps(value, allow_nan=False, default=plain)
+
+
 def _overrides(overrides, fields):
     """`--set` strings from a dict of dotted paths and from keywords (``__`` for ``.``); each
     value is written as JSON, which is YAML."""
@@ -61,7 +70,7 @@ def _overrides(overrides, fields):
         if not isinstance(key, str) or not key:
             raise ValueError(f"overrides: {key!r}: expected a dotted path such as controller.kd_max")
         try:
-            text = _json.dumps(value, allow_nan=False)
+            text = _json_text(value)
         except (TypeError, ValueError) as e:
             raise ValueError(f"overrides: {key}: {e}") from None
         out.append(f"{key}={text}")
@@ -91,7 +100,7 @@ def simulate(scenario, overrides=None, *, out=None, **fields):
     sets = _overrides(overrides, fields)
     if isinstance(scenario, dict):
         try:
-            text, is_path = _json.dumps(scenario, allow_nan=False), False
+            text, is_path = _json_text(scenario), False
         except (TypeError, ValueError) as e:
             raise ValueError(f"scenario: not expressible as a scenario file: {e}") from None
     else:

@@ -70,6 +70,12 @@ def test_a_dict_scenario_runs_as_its_file(ecpd, reference):
     np.testing.assert_array_equal(run.trace["L"], read_csv_columns(reference / "trace.csv")["L"])
     changed = dict(SHORT_DICT, duration=0.6)
     assert ecpd.simulate(changed).trace["t"][-1] == pytest.approx(0.6)
+    # numpy values are taken as their numbers.
+    with_numpy = dict(SHORT_DICT, initial={"q": np.array(SHORT_DICT["initial"]["q"])},
+                      controller=dict(SHORT_DICT["controller"], kd_max=np.int64(20)), duration=0.3)
+    np.testing.assert_array_equal(ecpd.simulate(with_numpy).trace["L"], ecpd.simulate(SHORT, duration=0.3).trace["L"])
+    kp = ecpd.simulate(SHORT, controller__kp0=np.arange(7) + 5.0, duration=0.1).trace
+    assert [kp[f"kp_arm_right_{j}_joint"][0] for j in (1, 7)] == [5.0, 11.0]
 
 
 def test_to_pandas(ecpd):
@@ -90,6 +96,8 @@ def test_to_pandas(ecpd):
     (lambda e: e.simulate(dict(SHORT_DICT, duration=-1)), "duration"),
     (lambda e: e.simulate({"controller": {"type": "adaptive"}}), "duration"),
     (lambda e: e.simulate(42), "scenario"),
+    (lambda e: e.simulate(dict(SHORT_DICT, duration=object())), "scenario"),
+    (lambda e: e.simulate(SHORT, duration=object()), "duration"),
     (lambda e: e.simulate(SHORT, ["controller.kd_max=30"]), "overrides"),
 ])
 def test_bad_input_raises_value_error_with_ecpds_message(ecpd, call, message):
