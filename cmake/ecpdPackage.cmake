@@ -7,19 +7,37 @@ include(CMakePackageConfigHelpers)
 set(ECPD_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR}/ecpd)
 set(ECPD_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/ecpd)
 
-# Every library, by its exported name (ecpd::<name>). A new library is added here.
-set(ECPD_PACKAGE_LIBRARIES
-  ecpd_common:common ecpd_model:model ecpd_controller:controller ecpd_integrators:integrators
-  ecpd_simulation:simulation ecpd_verification:verification ecpd_tuning:tuning
-  ecpd_scenario_tuning:scenario_tuning ecpd_reports:reports)
+# Every library of the stages (the folders added by the top-level CMakeLists.txt, not apps/,
+# tests/, bench/ or python/), exported as ecpd::<name without ecpd_>; a new stage's library
+# is picked up without an edit here.
+function(ecpd_stage_libraries out)
+  set(found)
+  get_property(folders DIRECTORY ${CMAKE_SOURCE_DIR} PROPERTY SUBDIRECTORIES)
+  foreach(folder ${folders})
+    get_filename_component(name ${folder} NAME)
+    if(name MATCHES "^(apps|tests|bench|python)$")
+      continue()
+    endif()
+    get_property(targets DIRECTORY ${folder} PROPERTY BUILDSYSTEM_TARGETS)
+    foreach(target ${targets})
+      get_target_property(type ${target} TYPE)
+      if(type MATCHES "^(STATIC|SHARED)_LIBRARY$" AND target MATCHES "^ecpd_")
+        list(APPEND found ${target})
+      endif()
+    endforeach()
+  endforeach()
+  set(${out} ${found} PARENT_SCOPE)
+endfunction()
+ecpd_stage_libraries(ECPD_PACKAGE_LIBRARIES)
 
 add_library(ecpd_package INTERFACE)
 set_target_properties(ecpd_package PROPERTIES EXPORT_NAME ecpd)
 set(targets ecpd_package)
-foreach(entry ${ECPD_PACKAGE_LIBRARIES})
-  string(REPLACE ":" ";" entry ${entry})
-  list(GET entry 0 target)
-  list(GET entry 1 name)
+set(ECPD_HEADER_FOLDERS)
+foreach(target ${ECPD_PACKAGE_LIBRARIES})
+  string(REGEX REPLACE "^ecpd_" "" name ${target})
+  get_target_property(folder ${target} SOURCE_DIR)
+  list(APPEND ECPD_HEADER_FOLDERS ${folder})
   # The libraries give the source tree (and build/generated) as their include folders: in the
   # build tree only; installed, the headers' folder.
   get_target_property(dirs ${target} INTERFACE_INCLUDE_DIRECTORIES)
@@ -41,11 +59,12 @@ install(TARGETS ${targets} EXPORT ecpdTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS ecpd RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
-# The headers of the libraries. model/simbody_system.h and model/simbody_guard.h include
+# The headers of the libraries' folders. model/simbody_system.h and model/simbody_guard.h include
 # Simbody, whose headers must not see NDEBUG (ARCHITECTURE.md, pitfall 1): they stay private to
 # the library, so a consumer's Release flags cannot break it.
-foreach(folder common model controller integrators simulation verification tuning reports)
-  install(DIRECTORY ${CMAKE_SOURCE_DIR}/${folder} DESTINATION ${ECPD_INSTALL_INCLUDEDIR}
+list(REMOVE_DUPLICATES ECPD_HEADER_FOLDERS)
+foreach(folder ${ECPD_HEADER_FOLDERS})
+  install(DIRECTORY ${folder} DESTINATION ${ECPD_INSTALL_INCLUDEDIR}
           FILES_MATCHING PATTERN "*.h"
           PATTERN "simbody_system.h" EXCLUDE PATTERN "simbody_guard.h" EXCLUDE PATTERN "talos" EXCLUDE)
 endforeach()
