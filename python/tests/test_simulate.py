@@ -96,6 +96,8 @@ def test_to_pandas(ecpd):
     (lambda e: e.simulate(dict(SHORT_DICT, duration=-1)), "duration"),
     (lambda e: e.simulate({"controller": {"type": "adaptive"}}), "duration"),
     (lambda e: e.simulate(42), "scenario"),
+    (lambda e: e.simulate(SHORT, out="/proc/ecpd-out"), "/proc/ecpd-out"),
+    (lambda e: e.simulate(SHORT, out=3), "out"),
     (lambda e: e.simulate(dict(SHORT_DICT, duration=object())), "scenario"),
     (lambda e: e.simulate(SHORT, duration=object()), "duration"),
     (lambda e: e.simulate(SHORT, ["controller.kd_max=30"]), "overrides"),
