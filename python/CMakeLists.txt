@@ -46,6 +46,7 @@ set(ECPD_PYTEST_ENVIRONMENT
 foreach(name bindings simulate verify_tune threads example)
   add_test(NAME python.${name}
            COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   --basetemp=${CMAKE_BINARY_DIR}/tests/pytest-${name}  # one per test: they run in parallel
                    ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_${name}.py)
   set_tests_properties(python.${name} PROPERTIES ENVIRONMENT "${ECPD_PYTEST_ENVIRONMENT}")
 endforeach()
