@@ -64,7 +64,11 @@ StabilityOutcome enforceAlgorithm1(const StabilityInput& in, double eta) {
   if (out.s > 1.0) {
     out.kp = in.kpc;                                                       // line 6
   } else if (out.s <= 1.0) {
-    out.kp = eta * (out.s * in.kpc + (1.0 - out.s) * in.kpp);              // line 8, (4.17)
+    // Line 8, (4.17), η(s K_pc + (1 − s) K_pp), written as η(K_pp + s (K_pc − K_pp)): the same
+    // blend, but K_pc − K_pp is exact where the two are close, so a huge |s| (b at rounding
+    // level) multiplies the difference itself instead of leaving two products of size |s| K
+    // to cancel in rounding.
+    out.kp = eta * (in.kpp + out.s * (in.kpc - in.kpp));                     // line 8, (4.17)
     out.modified = true;
   }
   // s NaN (a = b = 0): neither branch; K_pc stands.

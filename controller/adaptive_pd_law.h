@@ -55,8 +55,9 @@ double potentialEnergy(const LawParameters& law, double L, const Eigen::VectorXd
 // wrong; the verification reports what they do.
 enum class Stability {
   // Algorithm 1 (section 4.2.3): if s > 1 keep K_pc; else (s ≤ 1) K'_pc = η(s K_pc + (1−s) K_pp)
-  // (eq. 4.17). As written: when the law lowers the gains (b < 0, so s < 0) the "else" branch
-  // extrapolates beyond K_pp, raising them; η < 1 scales the whole gain, not only its rise.
+  // (eq. 4.17), evaluated as η(K_pp + s(K_pc − K_pp)). As written: when the law lowers the
+  // gains (b < 0, so s < 0) the "else" branch extrapolates beyond K_pp, raising them; η < 1
+  // scales the whole gain, not only its rise. (a = 0 gives s = ±0, which holds K_pp.)
   // s = a/b with b = 0 is ±inf (a > 0: kept) or NaN (a = 0), where neither branch of
   // Algorithm 1 applies and K_pc is kept.
   Thesis,

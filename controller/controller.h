@@ -18,7 +18,7 @@ enum class ControllerType {
 // The algebraic loop: U = ½ q_eᵀ K_p q_e depends on K_p, which depends on r(L = T + U).
 enum class EnergyFeedback {
   Previous,    // L_ctrl = T + ½ q_eᵀ K_pp q_e with the previous tick's gains (the robot code)
-  Consistent,  // L_ctrl solves L = T + ½ q_eᵀ K_pc(L) q_e (bisection; unique when kp0 ≥ L_lim/n)
+  Consistent,  // L_ctrl solves L = T + ½ q_eᵀ K_pc(L) q_e (Illinois regula falsi; unique when kp0 ≥ L_lim/n)
 };
 
 struct ControllerConfig {

@@ -122,6 +122,25 @@ TEST(Algorithm1, AsWrittenRaisesTheGainWhenTheLawLowersIt) {
   EXPECT_GT(out.kp[1], in.kpp[1]);
 }
 
+// The tick of sim-elbow-adaptive-30N-algorithm1 at t = 0.148 s (issue 10's audit): r one ulp
+// below 1 makes K_pc differ from K_pp by rounding, b ≈ −1e-15 and s ≈ −2e16. With η = 1 line 8
+// is meant to give b' = ½ q_eᵀ (K' − K_pp)/dt q_e = a exactly (the stability condition at
+// equality); as s K_pc + (1 − s) K_pp the two products of size 1e17 cancel and leave rounding.
+TEST(Algorithm1, AHugeSFromARoundingLevelBStillGivesBEqualToA) {
+  const double kp = 10.0, one_ulp_less = std::nextafter(kp, 0.0);
+  StabilityInput in{v2(one_ulp_less, one_ulp_less), v2(kp, kp), v2(6.0, 6.0), v2(-1e-3, 2e-3), v2(0.02, -0.01), 0.001};
+  const StabilityOutcome out = enforceAlgorithm1(in, 1.0);
+  ASSERT_LT(out.s, -1e12);  // the audit's regime
+  auto appliedB = [&](const Eigen::VectorXd& k) {
+    return 0.5 * in.qe.dot(((k - in.kpp) / in.dt).cwiseProduct(in.qe));
+  };
+  EXPECT_NEAR(appliedB(out.kp), out.a, 1e-9 * out.a);
+  EXPECT_LT((out.kp - in.kpp).cwiseAbs().maxCoeff(), 1e3) << out.kp.transpose();
+  // The negative twin: the cancelling form of the same equation misses b' = a by far.
+  const Eigen::VectorXd cancelling = out.s * in.kpc + (1.0 - out.s) * in.kpp;
+  EXPECT_GT(std::abs(appliedB(cancelling) - out.a), 1e-3 * out.a);
+}
+
 TEST(Algorithm1, WithNoMotionAndNoChangeNeitherBranchApplies) {
   StabilityInput in = handStability();
   in.kpp = in.kpc;               // b = 0

@@ -99,6 +99,8 @@ def simulate(scenario, overrides=None, *, out=None, **fields):
     """
     sets = _overrides(overrides, fields)
     if isinstance(scenario, dict):
+        if "name" not in scenario:  # a file's default name is its stem; a dict has none
+            scenario = {"name": "scenario", **scenario}
         try:
             text, is_path = _json_text(scenario), False
         except (TypeError, ValueError) as e:
