@@ -21,16 +21,21 @@ bool sampledAdaptive(const simulation::Scenario& sc) {
 
 // Algorithm 1 (eq. 4.17) when s < 0: a > 0 and the law lowers K_p (b < 0). Line 8 then sets
 // K_p = η(s K_pc + (1 − s) K_pp), which for s < 0 lies beyond K_pp on the side away from K_pc.
+// Says when the first such rise happens, and whether that is before the first push: with the
+// wrist's sampled-data limit cycle the runaway needs no push to start.
 std::optional<Finding> algorithm1NegativeS(const ScenarioOutcome& o) {
   const simulation::Scenario& sc = o.scenario;
   if (!sampledAdaptive(sc) || sc.controller.stability != Stability::Thesis) return std::nullopt;
   const auto& tr = o.run.trace;
   long negative = 0, rose = 0;
-  double largest_rise = 0.0, largest_rise_t = 0.0;
+  double largest_rise = 0.0, largest_rise_t = 0.0, first_rise_t = -1.0;
   for (std::size_t k = 1; k < tr.size(); ++k) {
     if (!(tr[k].s < 0.0)) continue;
     ++negative;
-    if (appliedB(tr[k], tr[k - 1], 1.0 / sc.controller.rate_hz) > 0.0) ++rose;
+    if (appliedB(tr[k], tr[k - 1], 1.0 / sc.controller.rate_hz) > 0.0) {
+      ++rose;
+      if (first_rise_t < 0.0) first_rise_t = tr[k].t;
+    }
     const double rise = (tr[k].kp - tr[k - 1].kp).maxCoeff();
     if (rise > largest_rise) largest_rise = rise, largest_rise_t = tr[k].t;
   }
@@ -44,6 +49,14 @@ std::optional<Finding> algorithm1NegativeS(const ScenarioOutcome& o) {
         "then moves K_p beyond K_pp, away from K_pc: the applied gains rose on {} of those ticks (b > 0 with "
         "the applied gains), by up to {:.4g} N·m/rad in one tick (t = {:.3f} s), where the law asked them to fall.",
         negative, tr.size(), sc.controller.eta, rose, largest_rise, largest_rise_t);
+    if (first_rise_t >= 0.0) {
+      double first_push = INFINITY;
+      for (const auto& d : sc.disturbances) first_push = std::min(first_push, d.start);
+      f.text += fmt::format(" The first such rise is at t = {:.3f} s, {}.", first_rise_t,
+                            std::isinf(first_push)      ? "in a run with no push"
+                            : first_rise_t < first_push ? fmt::format("before the first push begins ({:g} s)", first_push)
+                                                        : fmt::format("after the first push began ({:g} s)", first_push));
+    }
   }
   return f;
 }
