@@ -11,7 +11,9 @@
 #include "common/paths.h"
 #include "model/robot_model.h"
 #include "model/urdf_chain.h"
+#include "common/progress.h"
 #include "reports/atomic_file.h"
+#include "reports/browser.h"
 #include "reports/model_report.h"
 #include "reports/simulation_output.h"
 #include "reports/verification_output.h"
@@ -116,7 +118,15 @@ struct VerifyArgs {
   std::string campaign;
   std::string out = "out/verify";
   std::vector<std::string> set;
+  bool quiet = false;
+  bool pdf = false;
 };
+
+// The flags every long command shares (CONTRACT.md, "Common flags of the long commands").
+void addLongRunFlags(CLI::App* cmd, bool& quiet, bool& pdf) {
+  cmd->add_flag("--quiet", quiet, "no progress on stderr");
+  cmd->add_flag("--pdf", pdf, "also write report.pdf beside report.html (headless Chromium)");
+}
 
 void addVerifyCommand(CLI::App& app, VerifyArgs& args) {
   CLI::App* cmd = app.add_subcommand(
@@ -124,6 +134,7 @@ void addVerifyCommand(CLI::App& app, VerifyArgs& args) {
   cmd->add_option("campaign", args.campaign, "campaign file (YAML); default scenarios/thesis-campaign.yaml");
   cmd->add_option("--out", args.out, "output folder")->capture_default_str();
   cmd->add_option("--set", args.set, "override a field of every scenario: dotted.path=VALUE (repeatable)");
+  addLongRunFlags(cmd, args.quiet, args.pdf);
 }
 
 int runVerify(const VerifyArgs& args) {
@@ -131,35 +142,41 @@ int runVerify(const VerifyArgs& args) {
   const std::string file = args.campaign.empty() ? bundledFile("scenarios/thesis-campaign.yaml") : args.campaign;
   const verification::Campaign campaign = verification::loadCampaign(file, args.set);
   reports::prepareOutputDirectory(args.out);
-  const verification::CampaignOutcome outcome = verification::runCampaign(campaign);
+  verification::CampaignOutcome outcome;
+  {
+    Progress progress("verify " + campaign.name, campaign.scenarios.size(), args.quiet);
+    outcome = verification::runCampaign(campaign, 0, [&](const std::string& name) { progress.finished(name); });
+  }
   reports::writeVerification(args.out, campaign, outcome);
+  if (args.pdf) reports::printToPdf(args.out + "/report.html", args.out + "/report.pdf");
   int unexpected = 0, total = 0;
   for (const auto& o : outcome.scenarios)
     for (std::size_t i = 0; i < o.properties.size(); ++i) {
-      if (o.scenario.role != "subject") continue;
+      if (o.scenario.role != simulation::Role::Subject) continue;
       ++total;
-      const bool as_expected = (o.properties[i].pass ? "pass" : "fail") == o.expected[i];
-      if (!as_expected) {
+      if (!verification::asExpected(o.properties[i], o.expected[i])) {
         ++unexpected;
         std::cout << fmt::format("  unexpected: {} {} is {} (expected {}): {}\n", o.scenario.name,
                                  o.properties[i].id, o.properties[i].pass ? "pass" : "fail",
-                                 o.expected[i], o.properties[i].detail);
+                                 simulation::toString(o.expected[i].status), o.properties[i].detail);
       }
     }
-  std::cout << fmt::format("{}: verdict {} ({} of {} subject properties as expected, {} scenarios); "
-                           "wrote {}/verification.json and {}/report.html\n",
-                           campaign.name, outcome.verdict, total - unexpected, total,
-                           outcome.scenarios.size(), args.out, args.out);
+  std::cout << fmt::format("{}: requirements {}; regression verdict {} ({} of {} subject properties as recorded, {} "
+                           "scenarios); wrote {}/verification.json and {}/report.html{}\n",
+                           campaign.name, verification::toString(outcome.requirements),
+                           verification::toString(outcome.verdict), total - unexpected, total,
+                           outcome.scenarios.size(), args.out, args.out, args.pdf ? " and report.pdf" : "");
   if (outcome.numerical_failure) {
     std::cerr << "ecpd: numerical failure: an integrator gave up in at least one scenario (see its summary.json)\n";
     return 3;
   }
-  return outcome.verdict == "pass" ? 0 : 1;
+  return outcome.verdict == verification::Verdict::Pass ? 0 : 1;
 }
 
 struct ReportArgs {
   std::string dir;
   unsigned threads = 0;
+  bool pdf = false;
 };
 
 void addReportCommand(CLI::App& app, ReportArgs& args) {
@@ -170,6 +187,7 @@ void addReportCommand(CLI::App& app, ReportArgs& args) {
                   "(tuning.json, verification/, before/)")
       ->required();
   cmd->add_option("--threads", args.threads, "threads drawing the panels (0 = one per core)")->capture_default_str();
+  cmd->add_flag("--pdf", args.pdf, "also write report.pdf beside report.html (headless Chromium)");
 }
 
 int runReport(const ReportArgs& args) {
@@ -177,17 +195,25 @@ int runReport(const ReportArgs& args) {
   if (std::filesystem::exists(args.dir + "/tuning.json")) {
     ecpd::reports::writeReportFromDirectory(args.dir + "/verification", args.threads);
     ecpd::reports::writeTuningReportFromDirectory(args.dir);
-    std::cout << fmt::format("wrote {}/verification/report.html and {}/report.html\n", args.dir, args.dir);
+    if (args.pdf) {
+      ecpd::reports::printToPdf(args.dir + "/verification/report.html", args.dir + "/verification/report.pdf");
+      ecpd::reports::printToPdf(args.dir + "/report.html", args.dir + "/report.pdf");
+    }
+    std::cout << fmt::format("wrote {}/verification/report.html and {}/report.html{}\n", args.dir, args.dir,
+                             args.pdf ? " (and report.pdf beside each)" : "");
     return 0;
   }
   ecpd::reports::writeReportFromDirectory(args.dir, args.threads);
-  std::cout << fmt::format("wrote {}/report.html\n", args.dir);
+  if (args.pdf) ecpd::reports::printToPdf(args.dir + "/report.html", args.dir + "/report.pdf");
+  std::cout << fmt::format("wrote {}/report.html{}\n", args.dir, args.pdf ? " and report.pdf" : "");
   return 0;
 }
 
 struct TuneArgs {
   std::string file;
   std::string out = "out/tune";
+  bool quiet = false;
+  bool pdf = false;
 };
 
 void addTuneCommand(CLI::App& app, TuneArgs& args) {
@@ -195,20 +221,29 @@ void addTuneCommand(CLI::App& app, TuneArgs& args) {
       "tune", "Tune the law's parameters with Ipopt on the training scenarios, then re-verify on training and validation");
   cmd->add_option("tuning", args.file, "tuning file (YAML), e.g. scenarios/tune-thesis.yaml")->required();
   cmd->add_option("--out", args.out, "output folder")->capture_default_str();
+  addLongRunFlags(cmd, args.quiet, args.pdf);
 }
 
 int runTune(const TuneArgs& args) {
   using namespace ecpd;
   const tuning::TuningSpec spec = tuning::loadTuningSpec(args.file);
   reports::prepareOutputDirectory(args.out);
-  const tuning::TuneOutcome outcome = tuning::runTuning(spec);
+  tuning::TuneOutcome outcome;
+  {
+    Progress progress("tune " + spec.name, tuning::progressSteps(spec), args.quiet);
+    outcome = tuning::runTuning(spec, 0, [&](const std::string& step) { progress.finished(step); });
+  }
   reports::writeTuning(args.out, spec, outcome);
+  if (args.pdf) {
+    reports::printToPdf(args.out + "/verification/report.html", args.out + "/verification/report.pdf");
+    reports::printToPdf(args.out + "/report.html", args.out + "/report.pdf");
+  }
   for (const auto& f : outcome.feasibility) std::cout << "feasibility: " << f.message << "\n";
   std::cout << fmt::format("{}: Ipopt {} after {} iterations; objective {:.6g} -> {:.6g}; re-verification {}; "
                            "{} simulations, {:.1f} s; wrote {}/tuned.yaml, {}/tuning.json and {}/report.html\n",
                            spec.name, outcome.result.status, outcome.result.iterations, outcome.result.objective_start,
                            outcome.optimizer_succeeded ? outcome.result.objective_final : outcome.result.objective_best,
-                           outcome.verification.verdict, outcome.simulations, outcome.wall_s, args.out, args.out, args.out);
+                           verification::toString(outcome.verification.verdict), outcome.simulations, outcome.wall_s, args.out, args.out, args.out);
   if (!outcome.optimizer_succeeded) {
     std::cerr << "ecpd: the optimization did not succeed: Ipopt " << outcome.result.status << ": "
               << outcome.result.message << " (the best point found is in tuned.yaml and tuning.json)\n";
@@ -218,7 +253,7 @@ int runTune(const TuneArgs& args) {
     std::cerr << "ecpd: numerical failure in the re-verification (see verification/*/summary.json)\n";
     return 3;
   }
-  return outcome.verification.verdict == "pass" ? 0 : 1;
+  return outcome.verification.verdict == verification::Verdict::Pass ? 0 : 1;
 }
 
 }  // namespace

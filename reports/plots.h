@@ -21,8 +21,25 @@ struct Panel {
   std::vector<std::pair<double, double>> shaded;  // x intervals (the pushes)
 };
 
-// The panel as an SVG document (from gnuplot's svg terminal, 640×300), without its XML
-// prolog. Throws std::runtime_error naming gnuplot's complaint when it cannot be drawn.
+// The panel's canvas (px) and its plot area, fixed so that a sample's pixel column is known
+// before gnuplot draws it: the decimation below works in those pixels.
+constexpr int kPanelWidthPx = 640, kPanelHeightPx = 300;
+constexpr double kPlotLeft = 0.10, kPlotRight = 0.70, kPlotBottom = 0.15, kPlotTop = 0.90;  // fractions of the canvas
+
+// The samples of one series drawn over `columns` pixel columns spanning [x.front(), x.back()],
+// as indices into x and y (increasing): per column the first, the smallest, the largest and
+// the last finite sample (M4: a line through them rasterises as the full series does), then
+// thinned where a run of them is straight to within `tolerance_px` vertically (a plot area
+// of `height_px` over [y_low, y_high]); a sample that sticks out of that straight run by more
+// is kept, so every visible peak and every crossing stays where it is. A non-finite sample is
+// kept and breaks the line.
+std::vector<std::size_t> drawnSamples(const std::vector<double>& x, const std::vector<double>& y, int columns,
+                                      double height_px, double y_low, double y_high, double tolerance_px = 0.5);
+
+// The panel as an SVG document (from gnuplot's svg terminal, kPanelWidthPx × kPanelHeightPx,
+// with that explicit width and height; the page scales it), without its XML prolog. Each
+// series is decimated with drawnSamples over the plot area's pixel columns. Throws
+// std::runtime_error naming gnuplot's complaint when it cannot be drawn.
 std::string plotSvg(const Panel& panel);
 // Several panels drawn by one gnuplot process (each after a `reset`; starting gnuplot costs
 // far more than drawing a panel), in order; each SVG as plotSvg gives it.

@@ -76,7 +76,8 @@ nlohmann::json tuningJson(const tuning::TuningSpec& spec, const tuning::TuneOutc
   j["date"] = utcTimestamp();
   j["ipopt"] = {{"status", r.status}, {"success", r.success}, {"message", r.message},
                 {"iterations", r.iterations}, {"wall_s", r.wall_s}};
-  j["verdict"] = o.verification.verdict;
+  j["verdict"] = verification::toString(o.verification.verdict);
+  j["requirements_verdict"] = verification::toString(o.verification.requirements);
   j["simulations"] = o.simulations;
   j["wall_s"] = o.wall_s;
   // Entry i of a result vector, null where a failed evaluation left it empty.
@@ -230,14 +231,14 @@ std::string tuningReportFromDirectory(const std::string& dir) {
   if (!history.x.empty())
     panels += "<div class=\"panel\">" + plotSvg(history) + "</div><div class=\"panel\">" + plotSvg(violation) + "</div>";
   for (const Figure& f : figures) {
+    // Every row of both runs: plotSvg decimates each series for drawing (plots.h).
     const std::size_t rows = std::min(f.before.rows(), f.after.rows());
-    const std::size_t stride = std::max<std::size_t>(1, rows / 800);
     Panel energy{"Energy L = T + U: " + f.scenario, "t (s)", "J", {}, {{"L before", {}}, {"L tuned", {}}, {"L_lim", {}}}, f.pushes};
     Panel position{"Position of " + f.joint, "t (s)", "rad", {}, {{"q before", {}}, {"q tuned", {}}, {"q_ref", {}}}, f.pushes};
     const auto &t = f.before.column("t"), &Lb = f.before.column("L"), &La = f.after.column("L");
     const auto &qb = f.before.column("q_" + f.joint), &qa = f.after.column("q_" + f.joint),
                &qr = f.after.column("qref_" + f.joint);
-    for (std::size_t i = 0; i < rows; i += stride) {
+    for (std::size_t i = 0; i < rows; ++i) {
       energy.x.push_back(t[i]);
       energy.series[0].y.push_back(Lb[i]);
       energy.series[1].y.push_back(La[i]);
@@ -247,7 +248,11 @@ std::string tuningReportFromDirectory(const std::string& dir) {
       position.series[1].y.push_back(qa[i]);
       position.series[2].y.push_back(qr[i]);
     }
-    before_after += "<h3>" + escapeHtml(f.scenario) + " (" + escapeHtml(f.set) + ")</h3><div class=\"panels\">";
+    const std::string before_folder = "before/" + urlSegment(f.scenario), after_folder = "verification/" + urlSegment(f.scenario);
+    before_after += fmt::format(
+        "<h3>{} ({})</h3><p>Drawn at the panels' pixel columns ({}); every sample in <a href=\"{}/trace.csv\">the "
+        "start point's trace.csv</a> and <a href=\"{}/trace.csv\">the tuned trace.csv</a>.</p><div class=\"panels\">",
+        escapeHtml(f.scenario), escapeHtml(f.set), kDecimationNote, escapeHtml(before_folder), escapeHtml(after_folder));
     if (rows > 0)
       before_after += "<div class=\"panel\">" + plotSvg(energy) + "</div><div class=\"panel\">" + plotSvg(position) + "</div>";
     before_after += "</div>\n";
@@ -260,12 +265,13 @@ std::string tuningReportFromDirectory(const std::string& dir) {
   auto number = [](const nlohmann::json& x) { return x.is_null() ? std::string("—") : fmt::format("{:.6g}", x.get<double>()); };
   return fmt::format(R"(<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>ecpd tuning: {name}</title>
-<style>body{{font-family:sans-serif;margin:2em}} table{{border-collapse:collapse}}
-td,th{{border:1px solid #999;padding:3px 6px;font-size:13px}} .panels{{display:flex;flex-wrap:wrap}} .panel{{margin:4px}}</style></head>
+<style>{style}</style></head>
 <body><h1>ecpd tuning: {name}</h1>
-<p>Ipopt: <b>{status}</b> after {iterations} iterations. {message}</p>
-<p>Re-verification of the tuned parameters on the training and validation scenarios: verdict <b>{verdict}</b>
-(<a href="verification/report.html">its report</a>). {simulations} simulations, {wall:.1f} s.</p>
+<p class="banner {requirements}">Tuned parameters, re-verified: requirements <b>{requirements}</b></p>
+<p>The requirements (the energy limit and the stability condition on every training and validation scenario) with
+the tuned parameters; regression verdict of the re-verification (every property as its scenario records): <b>{verdict}</b>
+(<a href="verification/report.html">the re-verification's report</a>, each requirement per scenario).</p>
+<p>Ipopt: <b>{status}</b> after {iterations} iterations. {message} {simulations} simulations, {wall:.1f} s.</p>
 <h2>Parameters</h2><table><tr><th>parameter</th><th>bounds</th><th>start</th><th>tuned</th></tr>
 {params}</table>
 <p>Objective (each term divided by its value at the start point): {obj_start} at the start, {obj_tuned} tuned.</p>
@@ -275,7 +281,7 @@ the end of the last push into the scenario's settle band.</p>
 {margins}</table>
 <h2>Feasibility (checked before optimising)</h2><ul>{feasibility}</ul>
 <h2>Convergence</h2><div class="panels">{panels}</div>
-<h2>Before and after</h2>{before_after}
+<section class="before-after"><h2>Before and after</h2>{before_after}</section>
 <p>ecpd {version} ({revision}), {date}; tuning file: {source}.</p></body></html>
 )",
                      fmt::arg("name", escapeHtml(get<std::string>(j, "tuning", tuning_path, ""))),
@@ -283,6 +289,8 @@ the end of the last push into the scenario's settle band.</p>
                      fmt::arg("iterations", get<int>(ipopt, "iterations", tuning_path, "ipopt")),
                      fmt::arg("message", escapeHtml(get<std::string>(ipopt, "message", tuning_path, "ipopt"))),
                      fmt::arg("verdict", escapeHtml(get<std::string>(j, "verdict", tuning_path, ""))),
+                     fmt::arg("requirements", escapeHtml(get<std::string>(j, "requirements_verdict", tuning_path, ""))),
+                     fmt::arg("style", kReportStyle),
                      fmt::arg("simulations", get<std::size_t>(j, "simulations", tuning_path, "")),
                      fmt::arg("wall", get<double>(j, "wall_s", tuning_path, "")), fmt::arg("params", params),
                      fmt::arg("obj_start", number(start_objective)), fmt::arg("obj_tuned", number(tuned_objective)),

@@ -95,7 +95,8 @@ nlohmann::json controllerJson(const controller::ControllerConfig& c) {
 nlohmann::json verificationJson(const verification::Campaign& campaign,
                                 const verification::CampaignOutcome& outcome) {
   nlohmann::json j;
-  j["verdict"] = outcome.verdict;
+  j["verdict"] = verification::toString(outcome.verdict);
+  j["requirements_verdict"] = verification::toString(outcome.requirements);
   j["campaign"] = campaign.name;
   j["source"] = campaign.source;
   j["ecpd_version"] = kVersion;
@@ -117,9 +118,11 @@ nlohmann::json verificationJson(const verification::Campaign& campaign,
       const auto& p = o.properties[i];
       j["properties"].push_back({{"id", p.id},
                                  {"scenario", p.scenario},
-                                 {"role", o.scenario.role},
+                                 {"role", simulation::toString(o.scenario.role)},
+                                 {"requirement", verification::isRequirement(p.id)},
                                  {"status", p.pass ? "pass" : "fail"},
-                                 {"expected", o.expected[i]},
+                                 {"expected", simulation::toString(o.expected[i].status)},
+                                 {"why", o.expected[i].why},
                                  {"value", p.value},
                                  {"limit", p.limit},
                                  {"detail", p.detail}});
@@ -129,7 +132,7 @@ nlohmann::json verificationJson(const verification::Campaign& campaign,
     for (const auto& d : o.scenario.disturbances) pushes.push_back({d.start, d.end});
     j["scenarios"].push_back({{"name", o.scenario.name},
                               {"file", o.scenario.source},
-                              {"role", o.scenario.role},
+                              {"role", simulation::toString(o.scenario.role)},
                               {"figure_joint", jointOfInterest(o)},
                               {"disturbance_intervals_s", pushes},
                               {"integrator", {{"method", integrators::toString(o.scenario.method)},

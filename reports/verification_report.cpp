@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <map>
 #include <fstream>
 #include <optional>
 #include <sstream>
@@ -107,17 +108,156 @@ std::string gains(const Field& f) {  // a per-joint vector: one number when ever
   return fmt::format("{:g}", fmt::join(v, ", "));
 }
 
+// The class of a property's cell or row: a baseline's are grey; a subject's pass, fail as
+// recorded (accepted), fail unexpectedly, or pass where a failure was recorded.
+std::string outcomeClass(const std::string& role, const std::string& status, const std::string& expected) {
+  if (role == "baseline") return "baseline";
+  if (status == "pass") return expected == "pass" ? "pass" : "surprise";
+  return expected == "fail" ? "accepted" : "fail";
+}
+
 std::string propertyRows(const Field& root) {
   std::string rows;
   for (const Field& p : root["properties"].items()) {
     const std::string role = p["role"].str(), status = p["status"].str(), expected = p["expected"].str();
     rows += fmt::format(
-        "<tr class=\"{}\"><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
-        role == "baseline" ? "baseline" : (status == expected ? "ok" : "bad"), escapeHtml(p["scenario"].str()),
-        escapeHtml(role), escapeHtml(p["id"].str()), escapeHtml(status), escapeHtml(expected), number(p["value"].numOrNull()),
-        number(p["limit"].numOrNull()), escapeHtml(p["detail"].str()));
+        "<tr class=\"{}\"><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+        outcomeClass(role, status, expected), escapeHtml(p["scenario"].str()), escapeHtml(role), escapeHtml(p["id"].str()),
+        escapeHtml(status), escapeHtml(expected), number(p["value"].numOrNull()), number(p["limit"].numOrNull()),
+        escapeHtml(p["detail"].str()), escapeHtml(p["why"].str()));
   }
   return rows;
+}
+
+// verification.json's properties of one scenario, by id.
+using PropertiesOf = std::map<std::string, std::map<std::string, Field>>;
+
+PropertiesOf propertiesByScenario(const Field& root, std::vector<std::string>& ids) {
+  PropertiesOf out;
+  for (const Field& p : root["properties"].items()) {
+    const std::string id = p["id"].str();
+    if (std::find(ids.begin(), ids.end(), id) == ids.end()) ids.push_back(id);
+    out[p["scenario"].str()].emplace(id, p);
+  }
+  return out;
+}
+
+// A requirement's cell on the first screen: its outcome, marked when the failure is recorded.
+std::string requirementCell(const Field* p, const std::string& text) {
+  if (!p) return "<td>—</td>";
+  const std::string status = (*p)["status"].str(), expected = (*p)["expected"].str();
+  const std::string cls = outcomeClass("subject", status, expected);
+  const std::string mark = cls == "accepted" ? " (recorded: accepted deviation)" : cls == "fail" ? " (not as recorded)" : "";
+  return fmt::format("<td class=\"{}\"><b>{}</b>{}{}</td>", cls, status == "pass" ? "held" : "violated", escapeHtml(mark),
+                     text.empty() ? "" : "<br>" + escapeHtml(text));
+}
+
+// The first screen: per subject scenario, whether each requirement held, with the energy
+// limit's numbers; then the accepted deviations with their reasons; then the regression verdict.
+std::string verdictsSection(const Field& root) {
+  std::vector<std::string> ids;
+  const PropertiesOf by = propertiesByScenario(root, ids);
+  const bool contacts = std::find(ids.begin(), ids.end(), "contact_energy") != ids.end();
+  auto find = [&](const std::string& scenario, const std::string& id) -> const Field* {
+    const auto s = by.find(scenario);
+    if (s == by.end()) return nullptr;
+    const auto p = s->second.find(id);
+    return p == s->second.end() ? nullptr : &p->second;
+  };
+  const std::string requirements = root["requirements_verdict"].str();
+  std::string html = fmt::format(
+      "<section class=\"verdicts\">\n<p class=\"banner {0}\">Requirements: <b>{1}</b></p>\n"
+      "<p>The requirements are the energy limit (L = T + U never above L_lim) and the stability condition "
+      "(the proportional gain never rises faster than the Lyapunov condition allows){2}, on every subject scenario. "
+      "Convergence (back into the settle band) is shown beside them. Baselines are run for comparison and do not count.</p>\n"
+      "<h2>Requirements per subject scenario</h2>\n<table class=\"requirements\"><tr><th>scenario</th>"
+      "<th>energy limit: peak L against L_lim</th><th>margin (+) or excess (−), J</th><th>time over L_lim</th>"
+      "<th>stability condition</th>{3}<th>convergence</th></tr>\n",
+      requirements == "held" ? "held" : "violated", escapeHtml(requirements),
+      contacts ? ", and the contact energy (½ μ v² at each contact point within its body region's limit)" : "",
+      contacts ? "<th>contact energy</th>" : "");
+  for (const Field& sc : root["scenarios"].items()) {
+    if (sc["role"].str() != "subject") continue;
+    const std::string name = sc["name"].str();
+    const Field summary = sc["summary"];
+    std::string row = fmt::format("<tr><td>{}</td>", escapeHtml(name));
+    if (const Field* e = find(name, "energy_bound")) {
+      const std::optional<double> peak = (*e)["value"].numOrNull(), limit = (*e)["limit"].numOrNull();
+      const double over = summary["time_over_limit_s"].num();
+      const std::string compare =
+          peak && limit ? fmt::format("{:.4g} J {} {:.4g} J", *peak, *peak <= *limit ? "≤" : ">", *limit) : "—";
+      row += requirementCell(e, compare);
+      row += peak && limit ? fmt::format("<td class=\"num\">{:+.4f}</td>", *limit - *peak) : "<td>—</td>";
+      row += fmt::format("<td class=\"num\">{:.3f} s</td>", over);
+    } else {
+      row += "<td>—</td><td>—</td><td>—</td>";
+    }
+    row += requirementCell(find(name, "stability_condition"), "");
+    if (contacts) row += requirementCell(find(name, "contact_energy"), "");
+    const std::optional<double> settle = summary["settle_time_s"].numOrNull();
+    row += requirementCell(find(name, "convergence"),
+                           settle ? fmt::format("settles {:.2f} s after the last push", *settle) : "does not settle");
+    html += row + "</tr>\n";
+  }
+  html += "</table>\n";
+
+  // The deviations the campaign accepts: subject properties that fail as recorded, with why.
+  std::string accepted;
+  std::size_t total = 0, as_recorded = 0;
+  std::string surprises;
+  for (const Field& p : root["properties"].items()) {
+    if (p["role"].str() != "subject") continue;
+    ++total;
+    const std::string status = p["status"].str(), expected = p["expected"].str();
+    if (status == expected) ++as_recorded;
+    else
+      surprises += fmt::format("<li>{} <code>{}</code> is {} where {} is recorded{}</li>\n", escapeHtml(p["scenario"].str()),
+                               escapeHtml(p["id"].str()), escapeHtml(status), escapeHtml(expected),
+                               p["why"].str().empty() ? "" : " (" + escapeHtml(p["why"].str()) + ")");
+    if (status == "fail" && expected == "fail")
+      accepted += fmt::format("<tr class=\"accepted\"><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+                              escapeHtml(p["scenario"].str()), escapeHtml(p["id"].str()), escapeHtml(p["detail"].str()),
+                              escapeHtml(p["why"].str()));
+  }
+  html += "<h2>Accepted deviations</h2>\n";
+  html += accepted.empty()
+              ? "<p>None: no property of a subject scenario is recorded as failing.</p>\n"
+              : "<p>Properties of subject scenarios that fail and that the campaign records as failing, each with the "
+                "reason recorded beside it (<code>expect: {property: {status: fail, why: ...}}</code>). Accepted here "
+                "means known and explained, not safe: the requirements verdict above counts them.</p>\n"
+                "<table class=\"deviations\"><tr><th>scenario</th><th>property</th><th>evidence</th><th>why (recorded)</th></tr>\n" +
+                    accepted + "</table>\n";
+  const std::string verdict = root["verdict"].str();
+  html += fmt::format(
+      "<h2>Regression verdict: <span class=\"{}\">{}</span></h2>\n<p>{} of {} properties of subject scenarios came "
+      "out as the campaign records them (<code>expect</code>; pass where it is silent). This verdict says whether "
+      "anything changed since the outcomes were recorded; it is not the requirements verdict.</p>\n{}",
+      verdict == "pass" ? "pass" : "fail", escapeHtml(verdict), as_recorded, total,
+      surprises.empty() ? "" : "<p>Not as recorded:</p><ul>\n" + surprises + "</ul>\n");
+
+  // The scenario × property matrix.
+  html += "<h2>Scenario × property</h2>\n<table class=\"matrix\"><tr><th>scenario</th><th>role</th>";
+  for (const auto& id : ids) html += "<th>" + escapeHtml(id) + "</th>";
+  html += "</tr>\n";
+  for (const Field& sc : root["scenarios"].items()) {
+    const std::string name = sc["name"].str(), role = sc["role"].str();
+    html += fmt::format("<tr><td>{}</td><td>{}</td>", escapeHtml(name), escapeHtml(role));
+    for (const auto& id : ids) {
+      const Field* p = find(name, id);
+      if (!p) {
+        html += "<td>—</td>";
+        continue;
+      }
+      const std::string status = (*p)["status"].str(), cls = outcomeClass(role, status, (*p)["expected"].str());
+      html += fmt::format("<td class=\"{}\">{}{}</td>", cls, escapeHtml(status), cls == "accepted" ? "*" : "");
+    }
+    html += "</tr>\n";
+  }
+  html +=
+      "</table>\n<p class=\"legend\"><span class=\"pass\">pass</span> <span class=\"fail\">fail, not as recorded</span> "
+      "<span class=\"accepted\">fail* as recorded (accepted deviation)</span> <span class=\"surprise\">pass where a "
+      "failure is recorded</span> <span class=\"baseline\">baseline (does not count)</span></p>\n</section>\n";
+  return html;
 }
 
 std::string findingsSection(const Field& root) {
@@ -219,19 +359,14 @@ ScenarioFigures loadFigures(const std::string& dir, const Field& entry) {
     throw InputError(fmt::format("{}: {} rows, expected {} (one per row of trace.csv)", budget.path, budget.rows(), n));
   if (n == 0) return fig;
 
-  // The same sampling and series as the runs in memory drew: about 800 points per panel.
-  const std::size_t stride = std::max<std::size_t>(1, n / 800);
-  std::vector<std::size_t> rows;
-  for (std::size_t i = 0; i < n; i += stride) rows.push_back(i);
+  // Every row: plotSvgs decimates each series for drawing (plots.h, drawnSamples).
   auto series = [&](const std::string& title, const std::vector<double>& column) {
-    Series out{title, {}, "lines"};
-    for (std::size_t i : rows) out.y.push_back(column[i]);
-    return out;
+    return Series{title, column, "lines"};
   };
   auto constant = [&](const std::string& title, double value) {
-    return Series{title, std::vector<double>(rows.size(), value), "lines"};
+    return Series{title, std::vector<double>(n, value), "lines"};
   };
-  const std::vector<double> t = series("t", trace.column("t")).y;
+  const std::vector<double>& t = trace.column("t");
   const std::string& j = fig.joint;
   fig.panels.push_back({"Energies", "t (s)", "J", t,
                         {series("T (kinetic)", trace.column("T")),
@@ -252,17 +387,14 @@ ScenarioFigures loadFigures(const std::string& dir, const Field& entry) {
   // term integrates over the tick that starts at its row, so the sum at a row counts the
   // ticks before it; a gain change happens at its row, so it counts.
   Panel integrated{"Power budget of V, integrated", "t (s)", "J", t, {}, pushes};
-  // The running sum of a per-row column at the drawn rows: `at_row` counts the row's own value
-  // (a jump at the tick), otherwise only the ticks before it (a flow over the tick it starts).
+  // The running sum of a per-row column at each row: `at_row` counts the row's own value (a
+  // jump at the tick), otherwise only the ticks before it (a flow over the tick it starts).
   auto runningSum = [&](const std::string& title, const std::vector<double>& column, bool at_row) {
-    Series out{title, {}, "lines"};
+    Series out{title, std::vector<double>(n), "lines"};
     double sum = 0.0;
-    for (std::size_t i = 0, next = 0; i < n && next < rows.size(); ++i) {
+    for (std::size_t i = 0; i < n; ++i) {
       if (at_row) sum += column[i];
-      if (i == rows[next]) {
-        out.y.push_back(sum);
-        ++next;
-      }
+      out.y[i] = sum;
       if (!at_row) sum += column[i];
     }
     return out;
@@ -295,20 +427,17 @@ std::string verdictHtml(const json& v, const std::string& panels, const std::str
   const Field root(&v, "", source);
   return fmt::format(R"(<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>ecpd verification: {campaign}</title>
-<style>body{{font-family:sans-serif;margin:2em}} table{{border-collapse:collapse}}
-td,th{{border:1px solid #999;padding:3px 6px;font-size:13px;vertical-align:top}}
-tr.bad td{{background:#fdd}} tr.ok td{{background:#efe}} tr.baseline td{{color:#555}}
-tr.claim-holds td{{background:#efe}} tr.claim-fails td{{background:#fed}}
-.panels{{display:flex;flex-wrap:wrap}} .panel{{margin:4px}}</style></head>
+<style>{style}</style></head>
 <body><h1>ecpd verification: {campaign}</h1>
-<p>Verdict: <b>{verdict}</b> (every property of every subject scenario as its <code>expect</code> says).
-ecpd {version} ({revision}). Baselines are shown for comparison and do not count.</p>
-<table><tr><th>scenario</th><th>role</th><th>property</th><th>status</th><th>expected</th><th>value</th><th>limit</th><th>evidence</th></tr>
-{rows}</table>
+{verdicts}
+<section class="evidence"><h2>Evidence: every property of every scenario</h2>
+<p>ecpd {version} ({revision}). Value and limit in the property's units (CONTRACT.md); the evidence in words.</p>
+<table><tr><th>scenario</th><th>role</th><th>property</th><th>status</th><th>expected</th><th>value</th><th>limit</th><th>evidence</th><th>why (recorded)</th></tr>
+{rows}</table></section>
 {findings}{claims}{provenance}{panels}</body></html>
 )",
-                     fmt::arg("campaign", escapeHtml(root["campaign"].str())),
-                     fmt::arg("verdict", escapeHtml(root["verdict"].str())),
+                     fmt::arg("campaign", escapeHtml(root["campaign"].str())), fmt::arg("style", kReportStyle),
+                     fmt::arg("verdicts", verdictsSection(root)),
                      fmt::arg("version", escapeHtml(root["ecpd_version"].str())),
                      fmt::arg("revision", escapeHtml(root["git_revision"].str())),
                      fmt::arg("rows", propertyRows(root)), fmt::arg("findings", findingsSection(root)),
@@ -332,10 +461,15 @@ std::string reportFromDirectory(const std::string& dir, unsigned threads) {
       panels += "<p>(no trace)</p>";
       continue;
     }
-    panels += fmt::format("<h2 id=\"{0}\">{0}</h2><p>{1}; figures for {2}; pushes shaded.</p>\n<div class=\"panels\">",
-                          escapeHtml(f.name), escapeHtml(f.source), escapeHtml(f.joint));
+    const std::string folder = escapeHtml(urlSegment(f.name));
+    panels += fmt::format(
+        "<section class=\"scenario\"><h2 id=\"{0}\">{0}</h2><p>{1}; figures for {2}; pushes shaded. Drawn at the "
+        "panels' pixel columns ({3}); every sample in <a href=\"{4}/trace.csv\">trace.csv</a> and "
+        "<a href=\"{4}/budget.csv\">budget.csv</a>, the run's numbers in <a href=\"{4}/summary.json\">summary.json</a>.</p>\n"
+        "<div class=\"panels\">",
+        escapeHtml(f.name), escapeHtml(f.source), escapeHtml(f.joint), kDecimationNote, folder);
     for (std::size_t i = 0; i < f.panels.size(); ++i) panels += "<div class=\"panel\">" + svg[k][i] + "</div>\n";
-    panels += "</div>\n";
+    panels += "</div></section>\n";
   }
   return verdictHtml(v, panels, file);
 }

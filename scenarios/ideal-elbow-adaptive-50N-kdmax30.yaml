@@ -3,7 +3,13 @@
 # itself from the 1 kHz sampling bound and the sag (docs/thesis-comparison.md).
 name: ideal-elbow-adaptive-50N-kdmax30
 role: subject
-expect: {energy_bound: fail, convergence: fail}   # what ecpd finds (docs/thesis-comparison.md)
+expect:   # what ecpd finds, each with its reason (the report lists them as accepted deviations)
+  energy_bound:
+    status: fail
+    why: "kd_max 30 shortens the excess (0.17 s over against 0.28 s with kd_max 20) but L still crosses 0.8 J (0.810 J) near the end of the push, as the arm stops against arm_right_2_joint's upper limit; the thesis reports it held, with Gazebo's stop and damping unspecified (docs/thesis-comparison.md)."
+  convergence:
+    status: fail
+    why: "L is still over the limit as the push ends and the arm sits at arm_right_2_joint's upper limit: it does not settle into the 2 % band within the 8 s run (docs/thesis-comparison.md, table: settle never)."
 controller: {type: adaptive, kp0: 10, kd0: 6, kd_max: 30, energy_limit: 0.8, alpha: 10, beta: 0.6, rate_hz: 0, torque_limits: none}
 initial: {q: [0, -1, 0, 0, 0, 0, 0]}
 disturbances:

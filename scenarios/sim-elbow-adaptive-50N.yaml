@@ -3,7 +3,16 @@
 # The thesis does not give the push duration: 2 s here.
 name: sim-elbow-adaptive-50N
 role: subject
-expect: {energy_bound: fail, stability_condition: fail, integrator_agreement: fail}   # what ecpd finds as written (docs/thesis-comparison.md)
+expect:   # what ecpd finds, each with its reason (the report lists them as accepted deviations)
+  energy_bound:
+    status: fail
+    why: "kd_max 20 does not hold a 50 N push, as the thesis reports (6.3.2); as written the wrist limit cycle adds to it (peak L 3.54 J, 0.72 s over) (docs/thesis-comparison.md)."
+  stability_condition:
+    status: fail
+    why: "b > a on about half of the 1 kHz ticks (43–51 % measured): the thesis's kd0 = 6 is beyond this model's sampled-data stability bound at arm_right_5_joint (kd·dt·λmax(M⁻¹) ≈ 3.2 > 2), and the wrist's ±3 N·m limit cycle at 500 Hz alternates the sign of the gains' change (docs/thesis-comparison.md, 'Two properties of the model')."
+  integrator_agreement:
+    status: fail
+    why: "The as-written 1 kHz run is chaotic: the thesis's kd0 = 6 is beyond this model's sampled-data stability bound at arm_right_5_joint (kd·dt·λmax(M⁻¹) = 6·0.001·527 ≈ 3.2 > 2), and the wrist's ±3 N·m limit cycle lets two integrations part by more than 1e-4 rad (docs/thesis-comparison.md)."
 controller: {type: adaptive, kp0: 10, kd0: 6, kd_max: 20, energy_limit: 0.8, alpha: 10, beta: 0.6}
 initial: {q: [0, -1, 0, 0, 0, 0, 0]}
 disturbances:

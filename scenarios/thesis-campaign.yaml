@@ -2,8 +2,9 @@
 # arm, as written (force at arm_right_5_link) and at the elbow, each elbow experiment also in the
 # proof's idealisation (continuous-time law, no effort limits), the PD runs as baselines, the
 # hardware-like runs, and two probes of the law itself (Algorithm 1; a reference step). Each
-# scenario's `expect` records what ecpd finds (see docs/thesis-comparison.md for why), so the
-# verdict says whether anything changed. The as-written 1 kHz runs are chaotic (the wrist's
+# scenario's `expect` records what ecpd finds, each entry with its reason (`why`, measured in
+# docs/thesis-comparison.md), so the regression verdict says whether anything changed and the
+# report lists the recorded failures as accepted deviations beside the requirements verdict. The as-written 1 kHz runs are chaotic (the wrist's
 # sampled-data limit cycle; integrator_agreement fails on them): their marginal properties
 # (convergence, a single tick of stability_condition) can flip with any change to how they are
 # integrated, even one that leaves the continuous-time runs as they were to 1e-9 rad.

@@ -14,6 +14,8 @@ packages=(
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev
   libssl-dev            # SHA-256 of input files (report provenance)
   gnuplot-nox           # the report's plots
+  chromium              # --pdf (headless print-to-PDF) and the tests that render the reports
+  poppler-utils         # the tests that render report.pdf's first page (pdftoppm, pdftotext)
 )
 
 missing=()

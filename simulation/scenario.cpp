@@ -113,6 +113,56 @@ double Scenario::lastDisturbanceEnd() const {
   return end;
 }
 
+namespace {
+
+// `expect`: property -> {status: pass | fail, why: "..."}, or property -> pass | fail with the
+// reason in the scenario's top-level `why`. Every entry carries its reason.
+std::map<std::string, Expect> parseExpect(const YAML::Node& root, const Reader& r, const std::string& scenario) {
+  std::map<std::string, Expect> out;
+  const YAML::Node e = root["expect"];
+  if (!e) return out;
+  if (!e.IsMap()) r.fail("expect", "expected a mapping of property: {status: pass | fail, why: \"...\"}");
+  const std::string shared_why = root["why"] ? r.text(root["why"], "why") : "";
+  static const std::set<std::string> known{"energy_bound", "lyapunov_identity", "stability_condition",
+                                           "skew_symmetry", "coriolis_consistency", "mass_matrix_pd",
+                                           "gain_positivity", "convergence", "integrator_agreement"};
+  auto status = [&](const YAML::Node& node, const std::string& field) {
+    const std::string v = r.text(node, field);
+    if (v != "pass" && v != "fail") r.fail(field, "'" + v + "', expected pass | fail");
+    return v == "pass" ? Expectation::Pass : Expectation::Fail;
+  };
+  for (const auto& kv : e) {
+    const std::string prop = kv.first.as<std::string>();
+    const std::string field = "expect." + prop;
+    if (!known.count(prop)) {
+      std::string list;
+      for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+      r.fail(field, "unknown property (expected one of: " + list + ")");
+    }
+    Expect x;
+    if (kv.second.IsMap()) {
+      r.onlyKeys(kv.second, field, {"status", "why"});
+      if (!kv.second["status"]) r.fail(field + ".status", "missing, expected pass | fail");
+      x.status = status(kv.second["status"], field + ".status");
+      if (kv.second["why"]) x.why = r.text(kv.second["why"], field + ".why");
+    } else {
+      x.status = status(kv.second, field);
+      x.why = shared_why;
+    }
+    if (x.why.find_first_not_of(" \t\r\n") == std::string::npos)
+      r.fail(field, fmt::format("scenario '{}', property {}: no reason recorded (expected {{status: {}, why: \"...\"}}, "
+                                "or a top-level why: for the one-word form)",
+                                scenario, prop, x.status == Expectation::Pass ? "pass" : "fail"));
+    out[prop] = x;
+  }
+  return out;
+}
+
+}  // namespace
+
+const char* toString(Role role) { return role == Role::Baseline ? "baseline" : "subject"; }
+const char* toString(Expectation expectation) { return expectation == Expectation::Fail ? "fail" : "pass"; }
+
 Scenario parseScenario(const std::string& yaml_text, const std::string& source,
                        const std::vector<std::string>& overrides) {
   YAML::Node root;
@@ -124,30 +174,15 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source,
   for (const auto& o : overrides) applyOverride(root, o, source);
   const Reader r(source);
   if (!root.IsMap()) r.fail("(top level)", "expected a mapping of scenario fields");
-  r.onlyKeys(root, "", {"name", "role", "expect", "model", "controller", "initial", "reference",
+  r.onlyKeys(root, "", {"name", "role", "expect", "why", "model", "controller", "initial", "reference",
                         "disturbances", "duration", "settle", "integrator"});
   Scenario sc;
   sc.source = source;
   sc.name = root["name"] ? r.text(root["name"], "name")
                          : std::filesystem::path(source).stem().string();
-  sc.role = r.choice(root, "role", "role", {"subject", "baseline"}, "subject");
-  if (const YAML::Node e = root["expect"]) {
-    if (!e.IsMap()) r.fail("expect", "expected a mapping of property: pass | fail");
-    static const std::set<std::string> known{"energy_bound", "lyapunov_identity", "stability_condition",
-                                             "skew_symmetry", "coriolis_consistency", "mass_matrix_pd",
-                                             "gain_positivity", "convergence", "integrator_agreement"};
-    for (const auto& kv : e) {
-      const std::string prop = kv.first.as<std::string>();
-      if (!known.count(prop)) {
-        std::string list;
-        for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
-        r.fail("expect." + prop, "unknown property (expected one of: " + list + ")");
-      }
-      const std::string v = r.text(kv.second, "expect." + prop);
-      if (v != "pass" && v != "fail") r.fail("expect." + prop, "'" + v + "', expected pass | fail");
-      sc.expect[prop] = v;
-    }
-  }
+  sc.role = r.choice(root, "role", "role", {"subject", "baseline"}, "subject") == "baseline" ? Role::Baseline
+                                                                                          : Role::Subject;
+  sc.expect = parseExpect(root, r, sc.name);
 
   // --- model ---
   const YAML::Node model = root["model"];

@@ -51,11 +51,24 @@ struct SettleSpec {
   SettleRelativeTo relative_to = SettleRelativeTo::Reference;
 };
 
+// A subject decides the verdicts; a baseline is run and shown for comparison only.
+enum class Role { Subject, Baseline };
+// What a property of a subject is expected to come out as (the regression verdict's reference).
+enum class Expectation { Pass, Fail };
+const char* toString(Role role);                // "subject" | "baseline"
+const char* toString(Expectation expectation);  // "pass" | "fail"
+
+// One `expect` entry: the outcome recorded for a property, and why it is that.
+struct Expect {
+  Expectation status = Expectation::Pass;
+  std::string why;  // never empty for an entry of the file; empty for the default (pass)
+};
+
 struct Scenario {
   std::string source;  // the file, for messages and provenance
   std::string name;
-  std::string role = "subject";              // subject | baseline
-  std::map<std::string, std::string> expect;  // property id -> "pass" | "fail"
+  Role role = Role::Subject;
+  std::map<std::string, Expect> expect;  // property id -> expectation; absent: pass
   // model
   std::string urdf;  // resolved path
   std::string base = "torso_2_link";

@@ -6,7 +6,8 @@ function(ecpd_test name)
   target_link_libraries(${name} PRIVATE ecpd_verification ecpd_model GTest::gtest_main fmt::fmt
                                         nlohmann_json::nlohmann_json)
   target_compile_definitions(${name} PRIVATE
-    ECPD_BINARY="$<TARGET_FILE:ecpd>" ECPD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+    ECPD_BINARY="$<TARGET_FILE:ecpd>" ECPD_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    ECPD_ARTEFACT_DIR="${CMAKE_BINARY_DIR}/test-artefacts")  # screenshots and rendered pages the tests keep
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
@@ -38,7 +39,8 @@ add_dependencies(test_report ecpd)
 ecpd_test(test_bad_input)
 add_dependencies(test_bad_input ecpd)
 ecpd_test(test_tuning)
-target_link_libraries(test_tuning PRIVATE ecpd_scenario_tuning yaml-cpp)
+target_link_libraries(test_tuning PRIVATE ecpd_scenario_tuning ecpd_reports yaml-cpp)
 add_dependencies(test_tuning ecpd)
 ecpd_test(test_thesis_campaign)
 add_dependencies(test_thesis_campaign ecpd)
+target_link_libraries(test_thesis_campaign PRIVATE ecpd_reports)

@@ -14,7 +14,11 @@
 #include <sstream>
 
 #include "common/errors.h"
+#include "reports/browser.h"
+#include "reports/html.h"
 #include "reports/numeric_csv.h"
+#include "reports/plots.h"
+#include "tests/browser_check.h"
 #include "reports/verification_output.h"
 #include "reports/verification_report.h"
 #include "verification/campaign.h"
@@ -33,8 +37,8 @@ std::string slurp(const fs::path& p) {
 
 void spit(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
 
-int ecpdReport(const fs::path& dir) {
-  const std::string cmd = fmt::format("{} report {} >/dev/null 2>&1", ECPD_BINARY, dir.string());
+int ecpdReport(const fs::path& dir, const std::string& flags = "") {
+  const std::string cmd = fmt::format("{} report {} {} >/dev/null 2>&1", ECPD_BINARY, dir.string(), flags);
   const int status = std::system(cmd.c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
 }
@@ -309,6 +313,190 @@ TEST_F(ReportFromFiles, AMissingOrMistypedFieldIsNamed) {
   v = json_;
   v["scenarios"][1]["integrator"].erase("rtol");
   EXPECT_EQ(why(v), "DIR/verification.json: scenarios[1].integrator.rtol: missing, expected a number");
+}
+
+
+// A verification.json in which the first property of the subject scenario fails as recorded
+// (an accepted deviation, with a reason that holds markup) and the second fails unrecorded.
+nlohmann::json withDeviations(nlohmann::json v) {
+  for (auto& p : v["properties"])
+    if (p["scenario"] == "adaptive" && p["id"] == "energy_bound") {
+      p["status"] = "fail";
+      p["expected"] = "fail";
+      p["why"] = "the <push> is too strong & recorded";
+    } else if (p["scenario"] == "adaptive" && p["id"] == "convergence") {
+      p["status"] = "fail";
+    }
+  v["verdict"] = "fail";
+  v["requirements_verdict"] = "violated";
+  return v;
+}
+
+TEST_F(ReportFromFiles, TheFirstScreenAnswersTheReviewerInOrder) {
+  EXPECT_EQ(json_["requirements_verdict"], outcome_->requirements == verification::RequirementsVerdict::Held ? "held" : "violated");
+  const std::string html = verdictHtml(withDeviations(json_), "");
+  const std::vector<std::string> order{"Requirements: <b>violated</b>", "<h2>Requirements per subject scenario</h2>",
+                                       "<h2>Accepted deviations</h2>", "<h2>Regression verdict: <span class=\"fail\">fail</span></h2>",
+                                       "<h2>Scenario × property</h2>", "<h2>Evidence: every property of every scenario</h2>",
+                                       "<h2>Provenance</h2>"};
+  std::size_t last = 0;
+  for (const auto& marker : order) {
+    const std::size_t at = html.find(marker);
+    ASSERT_NE(at, std::string::npos) << marker;
+    EXPECT_GT(at, last) << marker;
+    last = at;
+  }
+  // The accepted deviation with its reason, escaped; the unrecorded failure listed as such.
+  EXPECT_NE(html.find("<tr class=\"accepted\"><td>adaptive</td><td>energy_bound</td>"), std::string::npos);
+  EXPECT_NE(html.find("the &lt;push&gt; is too strong &amp; recorded"), std::string::npos);
+  EXPECT_EQ(html.find("<push>"), std::string::npos);
+  EXPECT_NE(html.find("<li>adaptive <code>convergence</code> is fail where pass is recorded</li>"), std::string::npos);
+  // Only subject scenarios have a requirements row; the energy cell compares peak L with L_lim.
+  const std::size_t table = html.find("<table class=\"requirements\">"), end = html.find("</table>", table);
+  const std::string requirements = html.substr(table, end - table);
+  EXPECT_NE(requirements.find("<tr><td>adaptive</td>"), std::string::npos);
+  EXPECT_EQ(requirements.find("pd-baseline"), std::string::npos);
+  const auto& energy = json_["properties"][0];
+  ASSERT_EQ(energy["id"], "energy_bound");
+  const double peak = energy["value"].get<double>(), limit = energy["limit"].get<double>();
+  EXPECT_NE(requirements.find(fmt::format("{:.4g} J {} {:.4g} J", peak, peak <= limit ? "≤" : "&gt;", limit)), std::string::npos)
+      << requirements;
+  EXPECT_NE(requirements.find(fmt::format("<td class=\"num\">{:+.4f}</td>", limit - peak)), std::string::npos);  // the margin
+  EXPECT_NE(requirements.find("(recorded: accepted deviation)"), std::string::npos);
+  // The matrix colours each cell by its outcome.
+  EXPECT_NE(html.find("<td class=\"accepted\">fail*</td>"), std::string::npos);
+  EXPECT_NE(html.find("<td class=\"fail\">fail</td>"), std::string::npos);
+  EXPECT_NE(html.find("<td class=\"baseline\">"), std::string::npos);
+  EXPECT_EQ(unbalancedTags(html), "");
+  // Negative twin: the run as it is has no recorded failure and says so.
+  EXPECT_NE(html_.find("<p>None: no property of a subject scenario is recorded as failing.</p>"), std::string::npos);
+  EXPECT_EQ(html.find("<p>None: no property"), std::string::npos);
+}
+
+TEST_F(ReportFromFiles, LinksTheFullResolutionFilesOfEachScenario) {
+  for (const char* file : {"trace.csv", "budget.csv", "summary.json"}) {
+    EXPECT_NE(html_.find(fmt::format("<a href=\"adaptive/{}\">", file)), std::string::npos) << file;
+    EXPECT_TRUE(fs::exists(dir_ / "adaptive" / file));
+  }
+  EXPECT_EQ(urlSegment("a b/../c?#"), "a%20b%2F..%2Fc%3F%23");
+  EXPECT_EQ(urlSegment(".."), "%2E%2E");
+  EXPECT_EQ(urlSegment("sim-pd_15N.v2"), "sim-pd_15N.v2");
+}
+
+TEST_F(ReportFromFiles, EveryPanelHasABoxInChromiumThatScalesWithThePage) {
+  std::string error;
+  const std::vector<testing_support::Box> wide = testing_support::renderedPanelBoxes(dir_ / "report.html", &error, 1400);
+  ASSERT_EQ(wide.size(), 6u * outcome_->scenarios.size()) << error;
+  EXPECT_EQ(testing_support::emptyBoxes(wide), 0u);
+  // One panel a row on a narrow page: the panel follows the page's width, keeping its aspect.
+  const std::vector<testing_support::Box> narrow = testing_support::renderedPanelBoxes(dir_ / "report.html", &error, 700);
+  const std::vector<testing_support::Box> medium = testing_support::renderedPanelBoxes(dir_ / "report.html", &error, 850);
+  ASSERT_EQ(narrow.size(), wide.size()) << error;
+  ASSERT_EQ(medium.size(), wide.size()) << error;
+  EXPECT_EQ(testing_support::emptyBoxes(narrow), 0u);
+  EXPECT_GT(medium[0].width - narrow[0].width, 100.0);  // 150 px more page, as much more panel
+  EXPECT_NEAR(narrow[0].height / narrow[0].width, 300.0 / 640.0, 0.02);
+  EXPECT_NEAR(wide[0].height / wide[0].width, 300.0 / 640.0, 0.02);
+  EXPECT_TRUE(testing_support::screenshot(dir_ / "report.html", testing_support::artefactDir() / "verification-report.png"));
+  // Negative twin: main's layout (a viewBox-only SVG in a flex item that shrinks to its
+  // content) renders at 0 × 0, and the check says so.
+  const fs::path old = root_ / "old-layout.html";
+  spit(old, "<!DOCTYPE html><html><head><style>.panels{display:flex;flex-wrap:wrap} .panel{margin:4px}</style></head>"
+            "<body><div class=\"panels\"><div class=\"panel\"><svg viewBox=\"0 0 640 300\"><rect width=\"640\" "
+            "height=\"300\" fill=\"red\"/></svg></div></div></body></html>");
+  const std::vector<testing_support::Box> broken = testing_support::renderedPanelBoxes(old, &error);
+  ASSERT_EQ(broken.size(), 1u) << error;
+  EXPECT_EQ(testing_support::emptyBoxes(broken), 1u) << broken[0].width << " x " << broken[0].height;
+}
+
+TEST_F(ReportFromFiles, PdfFirstPageCarriesTheVerdicts) {
+  const fs::path dir = copyOfOutput("pdf");
+  ASSERT_EQ(ecpdReport(dir, "--pdf"), 0);
+  ASSERT_TRUE(fs::exists(dir / "report.pdf"));
+  EXPECT_EQ(slurp(dir / "report.html"), html_);  // the page is the same with or without --pdf
+  const double ink = testing_support::inkOnFirstPage(dir / "report.pdf", testing_support::artefactDir() / "verification-report-page1.png");
+  EXPECT_GT(ink, 0.005);
+  const std::string text = testing_support::textOfFirstPage(dir / "report.pdf");
+  EXPECT_NE(text.find("Requirements:"), std::string::npos) << text;
+  EXPECT_NE(text.find("Regression verdict"), std::string::npos) << text;
+  EXPECT_EQ(text.find("Evidence: every property"), std::string::npos);  // the evidence starts a later page
+  // Negative twin: a blank page's PDF has no ink.
+  spit(dir / "blank.html", "<!DOCTYPE html><html><body></body></html>");
+  printToPdf((dir / "blank.html").string(), (dir / "blank.pdf").string());
+  EXPECT_LT(testing_support::inkOnFirstPage(dir / "blank.pdf"), 1e-4);
+}
+
+TEST_F(ReportFromFiles, VerifyShowsProgressOnStderrOnlyAndQuietSilencesIt) {
+  auto verify = [&](const std::string& flags, std::string& out, std::string& err) {
+    const std::string cmd = fmt::format("{} verify {} --out {} {} >{} 2>{}", ECPD_BINARY, (root_ / "campaign.yaml").string(),
+                                        (root_ / "progress").string(), flags, (root_ / "stdout").string(),
+                                        (root_ / "stderr").string());
+    const int status = std::system(cmd.c_str());
+    out = slurp(root_ / "stdout");
+    err = slurp(root_ / "stderr");
+    return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+  };
+  std::string out, err;
+  ASSERT_EQ(verify("", out, err), 0) << err;
+  // Not a terminal: one line per finished scenario, the last one 2/2.
+  EXPECT_NE(err.find("[verify report-probe] 2/2 "), std::string::npos) << err;
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 2) << err;
+  EXPECT_EQ(out.find("[verify"), std::string::npos) << out;
+  EXPECT_NE(out.find("report-probe: requirements "), std::string::npos) << out;
+  ASSERT_EQ(verify("--quiet", out, err), 0);
+  EXPECT_EQ(err, "");
+}
+
+// M4 per pixel column: the first, lowest, highest and last sample of each column are drawn.
+TEST(DrawnSamples, KeepEveryColumnsExtremesAndFarFewerSamples) {
+  const std::size_t n = 12001;
+  std::vector<double> x(n), y(n);
+  std::uint64_t state = 42;
+  for (std::size_t i = 0; i < n; ++i) {
+    x[i] = 1e-3 * static_cast<double>(i);
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    y[i] = std::sin(x[i]) + 0.01 * static_cast<double>(state >> 40) / static_cast<double>(1ULL << 24);
+  }
+  y[7777] = 3.0;   // a one-sample spike
+  y[2222] = -2.0;  // and a dip
+  const int columns = 384;
+  // Every column's first, lowest, highest and last sample, by the definition.
+  auto missing = [&](const std::vector<std::size_t>& drawn) {
+    std::set<std::size_t> kept(drawn.begin(), drawn.end());
+    std::size_t absent = 0;
+    for (std::size_t i = 0; i < n;) {
+      const long c = static_cast<long>(std::min<double>(columns - 1, std::floor(x[i] / x.back() * columns)));
+      std::size_t first = i, lo = i, hi = i, last = i;
+      for (; i < n && static_cast<long>(std::min<double>(columns - 1, std::floor(x[i] / x.back() * columns))) == c; ++i) {
+        if (y[i] < y[lo]) lo = i;
+        if (y[i] > y[hi]) hi = i;
+        last = i;
+      }
+      absent += !kept.count(first) + !kept.count(lo) + !kept.count(hi) + !kept.count(last);
+    }
+    return absent;
+  };
+  const std::vector<std::size_t> m4 = drawnSamples(x, y, columns, 225, -2.5, 3.5, 0.0);
+  EXPECT_EQ(missing(m4), 0u);
+  EXPECT_LE(m4.size(), 4u * columns);
+  // Negative twin: every tenth sample (main's stride) misses extremes, the spike among them.
+  std::vector<std::size_t> stride;
+  for (std::size_t i = 0; i < n; i += 10) stride.push_back(i);
+  EXPECT_GT(missing(stride), 0u);
+  EXPECT_FALSE(std::binary_search(stride.begin(), stride.end(), 7777u));
+  // Thinned (0.25 px): fewer samples still, the spike, the dip and the ends kept.
+  const std::vector<std::size_t> thin = drawnSamples(x, y, columns, 225, -2.5, 3.5);
+  EXPECT_LT(thin.size(), m4.size());
+  for (std::size_t i : {std::size_t{0}, std::size_t{2222}, std::size_t{7777}, n - 1})
+    EXPECT_TRUE(std::binary_search(thin.begin(), thin.end(), i)) << i;
+  // A straight line is two samples; a non-finite sample is kept and breaks the line.
+  std::vector<double> line(n);
+  for (std::size_t i = 0; i < n; ++i) line[i] = 2.0 * x[i];
+  EXPECT_EQ(drawnSamples(x, line, columns, 225, 0, 24).size(), 2u);
+  line[5000] = NAN;
+  const std::vector<std::size_t> broken = drawnSamples(x, line, columns, 225, 0, 24);
+  EXPECT_TRUE(std::binary_search(broken.begin(), broken.end(), 5000u));
+  EXPECT_EQ(broken.size(), 5u);  // the ends, the NaN and the samples either side of it
 }
 
 TEST(NumericCsv, ReadsColumnsByNameAndNamesTheLineOfAMalformedRow) {

@@ -9,6 +9,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "tests/browser_check.h"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -36,10 +38,30 @@ TEST(ThesisCampaign, PassesAsRecordedAndReportsFindingsAndClaims) {
   ASSERT_EQ(run("verify --out " + out.string()), 0);
   const nlohmann::json v = nlohmann::json::parse(slurp(out / "verification.json"));
   EXPECT_EQ(v["verdict"], "pass");
+  // The requirements verdict is the reviewer's: the energy limit fails on subject scenarios
+  // (recorded, with reasons), so it is violated while the regression verdict passes.
+  EXPECT_EQ(v["requirements_verdict"], "violated");
+  std::size_t accepted = 0;
+  for (const auto& p : v["properties"]) {
+    if (p["expected"] == "fail") {
+      EXPECT_FALSE(p["why"].get<std::string>().empty()) << p["scenario"] << " " << p["id"];
+      accepted += p["status"] == "fail";
+    }
+  }
+  EXPECT_GT(accepted, 0u);
   const std::size_t scenarios = v["scenarios"].size();
   EXPECT_EQ(scenarios, 23u);
   const std::string html = slurp(out / "report.html");
   EXPECT_EQ(count(html, "<svg"), 6 * scenarios);
+  EXPECT_LE(html.size(), 1500000u);  // decimated for drawing (issue 12: ≤ 1.5 MB)
+  EXPECT_NE(html.find("Requirements: <b>violated</b>"), std::string::npos);
+  // Every panel has a box in Chromium; a screenshot of the top of the page is kept.
+  std::string error;
+  const auto boxes = ecpd::testing_support::renderedPanelBoxes(out / "report.html", &error);
+  EXPECT_EQ(boxes.size(), 6 * scenarios) << error;
+  EXPECT_EQ(ecpd::testing_support::emptyBoxes(boxes), 0u);
+  EXPECT_TRUE(ecpd::testing_support::screenshot(out / "report.html",
+                                                ecpd::testing_support::artefactDir() / "thesis-campaign-report.png"));
 
   // The findings are computed: Algorithm 1 with s < 0 raises the gains on the probe scenario,
   // and L_ctrl departs from L at the reference step (with energy_feedback: previous).

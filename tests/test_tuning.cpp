@@ -15,6 +15,7 @@
 #include "tuning/feasibility.h"
 #include "tuning/scenario_problem.h"
 #include "tuning/tuning_spec.h"
+#include "tests/browser_check.h"
 
 namespace ecpd::tuning {
 namespace {
@@ -153,8 +154,12 @@ TEST_F(Tuning, TunesBetaUnderTheLimitAndWritesAControllerBlockThatLoadsBack) {
   const std::string file = shortProblem("  beta: {lower: 0.05, upper: 0.76}\n", "limits: {max_iterations: 30}\n");
   const std::string out = (dir_ / "out").string();
   std::string err;
-  const int rc = ecpd("tune " + file + " --out " + out, &err);
+  const int rc = ecpd("tune " + file + " --out " + out + " --pdf", &err);
   ASSERT_TRUE(rc == 0 || rc == 1) << rc << ": " << err;  // Ipopt succeeded; the verdict decides 0 or 1
+  // Progress went to stderr, one line per step (not a terminal); --quiet silences it (below).
+  EXPECT_NE(err.find("[tune "), std::string::npos) << err;
+  EXPECT_NE(err.find("Ipopt iteration 0"), std::string::npos) << err;
+  EXPECT_NE(err.find("re-verified short-30N"), std::string::npos) << err;
   const nlohmann::json j = nlohmann::json::parse(slurp(out + "/tuning.json"));
   EXPECT_TRUE(j["ipopt"]["success"].get<bool>()) << j["ipopt"].dump();
   const auto& c = j["constraints"][0];
@@ -184,6 +189,16 @@ TEST_F(Tuning, TunesBetaUnderTheLimitAndWritesAControllerBlockThatLoadsBack) {
   const std::string html = slurp(out + "/report.html");
   EXPECT_NE(html.find("Energy margins"), std::string::npos);
   EXPECT_NE(html.find("<svg"), std::string::npos);
+  EXPECT_NE(html.find("requirements <b>"), std::string::npos);
+  // The page renders: every panel has a box in Chromium; its PDF's first page is not blank.
+  std::string error;
+  const auto boxes = testing_support::renderedPanelBoxes(out + "/report.html", &error);
+  EXPECT_EQ(boxes.size(), 2u + 2u * j["scenarios"].size()) << error;  // convergence (2), then 2 per scenario
+  EXPECT_EQ(testing_support::emptyBoxes(boxes), 0u);
+  EXPECT_TRUE(testing_support::screenshot(out + "/report.html", testing_support::artefactDir() / "tuning-report.png"));
+  EXPECT_GT(testing_support::inkOnFirstPage(out + "/report.pdf", testing_support::artefactDir() / "tuning-report-page1.png"),
+            0.005);
+  EXPECT_TRUE(fs::exists(out + "/verification/report.pdf"));
   fs::remove(out + "/report.html");
   ASSERT_EQ(ecpd("report " + out, &err), 0) << err;
   EXPECT_EQ(slurp(out + "/report.html"), html);
@@ -195,7 +210,9 @@ TEST_F(Tuning, TunesBetaUnderTheLimitAndWritesAControllerBlockThatLoadsBack) {
 
   // The same inputs give the same tuning, bit for bit (the evaluations and the tuned block).
   const std::string again = (dir_ / "again").string();
-  ecpd("tune " + file + " --out " + again);
+  err.clear();
+  ecpd("tune " + file + " --out " + again + " --quiet", &err);
+  EXPECT_EQ(err.find("[tune "), std::string::npos) << err;
   EXPECT_EQ(slurp(out + "/tuned.yaml"), slurp(again + "/tuned.yaml"));
   const nlohmann::json k = nlohmann::json::parse(slurp(again + "/tuning.json"));
   EXPECT_EQ(j["evaluations"], k["evaluations"]);

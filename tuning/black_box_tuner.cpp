@@ -255,6 +255,7 @@ class TunerNlp : public Ipopt::TNLP {
     const double wall = secondsSince(t0_);
     history.push_back({iter, obj_value, inf_pr, wall});
     iteration_ = iter + 1;  // evaluations from now on serve the next iteration
+    if (options_.on_iteration) options_.on_iteration(iter, obj_value);
     if (wall > options_.max_wall_s) {
       wall_limit_hit = true;
       return false;  // Ipopt stops with User_Requested_Stop

@@ -6,6 +6,7 @@
 // nothing about Ipopt (the TNLP adapter lives in black_box_tuner.cpp) and nothing about the
 // rest of the project: scenario wiring is layered on top by implementing BlackBoxProblem.
 #include <cstddef>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -66,6 +67,9 @@ struct TunerOptions {
   // carry noise that keeps the optimality error from reaching a tight tol.
   double acceptable_tolerance = 0.0;
   int acceptable_iterations = 5;
+  // Called after each Ipopt iteration (iteration number, objective) on the tuner's thread:
+  // progress. Optional.
+  std::function<void(int, double)> on_iteration;
 };
 
 // One evaluated point (all cases). objective is NaN and constraints empty if it failed.

@@ -21,7 +21,12 @@ std::vector<simulation::RunResult> runAll(const std::vector<simulation::Scenario
 
 }  // namespace
 
-TuneOutcome runTuning(const TuningSpec& spec, unsigned threads) {
+std::size_t progressSteps(const TuningSpec& spec) {
+  // The start point, Ipopt's iterations (0 to max_iterations), the re-verification's scenarios.
+  return 1 + static_cast<std::size_t>(spec.max_iterations + 1) + spec.training.size() + spec.validation.size();
+}
+
+TuneOutcome runTuning(const TuningSpec& spec, unsigned threads, const std::function<void(const std::string&)>& step) {
   const auto wall_start = std::chrono::steady_clock::now();
   TuneOutcome out;
   std::vector<bool> reachable;
@@ -39,6 +44,7 @@ TuneOutcome runTuning(const TuningSpec& spec, unsigned threads) {
   for (const auto& sc : all) before_scenarios.push_back(withParameters(sc, spec, x0));
   const std::vector<simulation::RunResult> before = runAll(before_scenarios, threads);
   out.simulations += before.size();
+  if (step) step("the start point's runs");
   std::vector<std::vector<double>> at_start;
   for (std::size_t k = 0; k < spec.training.size(); ++k)
     at_start.push_back(measuresOf(before_scenarios[k], before[k], spec.smooth_max_sharpness));
@@ -64,6 +70,7 @@ TuneOutcome runTuning(const TuningSpec& spec, unsigned threads) {
   options.acceptable_tolerance = 1e-2;  // the gradients' noise floor (see function_relative_error)
   options.acceptable_iterations = 4;
   options.constraint_tolerance = 1e-4 * spec.training.front().controller.law.energy_limit;
+  if (step) options.on_iteration = [&](int k, double f) { step(fmt::format("Ipopt iteration {} (objective {:.6g})", k, f)); };
   out.result = tune(problem, out.parameters, out.constraints, options);
   out.simulations += out.result.case_evaluations;
   out.optimizer_succeeded = out.result.success;
@@ -73,7 +80,8 @@ TuneOutcome runTuning(const TuningSpec& spec, unsigned threads) {
   out.campaign.name = spec.name + " (tuned)";
   out.campaign.source = spec.source;
   for (const auto& sc : all) out.campaign.scenarios.push_back(withParameters(sc, spec, out.tuned));
-  out.verification = verification::runCampaign(out.campaign, threads);
+  out.verification = verification::runCampaign(
+      out.campaign, threads, [&](const std::string& name) { if (step) step("re-verified " + name); });
   out.simulations += 2 * out.campaign.scenarios.size();  // each run and its integrator_agreement twin
   for (std::size_t k = 0; k < all.size(); ++k) {
     ScenarioComparison c;

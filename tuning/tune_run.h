@@ -1,6 +1,7 @@
 #pragma once
 // `ecpd tune`: feasibility first, then Ipopt over the tuning file's parameters, then the tuned
 // parameters re-verified on the training and the held-out validation scenarios.
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,11 @@ struct TuneOutcome {
 };
 
 // Throws InputError for inputs the model rejects; every optimizer outcome is in the result.
-TuneOutcome runTuning(const TuningSpec& spec, unsigned threads = 0);
+// `step`, when given, is called as each stage ends (the start point's runs, each Ipopt
+// iteration, each re-verified scenario) with what it was: progress. The number of steps is
+// at most progressSteps(spec).
+TuneOutcome runTuning(const TuningSpec& spec, unsigned threads = 0,
+                      const std::function<void(const std::string&)>& step = {});
+std::size_t progressSteps(const TuningSpec& spec);
 
 }  // namespace ecpd::tuning

@@ -151,14 +151,26 @@ ScenarioOutcome runOne(const simulation::Scenario& sc, double agreement) {
                   integratorAgreement(sc, o.run, agreement)};
   for (const auto& p : o.properties) {
     const auto e = sc.expect.find(p.id);
-    o.expected.push_back(e == sc.expect.end() ? "pass" : e->second);
+    o.expected.push_back(e == sc.expect.end() ? simulation::Expect{} : e->second);
   }
   return o;
 }
 
 }  // namespace
 
-CampaignOutcome runCampaign(const Campaign& campaign, unsigned threads) {
+const char* toString(Verdict verdict) { return verdict == Verdict::Pass ? "pass" : "fail"; }
+const char* toString(RequirementsVerdict verdict) { return verdict == RequirementsVerdict::Held ? "held" : "violated"; }
+
+bool isRequirement(const std::string& id) {
+  return id == "energy_bound" || id == "stability_condition" || id == "contact_energy";
+}
+
+bool asExpected(const PropertyResult& property, const simulation::Expect& expected) {
+  return property.pass == (expected.status == simulation::Expectation::Pass);
+}
+
+CampaignOutcome runCampaign(const Campaign& campaign, unsigned threads,
+                            const std::function<void(const std::string&)>& finished) {
   double agreement = 1e-4;
   if (auto it = campaign.thresholds.find("integrator_agreement"); it != campaign.thresholds.end())
     if (auto v = it->second.find("tolerance_rad"); v != it->second.end()) agreement = v->second;
@@ -167,17 +179,21 @@ CampaignOutcome runCampaign(const Campaign& campaign, unsigned threads) {
   // the scheduling.
   std::vector<ScenarioOutcome> outcomes(campaign.scenarios.size());
   parallelFor(outcomes.size(), threads,
-              [&](std::size_t i) { outcomes[i] = runOne(campaign.scenarios[i], agreement); });  // first failure rethrown
+              [&](std::size_t i) {
+                outcomes[i] = runOne(campaign.scenarios[i], agreement);
+                if (finished) finished(campaign.scenarios[i].name);
+              });  // first failure rethrown
 
   CampaignOutcome out;
-  out.verdict = "pass";
   for (auto& o : outcomes) {
     if (!o.run.summary.failure.empty()) out.numerical_failure = true;
-    for (std::size_t i = 0; i < o.properties.size(); ++i)
-      if (o.scenario.role == "subject" && (o.properties[i].pass ? "pass" : "fail") != o.expected[i])
-        out.verdict = "fail";
-    out.scenarios.push_back(std::move(o));
+    if (o.scenario.role != simulation::Role::Subject) continue;
+    for (std::size_t i = 0; i < o.properties.size(); ++i) {
+      if (!asExpected(o.properties[i], o.expected[i])) out.verdict = Verdict::Fail;
+      if (isRequirement(o.properties[i].id) && !o.properties[i].pass) out.requirements = RequirementsVerdict::Violated;
+    }
   }
+  for (auto& o : outcomes) out.scenarios.push_back(std::move(o));
   out.findings = computeFindings(out.scenarios);
   out.claims = checkClaims(campaign.claims, out.scenarios);
   return out;

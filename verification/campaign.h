@@ -2,6 +2,7 @@
 // A campaign (CONTRACT.md): scenarios, each a subject (decides the verdict) or a baseline
 // (shown for comparison), every property computed on each, and the verdict: pass when every
 // property of every subject comes out as its scenario's `expect` says (pass by default).
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -27,15 +28,31 @@ struct Campaign {
 // `overrides` (--set) apply to every scenario. Throws InputError naming the file and field.
 Campaign loadCampaign(const std::string& path, const std::vector<std::string>& overrides = {});
 
+// The regression verdict: every property of every subject as its `expect` records.
+enum class Verdict { Pass, Fail };
+// The requirements verdict: energy_bound, stability_condition and contact_energy (where
+// computed) pass on every subject scenario, whatever `expect` says.
+enum class RequirementsVerdict { Held, Violated };
+const char* toString(Verdict verdict);               // "pass" | "fail"
+const char* toString(RequirementsVerdict verdict);   // "held" | "violated"
+
+// The property ids the requirements verdict is made of.
+bool isRequirement(const std::string& property_id);
+
+// Whether a property came out as its expectation records: the one test both the verdict and
+// the command line's list of surprises use.
+bool asExpected(const PropertyResult& property, const simulation::Expect& expected);
+
 struct ScenarioOutcome {
   simulation::Scenario scenario;
   simulation::RunResult run;
   std::vector<PropertyResult> properties;
-  std::vector<std::string> expected;  // per property: "pass" | "fail"
+  std::vector<simulation::Expect> expected;  // per property (pass with no reason where `expect` is silent)
 };
 
 struct CampaignOutcome {
-  std::string verdict;  // pass | fail
+  Verdict verdict = Verdict::Pass;
+  RequirementsVerdict requirements = RequirementsVerdict::Held;
   std::vector<ScenarioOutcome> scenarios;
   bool numerical_failure = false;  // some integrator gave up (exit 3)
   std::vector<Finding> findings;   // computed observations on the law (findings.h)
@@ -46,7 +63,9 @@ struct CampaignOutcome {
 // independent integration for integrator_agreement (rk4 at the control rate for sampled
 // control, cvode-adams for the continuous-time law, arkode-erk when the run itself is rk4).
 // Scenarios run in parallel on `threads` threads (0 = one per core); the outcome is the same
-// whatever the number.
-CampaignOutcome runCampaign(const Campaign& campaign, unsigned threads = 0);
+// whatever the number. `finished`, when given, is called once per scenario as it ends (from
+// the thread that ran it, possibly several at once) with the scenario's name: progress.
+CampaignOutcome runCampaign(const Campaign& campaign, unsigned threads = 0,
+                            const std::function<void(const std::string&)>& finished = {});
 
 }  // namespace ecpd::verification
