@@ -38,7 +38,7 @@ inline std::string urlSegment(const std::string& s) {
 
 // What the panels draw of a series (plots.h, drawnSamples), in words for the page.
 inline constexpr const char* kDecimationNote =
-    "per pixel column the first, lowest, highest and last sample, thinned where a run is straight to 0.25 px";
+    "per pixel column the first, lowest, highest and last sample, thinned where a run is straight to 0.5 px";
 
 // The reports' style sheet: panels scale with the page (each SVG has an explicit size and is
 // drawn at the width of its grid cell); colours print; printed, each section starts a page
@@ -57,7 +57,7 @@ inline constexpr const char* kReportStyle =
     ".banner.held{background:#d3f0d3;border-color:#282} .banner.violated{background:#f5a9a9;border-color:#b22}\n"
     "table.matrix td{text-align:center;font-size:12px} table.matrix td:first-child{text-align:left}\n"
     ".legend span{padding:2px 6px;margin-right:6px;font-size:12px}\n"
-    ".panels{display:grid;grid-template-columns:repeat(auto-fill,minmax(420px,1fr));gap:8px}\n"
+    ".panels{display:grid;grid-template-columns:repeat(auto-fill,minmax(560px,1fr));gap:8px}\n"
     ".panel{min-width:0} .panel svg{display:block;width:100%;height:auto}\n"
     "@page{size:A4 landscape;margin:12mm}\n"
     "@media print{body{margin:0} td,th{font-size:9px;padding:2px 3px} .panels{grid-template-columns:repeat(2,1fr)}"

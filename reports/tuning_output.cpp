@@ -267,7 +267,7 @@ std::string tuningReportFromDirectory(const std::string& dir) {
 <html lang="en"><head><meta charset="utf-8"><title>ecpd tuning: {name}</title>
 <style>{style}</style></head>
 <body><h1>ecpd tuning: {name}</h1>
-<p class="banner {requirements}">Tuned parameters, re-verified: requirements <b>{requirements}</b></p>
+<p class="banner {requirements_class}">Tuned parameters, re-verified: requirements <b>{requirements}</b></p>
 <p>The requirements (the energy limit and the stability condition on every training and validation scenario) with
 the tuned parameters; regression verdict of the re-verification (every property as its scenario records): <b>{verdict}</b>
 (<a href="verification/report.html">the re-verification's report</a>, each requirement per scenario).</p>
@@ -291,6 +291,8 @@ the end of the last push into the scenario's settle band.</p>
                      fmt::arg("verdict", escapeHtml(get<std::string>(j, "verdict", tuning_path, ""))),
                      fmt::arg("requirements", escapeHtml(get<std::string>(j, "requirements_verdict", tuning_path, ""))),
                      fmt::arg("style", kReportStyle),
+                     fmt::arg("requirements_class",
+                              get<std::string>(j, "requirements_verdict", tuning_path, "") == "held" ? "held" : "violated"),
                      fmt::arg("simulations", get<std::size_t>(j, "simulations", tuning_path, "")),
                      fmt::arg("wall", get<double>(j, "wall_s", tuning_path, "")), fmt::arg("params", params),
                      fmt::arg("obj_start", number(start_objective)), fmt::arg("obj_tuned", number(tuned_objective)),

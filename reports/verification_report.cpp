@@ -167,6 +167,8 @@ std::string verdictsSection(const Field& root) {
   const std::string requirements = root["requirements_verdict"].str();
   std::string html = fmt::format(
       "<section class=\"verdicts\">\n<p class=\"banner {0}\">Requirements: <b>{1}</b></p>\n"
+      "<p>Separately, the regression verdict (every property as the campaign records it): <b>{4}</b>, below after "
+      "the accepted deviations.</p>\n"
       "<p>The requirements are the energy limit (L = T + U never above L_lim) and the stability condition "
       "(the proportional gain never rises faster than the Lyapunov condition allows){2}, on every subject scenario. "
       "Convergence (back into the settle band) is shown beside them. Baselines are run for comparison and do not count.</p>\n"
@@ -175,7 +177,7 @@ std::string verdictsSection(const Field& root) {
       "<th>stability condition</th>{3}<th>convergence</th></tr>\n",
       requirements == "held" ? "held" : "violated", escapeHtml(requirements),
       contacts ? ", and the contact energy (½ μ v² at each contact point within its body region's limit)" : "",
-      contacts ? "<th>contact energy</th>" : "");
+      contacts ? "<th>contact energy</th>" : "", escapeHtml(root["verdict"].str()));
   for (const Field& sc : root["scenarios"].items()) {
     if (sc["role"].str() != "subject") continue;
     const std::string name = sc["name"].str();
