@@ -209,6 +209,12 @@ TEST_F(BadInput, VerifyRefusesABadCampaignBeforeRunning) {
                  "missing.yaml: cannot open the scenario file");
   EXPECT_FALSE(fs::exists(out + "/verification.json"));
   expectRejected("verify " + (dir_ / "absent.yaml").string(), "absent.yaml: cannot open the campaign file");
+  // An expectation without its reason is refused before anything runs, naming the scenario and
+  // the property; its twin with the reason runs (positive twin in test_campaign.cpp).
+  expectRejected("verify " + write("nowhy.yaml", "name: c\nscenarios:\n  - name: pushed\n    expect: {energy_bound: fail}\n"
+                                                 "    controller: {type: pd}\n    duration: 0.01\n") + " --out " + out,
+                 "scenarios[0]: expect.energy_bound: scenario 'pushed', property energy_bound: no reason recorded");
+  EXPECT_FALSE(fs::exists(out + "/verification.json"));
 }
 
 // `ecpd report DIR` reads only DIR's files; each bad one is one line naming it, and report.html
