@@ -16,6 +16,8 @@ packages=(
   gnuplot-nox           # the report's plots
   pybind11-dev python3-pybind11 python3-dev   # the Python module ecpd (python/), for /usr/bin/python3
   python3-numpy python3-pytest python3-matplotlib python3-pandas   # its tests and examples/
+  chromium              # --pdf (headless print-to-PDF) and the tests that render the reports
+  poppler-utils         # the tests that render report.pdf's first page (pdftoppm, pdftotext)
 )
 
 missing=()
