@@ -9,6 +9,8 @@
 #include "ecpd/version.h"
 #include "common/errors.h"
 #include "common/paths.h"
+#include "model/armature.h"
+#include "model/body_regions.h"
 #include "model/robot_model.h"
 #include "model/urdf_chain.h"
 #include "reports/atomic_file.h"
@@ -34,6 +36,11 @@ struct ModelArgs {
   std::string gravity = "0,0,-9.81";
   bool json = false;
   bool repair_inertia = false;
+  std::string armature;    // X or CSV, kg·m²
+  std::string srdf;
+  std::string contact;     // LINK[:x,y,z]
+  std::string direction;   // X,Y,Z
+  std::string body_model;  // the body-region table (default: the bundled one)
 };
 
 void addModelCommand(CLI::App& app, ModelArgs& args) {
@@ -50,6 +57,31 @@ void addModelCommand(CLI::App& app, ModelArgs& args) {
   cmd->add_flag("--json", args.json, "print JSON (joints, M, G, coriolis, C, ...)");
   cmd->add_flag("--repair-inertia", args.repair_inertia,
                 "replace an unphysical composite inertia by the nearest physical one");
+  cmd->add_option("--armature", args.armature,
+                  "reflected rotor inertia, kg·m²: one number (every joint) or one per joint, comma-separated "
+                  "(overrides --srdf)");
+  cmd->add_option("--srdf", args.srdf, "SRDF whose <rotor_params> give the armature (rotor inertia × gear ratio²)");
+  cmd->add_option("--contact", args.contact,
+                  "LINK[:x,y,z]: print the effective mass at that point of the link (m, link frame) and the "
+                  "permissible speed per ISO/TS 15066 body region");
+  cmd->add_option("--direction", args.direction,
+                  "X,Y,Z: the world direction of --contact's effective mass (default: the point's velocity at --qd)");
+  cmd->add_option("--body-model", args.body_model, "body-region table for --contact (default: the bundled one)");
+}
+
+// LINK[:x,y,z] of --contact.
+std::pair<std::string, Eigen::Vector3d> parseContactPoint(const std::string& text) {
+  using namespace ecpd;
+  const auto colon = text.find(':');
+  const std::string link = text.substr(0, colon);
+  if (link.empty()) throw InputError(fmt::format("--contact '{}': expected LINK or LINK:x,y,z", text));
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();
+  if (colon != std::string::npos) {
+    const Eigen::VectorXd p = apps::parseCsvVector(text.substr(colon + 1), "--contact (the point)");
+    if (p.size() != 3) throw InputError(fmt::format("--contact: the point has {} values, expected x,y,z (m)", p.size()));
+    point = p;
+  }
+  return {link, point};
 }
 
 int runModel(const ModelArgs& args) {
@@ -63,7 +95,15 @@ int runModel(const ModelArgs& args) {
     throw InputError(fmt::format("--gravity: {} values, expected 3 (x,y,z in m/s²)", g.size()));
   options.gravity = g;
   const std::string urdf = args.urdf.empty() ? bundledFile(kBundledUrdf) : args.urdf;
-  const auto robot = model::loadRobotModel(urdf, options);
+  model::Chain chain = model::loadUrdfChain(urdf, options);
+  if (!args.srdf.empty())
+    model::setArmature(chain, model::armatureFromRotorParams(model::loadSrdfRotorParams(args.srdf), chain, args.srdf),
+                       "--srdf");
+  if (!args.armature.empty()) {
+    const Eigen::VectorXd a = apps::parseCsvVector(args.armature, "--armature");
+    model::setArmature(chain, a.size() == 1 ? Eigen::VectorXd::Constant(chain.dof(), a[0]) : a, "--armature");
+  }
+  const auto robot = std::make_unique<model::RobotModel>(std::move(chain));
   const int n = robot->dof();
   const Eigen::VectorXd q = args.q.empty() ? Eigen::VectorXd::Zero(n)
                                            : apps::parseCsvVector(args.q, "--q");
@@ -71,6 +111,29 @@ int runModel(const ModelArgs& args) {
                                              : apps::parseCsvVector(args.qd, "--qd");
   robot->checkJointVector(q, "--q");
   robot->checkJointVector(qd, "--qd");
+  if (!args.contact.empty()) {
+    const auto [link, point] = parseContactPoint(args.contact);
+    robot->pointOnBody(link, point);  // an unknown link is refused here, by name
+    Eigen::Vector3d direction = robot->pointJacobian(q, link, point) * qd;
+    if (!args.direction.empty()) {
+      const Eigen::VectorXd d = apps::parseCsvVector(args.direction, "--direction");
+      if (d.size() != 3) throw InputError(fmt::format("--direction: {} values, expected X,Y,Z", d.size()));
+      direction = d;
+    }
+    if (!(direction.norm() > 0.0))
+      throw InputError(args.direction.empty()
+                           ? "--contact: the point does not move at --qd; give --direction X,Y,Z"
+                           : "--direction: the zero vector has no direction");
+    const model::BodyModel table =
+        model::loadBodyModel(args.body_model.empty() ? model::bundledBodyModelPath() : args.body_model);
+    if (args.json)
+      std::cout << reports::contactReportJson(*robot, q, link, point, direction, table).dump(2) << "\n";
+    else
+      std::cout << reports::contactReportText(*robot, q, link, point, direction, table);
+    return 0;
+  }
+  if (!args.direction.empty() || !args.body_model.empty())
+    throw InputError("--direction and --body-model go with --contact");
   if (args.json)
     std::cout << reports::modelReportJson(*robot, q, qd).dump(2) << "\n";
   else

@@ -4,6 +4,7 @@
 
 #include <stdexcept>
 
+#include "common/errors.h"
 #include "model/simbody_system.h"
 
 namespace ecpd::integrators {
@@ -117,6 +118,12 @@ class SimbodyIntegrator : public Integrator {
 
 std::unique_ptr<Integrator> makeSimbodyIntegrator(Method method, const model::RobotModel& plant,
                                                   OdeSystem& events, const Tolerances& tolerances) {
+  // Simbody's MultibodySystem has no armature: its integrators would drop it silently.
+  if (plant.hasArmature())
+    throw InputError(fmt::format("integrator.method: {} integrates Simbody's own system, which carries no "
+                                 "armature; with model.armature or model.srdf use cvode-bdf, cvode-adams, "
+                                 "arkode-erk or rk4",
+                                 toString(method)));
   return std::make_unique<SimbodyIntegrator>(method, plant, events, tolerances);
 }
 

@@ -43,6 +43,11 @@ struct ChainJoint {
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  // unit, in the joint (= child body) frame
   JointLimits limits;
   JointDynamics dynamics;
+  // Reflected rotor inertia (kg·m², or kg for a prismatic joint): the actuator's rotor seen
+  // through its gear, rotor_inertia × gear_ratio². It adds to M's diagonal only (the rotor's
+  // gyroscopic coupling is neglected, as Pinocchio, Drake and MuJoCo do). URDF has no such
+  // field: set from the scenario's model.armature / model.srdf (model/armature.h).
+  double armature = 0.0;
 };
 
 // A moving body: the joint's child link and every link rigidly attached to it (fixed joints,

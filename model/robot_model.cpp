@@ -4,6 +4,7 @@
 
 #include <Eigen/Cholesky>
 #include <cmath>
+#include <limits>
 
 #include "common/errors.h"
 #include "model/simbody_system.h"
@@ -112,6 +113,9 @@ RobotModel::Impl::Impl(const Chain& chain_)
     mass_.push_back(body.mass.mass);
     mass_times_com_.push_back(body.mass.mass * toVec3(body.mass.com));
   }
+  armature.resize(static_cast<int>(chain.joints.size()));
+  for (std::size_t k = 0; k < chain.joints.size(); ++k) armature[static_cast<int>(k)] = chain.joints[k].armature;
+  has_armature = (armature.array() != 0.0).any();
   SimTK::Force::Custom(forces, new AppliedForceElement(*this));
   system.setUseUniformBackground(true);
   state = system.realizeTopology();
@@ -219,6 +223,15 @@ const SimTK::Vector& RobotModel::Impl::accelerations(const Eigen::VectorXd& qd,
   const Eigen::VectorXd rhs =
       tau - biasTorquesOfSerialChain(screws, inertias, qd, toEigen3(gravity),
                                      forces.empty() ? std::vector<Motion>{} : external);
+  if (has_armature) {
+    // Simbody's articulated-body M⁻¹ knows nothing of the armature: solve (M + A) q̈ = rhs.
+    Eigen::MatrixXd M = massMatrixOfSerialChain(screws, inertias);
+    M.diagonal() += armature;
+    const Eigen::VectorXd qdd = M.llt().solve(rhs);
+    udot.resize(static_cast<int>(qdd.size()));
+    for (int i = 0; i < qdd.size(); ++i) udot[i] = qdd[i];
+    return udot;
+  }
   mobility_forces.resize(static_cast<int>(rhs.size()));
   for (int i = 0; i < rhs.size(); ++i) mobility_forces[i] = rhs[i];
   matter.multiplyByMInv(state, mobility_forces, udot);
@@ -226,6 +239,10 @@ const SimTK::Vector& RobotModel::Impl::accelerations(const Eigen::VectorXd& qd,
 }
 
 RobotModel::RobotModel(Chain chain) : chain_(std::move(chain)) {
+  for (const ChainJoint& j : chain_.joints)
+    if (!(std::isfinite(j.armature) && j.armature >= 0.0))
+      throw InputError(fmt::format("{}: joint '{}': armature {} kg·m², expected a finite number ≥ 0",
+                                   chain_.source, j.name, j.armature));
   try {
     impl_ = std::make_unique<Impl>(chain_);
   } catch (const std::exception& e) {
@@ -277,7 +294,29 @@ Eigen::MatrixXd RobotModel::massMatrix(const Eigen::VectorXd& q) const {
   Eigen::MatrixXd out(dof(), dof());
   for (int r = 0; r < dof(); ++r)
     for (int c = 0; c < dof(); ++c) out(r, c) = M(r, c);
+  out.diagonal() += impl_->armature;
   return out;
+}
+
+const Eigen::VectorXd& RobotModel::armature() const { return impl_->armature; }
+
+bool RobotModel::hasArmature() const { return impl_->has_armature; }
+
+double RobotModel::armatureEnergy(const Eigen::VectorXd& qd) const {
+  return 0.5 * qd.dot(impl_->armature.cwiseProduct(qd));
+}
+
+double RobotModel::effectiveMass(const Eigen::VectorXd& q, const std::string& link,
+                                 const Eigen::Vector3d& point_in_link,
+                                 const Eigen::Vector3d& direction) const {
+  if (!(direction.allFinite() && direction.norm() > 0.0))
+    throw InputError("the direction of the effective mass is the zero vector (or not finite)");
+  const Eigen::Vector3d u = direction.normalized();
+  const Eigen::VectorXd Jtu = pointJacobian(q, link, point_in_link).transpose() * u;
+  const Eigen::MatrixXd M = massMatrix(q);
+  // 1/m_R = uᵀ J M⁻¹ Jᵀ u; 0 where the point cannot move along u (infinite effective mass).
+  const double inverse = Jtu.dot(M.llt().solve(Jtu));
+  return inverse > 0.0 ? 1.0 / inverse : std::numeric_limits<double>::infinity();
 }
 
 Eigen::VectorXd RobotModel::gravity(const Eigen::VectorXd& q) const {
@@ -299,7 +338,7 @@ double RobotModel::kineticEnergy(const Eigen::VectorXd& q, const Eigen::VectorXd
   // for calcKineticEnergy (tests hold it to ½ q̇ᵀ M q̇ with Simbody's M).
   impl_->setPositionKinematics(q);
   impl_->spatialChain(impl_->screws, impl_->inertias);
-  return kineticEnergyOfSerialChain(impl_->screws, impl_->inertias, qd);
+  return kineticEnergyOfSerialChain(impl_->screws, impl_->inertias, qd) + armatureEnergy(qd);
 }
 
 void RobotModel::gravityAndKineticEnergy(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
@@ -310,7 +349,7 @@ void RobotModel::gravityAndKineticEnergy(const Eigen::VectorXd& q, const Eigen::
   impl_->spatialChain(impl_->screws, impl_->inertias);
   G = biasTorquesOfSerialChain(impl_->screws, impl_->inertias, Eigen::VectorXd::Zero(dof()),
                                toEigen3(impl_->gravity));
-  T = kineticEnergyOfSerialChain(impl_->screws, impl_->inertias, qd);
+  T = kineticEnergyOfSerialChain(impl_->screws, impl_->inertias, qd) + armatureEnergy(qd);
 }
 
 Eigen::VectorXd RobotModel::coriolis(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const {

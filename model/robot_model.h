@@ -30,6 +30,9 @@ class RobotModel : public Dynamics {
   const Chain& chain() const { return chain_; }
   int dof() const override { return chain_.dof(); }
 
+  // Every query includes the joints' armature A (ChainJoint::armature): M is Simbody's calcM
+  // + diag(A), T adds ½ Σ A_i q̇_i², forward dynamics solves with M + A. c, G and ∂M/∂q do not
+  // change (A is constant).
   // --- the Dynamics interface (M: Simbody's calcM; G: −Jᵀ(m g); T: spatial algebra) ---------
   Eigen::MatrixXd massMatrix(const Eigen::VectorXd& q) const override;
   Eigen::VectorXd gravity(const Eigen::VectorXd& q) const override;
@@ -69,6 +72,16 @@ class RobotModel : public Dynamics {
   // The point's world position (m).
   Eigen::Vector3d pointPosition(const Eigen::VectorXd& q, const std::string& link,
                                 const Eigen::Vector3d& point_in_link) const;
+
+  // The armature per joint (kg·m²), whether any is non-zero, and its kinetic energy ½ q̇ᵀ A q̇.
+  const Eigen::VectorXd& armature() const;
+  bool hasArmature() const;
+  double armatureEnergy(const Eigen::VectorXd& qd) const;
+  // The robot's effective mass at a point of a link along a world direction u (normalized
+  // here), m_R = 1/(uᵀ J M⁻¹ Jᵀ u) with M including the armature (kg; ISO/TS 15066 Annex A's
+  // m_R). Infinite where the point cannot move along u.
+  double effectiveMass(const Eigen::VectorXd& q, const std::string& link,
+                       const Eigen::Vector3d& point_in_link, const Eigen::Vector3d& direction) const;
 
   // Throws InputError unless v has dof() finite entries; `what` names it ("q", "qd").
   void checkJointVector(const Eigen::VectorXd& v, const char* what) const;

@@ -14,6 +14,8 @@ namespace ecpd::model {
 struct RobotModel::Impl {
   explicit Impl(const Chain& chain);
   const Chain& chain;
+  Eigen::VectorXd armature;  // per joint, kg·m² (Chain's ChainJoint::armature)
+  bool has_armature = false;  // some joint's armature is non-zero
 
   SimTK::MultibodySystem system;
   SimTK::SimbodyMatterSubsystem matter;
@@ -35,7 +37,9 @@ struct RobotModel::Impl {
   // the realized position kinematics (model/spatial.h).
   void spatialChain(std::vector<Motion>& screws, std::vector<SpatialInertia>& inertias) const;
   // q̈ = M⁻¹(τ − c(q, q̇) − G(q)) at the q set by setPositionKinematics(): the bias c + G by
-  // recursive Newton–Euler on Simbody's kinematics, then Simbody's articulated-body M⁻¹.
+  // recursive Newton–Euler on Simbody's kinematics, then Simbody's articulated-body M⁻¹ — or,
+  // when a joint has an armature A (which Simbody's system does not carry), (M + A)⁻¹ by a
+  // Cholesky solve of the composite-rigid-body M plus diag(A).
   const SimTK::Vector& accelerations(const Eigen::VectorXd& qd, const Eigen::VectorXd& tau,
                                      const std::vector<PointForce>& forces);
   // Point forces as spatial forces at the world origin on each body (after spatialChain).

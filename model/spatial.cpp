@@ -91,6 +91,19 @@ std::vector<Eigen::MatrixXd> massMatrixPartialsOfSerialChain(
   return dM;
 }
 
+Eigen::MatrixXd massMatrixOfSerialChain(const std::vector<Motion>& S,
+                                        const std::vector<SpatialInertia>& bodies) {
+  const int n = static_cast<int>(S.size());
+  Eigen::MatrixXd M(n, n);
+  SpatialInertia Ic = SpatialInertia::Zero();  // composite inertia of bodies j..n−1
+  for (int j = n - 1; j >= 0; --j) {
+    Ic += bodies[j];
+    const Motion F = Ic * S[j];
+    for (int i = 0; i <= j; ++i) M(i, j) = M(j, i) = S[i].dot(F);
+  }
+  return M;
+}
+
 Eigen::VectorXd biasTorquesOfSerialChain(const std::vector<Motion>& S,
                                          const std::vector<SpatialInertia>& bodies,
                                          const Eigen::VectorXd& qd,

@@ -30,6 +30,9 @@ Motion crossForce(const Motion& v, const Motion& f);
 //   ∂I^c_m/∂q_k = S_k×* I^c_l − I^c_l S_k×, l = max(m, k) (only bodies moved by joint k turn).
 std::vector<Eigen::MatrixXd> massMatrixPartialsOfSerialChain(
     const std::vector<Motion>& screws, const std::vector<SpatialInertia>& bodies);
+// M of the rigid bodies alone by the composite-rigid-body algorithm: M_ij = S_iᵀ I^c_max(i,j) S_j.
+Eigen::MatrixXd massMatrixOfSerialChain(const std::vector<Motion>& screws,
+                                        const std::vector<SpatialInertia>& bodies);
 
 // The bias torques c(q, q̇) + G(q) of a serial chain by the recursive Newton–Euler algorithm
 // (Featherstone §5.3) at q̈ = 0, with gravity as an acceleration of the base: outward,

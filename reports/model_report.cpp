@@ -39,6 +39,7 @@ nlohmann::json modelReportJson(const model::RobotModel& robot, const Eigen::Vect
   out["tip"] = chain.tip;
   out["gravity_m_s2"] = toJson(chain.gravity);
   out["joints"] = chain.jointNames();
+  out["armature"] = toJson(robot.armature());  // kg·m² per joint, in M's diagonal
   nlohmann::json joints = nlohmann::json::array();
   for (const auto& j : chain.joints)
     joints.push_back({{"name", j.name},
@@ -48,7 +49,8 @@ nlohmann::json modelReportJson(const model::RobotModel& robot, const Eigen::Vect
                       {"effort", limitJson(j.limits.effort)},
                       {"velocity", limitJson(j.limits.velocity)},
                       {"damping", j.dynamics.damping},
-                      {"friction", j.dynamics.friction}});
+                      {"friction", j.dynamics.friction},
+                      {"armature", j.armature}});
   out["joint_details"] = joints;
   nlohmann::json bodies = nlohmann::json::array();
   for (const auto& b : chain.bodies)
@@ -89,6 +91,10 @@ std::string modelReportText(const model::RobotModel& robot, const Eigen::VectorX
                      limitText(j.limits.upper), limitText(j.limits.effort),
                      limitText(j.limits.velocity), j.dynamics.damping, j.dynamics.friction);
   }
+  if (robot.hasArmature()) {
+    s += "\narmature (kg·m², added to M's diagonal)\n";
+    for (int i = 0; i < chain.dof(); ++i) s += fmt::format("  {:<24} {:>9.6g}\n", chain.joints[i].name, chain.joints[i].armature);
+  }
   s += "\nbodies (mass kg, links lumped)\n";
   for (const auto& b : chain.bodies) {
     std::string links;
@@ -111,6 +117,78 @@ std::string modelReportText(const model::RobotModel& robot, const Eigen::VectorX
   s += "M(q) (kg·m²)\n";
   const Eigen::MatrixXd M = robot.massMatrix(q);
   for (int r = 0; r < M.rows(); ++r) s += "  " + vec(M.row(r).transpose()) + "\n";
+  return s;
+}
+
+namespace {
+
+struct ContactSpeeds {
+  double robot_mass_kg = 0.0;
+  Eigen::Vector3d u = Eigen::Vector3d::Zero();
+  struct Row {
+    const model::BodyRegion* region;
+    model::ContactType contact;
+    double reduced_mass_kg, speed_m_s, energy_limit_J;
+  };
+  std::vector<Row> rows;
+};
+
+ContactSpeeds contactSpeeds(const model::RobotModel& robot, const Eigen::VectorXd& q, const std::string& link,
+                            const Eigen::Vector3d& point, const Eigen::Vector3d& direction,
+                            const model::BodyModel& table) {
+  ContactSpeeds out;
+  out.u = direction.normalized();
+  out.robot_mass_kg = robot.effectiveMass(q, link, point, direction);
+  for (const auto& region : table.regions) {
+    const model::ContactType type =
+        region.transient_allowed ? model::ContactType::Transient : model::ContactType::QuasiStatic;
+    out.rows.push_back({&region, type, region.reducedMass(out.robot_mass_kg),
+                        region.permissibleSpeed(type, out.robot_mass_kg), region.energyLimit(type)});
+  }
+  return out;
+}
+
+}  // namespace
+
+nlohmann::json contactReportJson(const model::RobotModel& robot, const Eigen::VectorXd& q, const std::string& link,
+                                 const Eigen::Vector3d& point, const Eigen::Vector3d& direction,
+                                 const model::BodyModel& table) {
+  const ContactSpeeds c = contactSpeeds(robot, q, link, point, direction, table);
+  nlohmann::json out;
+  out["effective_mass_kg"] = limitJson(c.robot_mass_kg);
+  nlohmann::json speeds = nlohmann::json::object(), contact = nlohmann::json::object();
+  for (const auto& row : c.rows) {
+    speeds[row.region->name] = row.speed_m_s;
+    contact[row.region->name] = model::toString(row.contact);
+  }
+  out["permissible_speed_m_s"] = speeds;
+  out["contact_by_region"] = contact;  // the contact type each speed is for
+  out["link"] = link;
+  out["point_m"] = toJson(point);
+  out["direction"] = toJson(c.u);
+  out["q"] = toJson(q);
+  out["armature"] = toJson(robot.armature());
+  out["body_model"] = table.source;
+  return out;
+}
+
+std::string contactReportText(const model::RobotModel& robot, const Eigen::VectorXd& q, const std::string& link,
+                              const Eigen::Vector3d& point, const Eigen::Vector3d& direction,
+                              const model::BodyModel& table) {
+  const ContactSpeeds c = contactSpeeds(robot, q, link, point, direction, table);
+  std::string s;
+  s += fmt::format("contact {} at [{:g}, {:g}, {:g}] m (link frame), direction [{:.4g}, {:.4g}, {:.4g}] (world)\n",
+                   link, point.x(), point.y(), point.z(), c.u.x(), c.u.y(), c.u.z());
+  s += fmt::format("effective mass m_R = 1/(uᵀ J M⁻¹ Jᵀ u) {:.6g} kg{}\n", c.robot_mass_kg,
+                   robot.hasArmature() ? " (M with the armature)" : "");
+  s += fmt::format("body regions ({}): permissible speed F/√(μ k), μ = (1/m_R + 1/m_H)⁻¹\n", table.source);
+  s += fmt::format("  {:<18} {:<13} {:>8} {:>9} {:>8} {:>10} {:>10}\n", "region", "contact", "F N", "k N/mm",
+                   "m_H kg", "L_max J", "v m/s");
+  for (const auto& row : c.rows)
+    s += fmt::format("  {:<18} {:<13} {:>8g} {:>9g} {:>8g} {:>10.4g} {:>10.4g}\n", row.region->name,
+                     model::toString(row.contact), row.region->permissibleForce(row.contact),
+                     row.region->spring_constant_N_per_mm, row.region->effective_mass_kg, row.energy_limit_J,
+                     row.speed_m_s);
   return s;
 }
 

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "model/body_regions.h"
 #include "model/robot_model.h"
 
 namespace ecpd::reports {
@@ -13,5 +14,17 @@ nlohmann::json modelReportJson(const model::RobotModel& robot, const Eigen::Vect
                                const Eigen::VectorXd& qd);
 std::string modelReportText(const model::RobotModel& robot, const Eigen::VectorXd& q,
                             const Eigen::VectorXd& qd);
+
+// `ecpd model --contact`: the effective mass m_R = 1/(uᵀ J M⁻¹ Jᵀ u) at a point of a link along
+// a world direction u (M with the armature), and per body region of the table the permissible
+// speed F/√(μ k), μ = (1/m_R + 1/m_H)⁻¹, with F for transient contact (2 × quasi-static) where
+// the table allows it, else the quasi-static force. JSON: {"effective_mass_kg": m,
+// "permissible_speed_m_s": {region: v}, ...}.
+nlohmann::json contactReportJson(const model::RobotModel& robot, const Eigen::VectorXd& q, const std::string& link,
+                                 const Eigen::Vector3d& point, const Eigen::Vector3d& direction,
+                                 const model::BodyModel& table);
+std::string contactReportText(const model::RobotModel& robot, const Eigen::VectorXd& q, const std::string& link,
+                              const Eigen::Vector3d& point, const Eigen::Vector3d& direction,
+                              const model::BodyModel& table);
 
 }  // namespace ecpd::reports

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "reports/atomic_file.h"
+#include "verification/properties.h"
 
 namespace ecpd::reports {
 namespace {
@@ -52,12 +53,29 @@ std::string budgetCsv(const simulation::RunResult& run) {
   return out + fmt::to_string(b);
 }
 
+std::string contactEnergyCsv(const simulation::Scenario& sc, const simulation::RunResult& run) {
+  // One column per contact, by index (summary.json's `contacts` names them): ½ μ v² / L_max.
+  std::string out = "t";
+  for (std::size_t c = 0; c < sc.contacts.size(); ++c) out += fmt::format(",ratio_{}", c);
+  out += "\n";
+  const auto series = verification::contactEnergySeries(sc, run);
+  fmt::memory_buffer b;
+  for (std::size_t k = 0; k < run.trace.size(); ++k) {
+    fmt::format_to(std::back_inserter(b), "{:.10g}", run.trace[k].t);
+    for (const auto& s : series) fmt::format_to(std::back_inserter(b), ",{:.10g}", s[k].ratio);
+    b.push_back('\n');
+  }
+  return out + fmt::to_string(b);
+}
+
 nlohmann::json summaryJson(const simulation::Scenario& sc, const simulation::RunResult& run) {
   const auto& s = run.summary;
   nlohmann::json j;
   j["scenario"] = sc.name;
   j["joints"] = run.joints;
   j["energy_limit_J"] = sc.controller.law.energy_limit;
+  j["energy_limit_source"] = sc.energy_limit_source;  // "value" or "body_region:REGION:CONTACT"
+  j["armature_kg_m2"] = vec(sc.armature);
   j["peak_energy_J"] = s.peak_energy_J;
   j["peak_kinetic_J"] = s.peak_kinetic_J;
   j["peak_potential_J"] = s.peak_potential_J;
@@ -79,6 +97,17 @@ nlohmann::json summaryJson(const simulation::Scenario& sc, const simulation::Run
                      {"restarts", s.integrator.restarts},
                      {"wall_s", s.wall_s}};
   if (!s.failure.empty()) j["failure"] = s.failure;
+  if (!sc.contacts.empty()) {
+    nlohmann::json contacts = nlohmann::json::array();
+    for (const auto& c : sc.contacts)
+      contacts.push_back({{"link", c.link},
+                          {"point_m", {c.point.x(), c.point.y(), c.point.z()}},
+                          {"body_region", c.region.name},
+                          {"contact", model::toString(c.contact)},
+                          {"energy_limit_J", c.energy_limit_J},
+                          {"effective_body_mass_kg", c.region.effective_mass_kg}});
+    j["contacts"] = contacts;  // contact_energy.csv's columns ratio_0, ratio_1, ... in this order
+  }
   return j;
 }
 
@@ -87,6 +116,7 @@ void writeSimulation(const std::string& dir, const simulation::Scenario& sc,
   writeFileAtomically(dir + "/trace.csv", traceCsv(run));
   writeFileAtomically(dir + "/budget.csv", budgetCsv(run));
   writeFileAtomically(dir + "/summary.json", summaryJson(sc, run).dump(2) + "\n");
+  if (!sc.contacts.empty()) writeFileAtomically(dir + "/contact_energy.csv", contactEnergyCsv(sc, run));
 }
 
 }  // namespace ecpd::reports

@@ -14,6 +14,8 @@ std::string traceCsv(const simulation::RunResult& run);
 // commanded torque before the effort limits (tau_cmd_<j>, N·m). The evidence of
 // lyapunov_identity, beside trace.csv (whose columns CONTRACT.md fixes).
 std::string budgetCsv(const simulation::RunResult& run);
+// contact_energy.csv (scenarios with contacts): t, then ½ μ v² / L_max of each contact.
+std::string contactEnergyCsv(const simulation::Scenario& scenario, const simulation::RunResult& run);
 nlohmann::json summaryJson(const simulation::Scenario& scenario,
                            const simulation::RunResult& run);
 // Writes DIR/trace.csv, DIR/budget.csv and DIR/summary.json, each atomically.

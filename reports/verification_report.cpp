@@ -277,6 +277,21 @@ ScenarioFigures loadFigures(const std::string& dir, const Field& entry) {
   fig.panels.push_back(std::move(integrated));
   fig.panels.push_back({"Lyapunov function V (eq. 4.7)", "t (s)", "J", t,
                         {series("V", trace.column("V")), constant("L_lim", limit)}, pushes});
+  // Scenarios with contacts: ISO/TS 15066's transferred energy against each region's limit.
+  if (summary.contains("contacts")) {
+    const NumericCsv contacts = readNumericCsv(folder + "/contact_energy.csv");
+    if (contacts.rows() != n)
+      throw InputError(fmt::format("{}: {} rows, expected {} (one per row of trace.csv)", contacts.path,
+                                   contacts.rows(), n));
+    Panel panel{"Contact energy ½μv² / L_max (ISO/TS 15066)", "t (s)", "1", t, {}, pushes};
+    const std::vector<Field> list = s["contacts"].items();
+    for (std::size_t c = 0; c < list.size(); ++c)
+      panel.series.push_back(series(fmt::format("contact {}: {}, {}", c, list[c]["body_region"].str(),
+                                                list[c]["contact"].str()),
+                                    contacts.column(fmt::format("ratio_{}", c))));
+    panel.series.push_back(constant("limit", 1.0));
+    fig.panels.push_back(std::move(panel));
+  }
   return fig;
 }
 

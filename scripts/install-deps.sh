@@ -9,6 +9,7 @@ packages=(
   libsundials-dev       # SUNDIALS 6.4: CVODE / ARKODE (static archives are linked privately)
   libeigen3-dev         # Eigen 3.4: the controller's and verification's linear algebra
   liburdfdom-dev        # urdfdom 3.0: URDF parsing
+  libtinyxml-dev        # TinyXML 2.6: the SRDF's <rotor_params> (armature)
   coinor-libipopt-dev   # Ipopt 3.11: auto-tuning
   libgtest-dev libbenchmark-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev

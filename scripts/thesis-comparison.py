@@ -32,6 +32,9 @@ LABEL = {"sim-": "force at link 5", "sim-elbow-": "force at the elbow", "": "for
 CONFIGS = [
     ("as written: 1 kHz ZOH, URDF effort limits", []),
     ("proof's case: continuous-time law, no effort limits", ["controller.rate_hz=0", "controller.torque_limits=none"]),
+    # The as-written runs with the actuators' reflected rotor inertia (the generic SRDF value of
+    # model/talos/talos_right_arm.srdf, 0.1 kg·m² per joint): scenarios/thesis-campaign-armature.yaml.
+    ("as written with the SRDF armature (0.1 kg·m² per joint)", ["model.srdf=model/talos/talos_right_arm.srdf"]),
 ]
 
 

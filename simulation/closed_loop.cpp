@@ -21,14 +21,6 @@ namespace {
 // enough for error control; v_s = 0.01 rad/s.
 constexpr double kCoulombSmoothing = 0.01;
 
-model::Chain scaledChain(model::Chain chain, double scale) {
-  for (auto& b : chain.bodies) {
-    b.mass.mass *= scale;
-    b.mass.inertia_about_com *= scale;
-  }
-  return chain;
-}
-
 // The scenario's controller with the limits of the URDF it runs on.
 controller::ControllerConfig controllerConfig(const Scenario& sc, const model::Chain& chain) {
   controller::ControllerConfig c = sc.controller;
@@ -333,13 +325,11 @@ const char* budgetTermName(int term) {
 
 RunResult runScenario(const Scenario& sc, const StopModel& stops, bool power_budget) {
   const auto wall_start = std::chrono::steady_clock::now();
-  model::ChainOptions options;
-  options.base = sc.base;
-  options.tip = sc.tip;
-  const model::RobotModel nominal(model::loadUrdfChain(sc.urdf, options));
+  // The controller's model and the plant share the armature; mass_scale scales the plant's
+  // link masses only (the rotors are the actuators', not the links').
+  const model::RobotModel nominal(modelChain(sc));
   std::unique_ptr<model::RobotModel> scaled;
-  if (sc.mass_scale != 1.0)
-    scaled = std::make_unique<model::RobotModel>(scaledChain(nominal.chain(), sc.mass_scale));
+  if (sc.mass_scale != 1.0) scaled = std::make_unique<model::RobotModel>(plantChain(sc));
   const model::RobotModel& plant = scaled ? *scaled : nominal;
   const int n = nominal.dof();
   nominal.checkJointVector(sc.q0, "initial.q");

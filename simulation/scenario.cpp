@@ -9,9 +9,12 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 #include "common/errors.h"
 #include "common/paths.h"
+#include "model/armature.h"
+#include "model/body_regions.h"
 #include "model/urdf_chain.h"
 #include "common/yaml_reader.h"
 
@@ -52,6 +55,7 @@ void applyOverride(YAML::Node root, const std::string& assignment, const std::st
                                      path, source, index, here.size()));
       chain.push_back(here[index]);
     } else {
+      if (!here[key]) here[key] = YAML::Node(YAML::NodeType::Map);  // --set model.srdf=F without a model: section
       chain.push_back(here[key]);
     }
   }
@@ -69,6 +73,65 @@ void applyOverride(YAML::Node root, const std::string& assignment, const std::st
   } else {
     last[parts.back()] = value;
   }
+}
+
+// A file the scenario names: relative to the scenario's folder first, then to the bundled data.
+std::string resolveBesideOrBundled(const std::string& source, const std::string& name) {
+  const auto beside = std::filesystem::path(source).parent_path() / name;
+  return std::filesystem::exists(beside) ? beside.string() : bundledFile(name);
+}
+
+// The body-region table, read once per scenario and only when something needs it.
+class BodyTable {
+ public:
+  BodyTable(const Reader& r, std::string path, std::string field)
+      : r_(r), path_(std::move(path)), field_(std::move(field)) {}
+  const model::BodyModel& get() {
+    if (!loaded_) {
+      try {
+        table_ = model::loadBodyModel(path_);
+      } catch (const InputError& e) {
+        r_.fail(field_, e.what());
+      }
+      loaded_ = true;
+    }
+    return table_;
+  }
+  const std::string& path() const { return path_; }
+  bool loaded() const { return loaded_; }
+
+ private:
+  const Reader& r_;
+  std::string path_, field_;
+  model::BodyModel table_;
+  bool loaded_ = false;
+};
+
+// {body_region, contact} against the table: the region and the contact type, both checked
+// (a transient contact where the table forbids it is refused).
+std::pair<model::BodyRegion, model::ContactType> regionAndContact(const Reader& r, const YAML::Node& node,
+                                                                  const std::string& field, BodyTable& table) {
+  if (!node["body_region"]) r.fail(field + ".body_region", "missing (a region of the body-region table)");
+  if (!node["contact"]) r.fail(field + ".contact", "missing, expected quasi_static | transient");
+  const std::string name = r.text(node["body_region"], field + ".body_region");
+  model::BodyRegion region;
+  try {
+    region = table.get().region(name, field + ".body_region");
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("{}: {}", r.source(), e.what()));
+  }
+  model::ContactType contact{};
+  try {
+    contact = model::contactTypeFrom(r.text(node["contact"], field + ".contact"), field + ".contact");
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("{}: {}", r.source(), e.what()));
+  }
+  try {
+    region.permissibleForce(contact);  // refuses transient contact where the table forbids it
+  } catch (const InputError& e) {
+    r.fail(field + ".contact", e.what());
+  }
+  return {region, contact};
 }
 
 controller::Stability stabilityFrom(const std::string& s) {
@@ -125,7 +188,7 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source,
   const Reader r(source);
   if (!root.IsMap()) r.fail("(top level)", "expected a mapping of scenario fields");
   r.onlyKeys(root, "", {"name", "role", "expect", "model", "controller", "initial", "reference",
-                        "disturbances", "duration", "settle", "integrator"});
+                        "disturbances", "duration", "settle", "integrator", "contacts"});
   Scenario sc;
   sc.source = source;
   sc.name = root["name"] ? r.text(root["name"], "name")
@@ -135,7 +198,8 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source,
     if (!e.IsMap()) r.fail("expect", "expected a mapping of property: pass | fail");
     static const std::set<std::string> known{"energy_bound", "lyapunov_identity", "stability_condition",
                                              "skew_symmetry", "coriolis_consistency", "mass_matrix_pd",
-                                             "gain_positivity", "convergence", "integrator_agreement"};
+                                             "gain_positivity", "convergence", "integrator_agreement",
+                                             "contact_energy"};
     for (const auto& kv : e) {
       const std::string prop = kv.first.as<std::string>();
       if (!known.count(prop)) {
@@ -152,8 +216,12 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source,
   // --- model ---
   const YAML::Node model = root["model"];
   std::string urdf = bundledFile(kBundledUrdf);
+  // Copy-constructed (Node's operator= would assign through to the node it refers to).
+  const YAML::Node armature_node = model && model.IsMap() ? model["armature"] : YAML::Node(YAML::NodeType::Undefined);
   if (model) {
-    r.onlyKeys(model, "model", {"urdf", "base", "tip", "joint_friction", "joint_stops", "mass_scale"});
+    r.onlyKeys(model, "model", {"urdf", "base", "tip", "joint_friction", "joint_stops", "mass_scale",
+                                "armature", "srdf"});
+    if (model["srdf"]) sc.srdf = resolveBesideOrBundled(source, r.text(model["srdf"], "model.srdf"));
     if (model["urdf"]) {
       urdf = r.text(model["urdf"], "model.urdf");
       // Relative to the scenario's folder first, then to the bundled data.
@@ -171,15 +239,32 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source,
   model::ChainOptions chain_options;
   chain_options.base = sc.base;
   chain_options.tip = sc.tip;
-  const model::Chain chain = model::loadUrdfChain(sc.urdf, chain_options);
+  model::Chain chain = model::loadUrdfChain(sc.urdf, chain_options);
   const int n = chain.dof();
+  sc.armature = Eigen::VectorXd::Zero(n);
+  if (!sc.srdf.empty()) {
+    try {
+      sc.armature = model::armatureFromRotorParams(model::loadSrdfRotorParams(sc.srdf), chain, sc.srdf);
+    } catch (const InputError& e) {
+      r.fail("model.srdf", e.what());
+    }
+  }
+  if (armature_node) {  // overrides the SRDF's
+    sc.armature = r.jointVector(armature_node, "model.armature", n);
+    for (int i = 0; i < n; ++i)
+      if (sc.armature[i] < 0.0)
+        r.fail("model.armature", fmt::format("{} kg·m² for {}, expected ≥ 0", sc.armature[i], chain.joints[i].name));
+  }
 
   // --- controller ---
   const YAML::Node c = root["controller"];
   if (!c) r.fail("controller", "missing (controller.type is required)");
   r.onlyKeys(c, "controller", {"type", "rate_hz", "kp0", "kd0", "kd_max", "energy_limit", "alpha",
                                "beta", "stability", "eta", "gain_rise_rate", "energy_feedback",
-                               "torque_limits"});
+                               "torque_limits", "body_model"});
+  BodyTable table(r, c["body_model"] ? resolveBesideOrBundled(source, r.text(c["body_model"], "controller.body_model"))
+                                     : model::bundledBodyModelPath(),
+                  c["body_model"] ? "controller.body_model" : "controller.energy_limit");
   if (!c["type"]) r.fail("controller.type", "missing, expected adaptive | pd");
   sc.controller.type = r.choice(c, "type", "controller.type", {"adaptive", "pd"}, "adaptive") == "pd"
                 ? controller::ControllerType::Pd
@@ -194,7 +279,15 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source,
       if ((*v)[i] < 0.0)
         r.fail(fmt::format("controller.{}", what),
                fmt::format("{} for {} is negative, expected gains ≥ 0", (*v)[i], chain.joints[i].name));
-  sc.controller.law.energy_limit = r.number(c, "energy_limit", "controller.energy_limit", 0.8);
+  if (c["energy_limit"] && c["energy_limit"].IsMap()) {
+    const YAML::Node el = c["energy_limit"];
+    r.onlyKeys(el, "controller.energy_limit", {"body_region", "contact"});
+    const auto [region, contact] = regionAndContact(r, el, "controller.energy_limit", table);
+    sc.controller.law.energy_limit = region.energyLimit(contact);
+    sc.energy_limit_source = fmt::format("body_region:{}:{}", region.name, model::toString(contact));
+  } else {
+    sc.controller.law.energy_limit = r.number(c, "energy_limit", "controller.energy_limit", 0.8);
+  }
   if (!(sc.controller.law.energy_limit > 0.0)) r.fail("controller.energy_limit", "expected L_lim > 0 J");
   sc.controller.law.alpha = r.number(c, "alpha", "controller.alpha", 10.0);
   const bool adaptive = sc.controller.type == controller::ControllerType::Adaptive;  // the law's own parameters
@@ -290,6 +383,26 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source,
     }
   }
 
+  // --- contacts ---
+  if (const YAML::Node cs = root["contacts"]) {
+    if (!cs.IsSequence()) r.fail("contacts", "expected a list of {link, point, body_region, contact}");
+    for (std::size_t i = 0; i < cs.size(); ++i) {
+      const std::string f = fmt::format("contacts[{}]", i);
+      r.onlyKeys(cs[i], f, {"link", "point", "body_region", "contact"});
+      ContactPoint cp;
+      if (!cs[i]["link"]) r.fail(f + ".link", "missing");
+      cp.link = r.text(cs[i]["link"], f + ".link");
+      if (!chain.links.count(cp.link) || chain.links.at(cp.link).body < 0)
+        r.fail(f + ".link", "'" + cp.link + "' is not a moving link of the chain " + sc.base + " -> " + sc.tip);
+      if (cs[i]["point"]) cp.point = r.vector3(cs[i]["point"], f + ".point");
+      std::tie(cp.region, cp.contact) = regionAndContact(r, cs[i], f, table);
+      cp.energy_limit_J = cp.region.energyLimit(cp.contact);
+      sc.contacts.push_back(cp);
+    }
+  }
+  if (table.loaded()) sc.body_model = table.path();
+  else if (c["body_model"]) table.get(), sc.body_model = table.path();  // a named table is checked even if unused
+
   if (!root["duration"]) r.fail("duration", "missing (seconds of simulated time)");
   sc.duration = r.number(root["duration"], "duration");
   if (!(sc.duration > 0.0)) r.fail("duration", "expected > 0 s");
@@ -322,6 +435,11 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source,
     if (!(sc.tolerances.rtol > 0.0) || !(sc.tolerances.atol > 0.0))
       r.fail("integrator", "rtol and atol must be > 0");
   }
+  if ((sc.method == integrators::Method::SimbodyRkm || sc.method == integrators::Method::SimbodyCpodes) &&
+      (sc.armature.array() != 0.0).any())
+    r.fail("integrator.method", integrators::toString(sc.method) +
+                                    " integrates Simbody's own system, which carries no armature; with model.armature "
+                                    "or model.srdf use cvode-bdf, cvode-adams, arkode-erk or rk4");
   if (sc.method == integrators::Method::Rk4 && sc.controller.rate_hz == 0.0)
     r.fail("integrator.method", "rk4 takes its step from rate_hz, which is 0 (continuous); give rate_hz > 0 or another method");
   return sc;
@@ -333,6 +451,28 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
   std::stringstream text;
   text << in.rdbuf();
   return parseScenario(text.str(), path, overrides);
+}
+
+}  // namespace ecpd::simulation
+
+namespace ecpd::simulation {
+
+model::Chain modelChain(const Scenario& sc) {
+  model::ChainOptions options;
+  options.base = sc.base;
+  options.tip = sc.tip;
+  model::Chain chain = model::loadUrdfChain(sc.urdf, options);
+  if (sc.armature.size() > 0) model::setArmature(chain, sc.armature, sc.source + ": model.armature");
+  return chain;
+}
+
+model::Chain plantChain(const Scenario& sc) {
+  model::Chain chain = modelChain(sc);
+  for (auto& b : chain.bodies) {
+    b.mass.mass *= sc.mass_scale;
+    b.mass.inertia_about_com *= sc.mass_scale;
+  }
+  return chain;
 }
 
 }  // namespace ecpd::simulation

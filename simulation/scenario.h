@@ -9,6 +9,8 @@
 
 #include "controller/controller.h"
 #include "integrators/integrator.h"
+#include "model/body_regions.h"
+#include "model/chain.h"
 
 namespace ecpd::simulation {
 
@@ -51,6 +53,17 @@ struct SettleSpec {
   SettleRelativeTo relative_to = SettleRelativeTo::Reference;
 };
 
+// `contacts:` (CONTRACT.md): a point of a link where the robot may touch a person, the body
+// region it would touch and how; property contact_energy holds ½ μ v² there to the region's
+// L_max.
+struct ContactPoint {
+  std::string link;
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();  // in the link's frame, m
+  model::BodyRegion region;                          // from the scenario's body-region table
+  model::ContactType contact = model::ContactType::Transient;
+  double energy_limit_J = 0.0;                       // the region's L_max = F²/(2k) for `contact`
+};
+
 struct Scenario {
   std::string source;  // the file, for messages and provenance
   std::string name;
@@ -63,6 +76,14 @@ struct Scenario {
   bool joint_friction = false;  // joint_friction: urdf
   bool joint_stops = true;      // joint_stops: urdf
   double mass_scale = 1.0;
+  // model.armature / model.srdf: the reflected rotor inertia per joint (kg·m²; zeros without
+  // either), for the plant and the controller's model alike. srdf: the resolved file, or empty.
+  Eigen::VectorXd armature;
+  std::string srdf;
+  // Where controller.law.energy_limit came from: "value", or "body_region:REGION:CONTACT".
+  std::string energy_limit_source = "value";
+  std::string body_model;  // the body-region table read (a path), or empty when none was needed
+  std::vector<ContactPoint> contacts;
   // controller: the law's parameters and options as the controller takes them (the URDF's
   // effort and position limits are added when the run starts, from the scenario's model)
   controller::ControllerConfig controller;
@@ -88,5 +109,10 @@ struct Scenario {
 Scenario loadScenario(const std::string& path, const std::vector<std::string>& overrides = {});
 Scenario parseScenario(const std::string& yaml_text, const std::string& source,
                        const std::vector<std::string>& overrides = {});
+
+// The chain the scenario's model names (URDF, base, tip) with its armature: the controller's
+// model. The plant's is the same with every body's mass and inertia × mass_scale (plantChain).
+model::Chain modelChain(const Scenario& scenario);
+model::Chain plantChain(const Scenario& scenario);
 
 }  // namespace ecpd::simulation

@@ -26,6 +26,26 @@ std::vector<Scenario> scenarioList(const YAML::Node& list, const std::string& pa
   for (std::size_t i = 0; i < list.size(); ++i) {
     if (list[i].IsScalar()) {
       out.push_back(loadScenario((folder / list[i].Scalar()).string(), overrides));
+    } else if (list[i].IsMap() && list[i]["file"]) {
+      // {file: F, set: [dotted.path=VALUE, ...]}: a scenario file with its own overrides, applied
+      // before the command line's (a campaign of variants without copies of the files).
+      const std::string where = fmt::format("{}: {}[{}]", path, key, i);
+      std::vector<std::string> entry_overrides;
+      for (const auto& kv : list[i]) {
+        const std::string k = kv.first.as<std::string>();
+        if (k != "file" && k != "set") throw InputError(fmt::format("{}.{}: unknown key (expected file, set)", where, k));
+      }
+      if (!list[i]["file"].IsScalar()) throw InputError(where + ".file: expected a scenario file name");
+      if (const YAML::Node set = list[i]["set"]) {
+        if (!set.IsSequence()) throw InputError(where + ".set: expected a list of dotted.path=VALUE strings");
+        for (std::size_t k = 0; k < set.size(); ++k) {
+          if (!set[k].IsScalar())
+            throw InputError(fmt::format("{}.set[{}]: expected a dotted.path=VALUE string", where, k));
+          entry_overrides.push_back(set[k].Scalar());
+        }
+      }
+      entry_overrides.insert(entry_overrides.end(), overrides.begin(), overrides.end());
+      out.push_back(loadScenario((folder / list[i]["file"].Scalar()).string(), entry_overrides));
     } else if (list[i].IsMap()) {
       out.push_back(parseScenario(dump(list[i]), fmt::format("{}: {}[{}]", path, key, i), overrides));
     } else {

@@ -1,6 +1,7 @@
 #pragma once
 // A YAML list of scenarios, each a file (relative to the listing file's folder) or written
-// inline: the `scenarios` of a campaign, the `training` and `validation` of a tuning file.
+// inline, or {file: F, set: [dotted.path=VALUE, ...]} (a file with its own overrides): the
+// `scenarios` of a campaign, the `training` and `validation` of a tuning file.
 #include <yaml-cpp/yaml.h>
 
 #include <string>

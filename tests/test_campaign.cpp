@@ -39,7 +39,7 @@ std::string campaign(const std::string& expect, const std::string& role = "subje
 TEST(Campaign, TheVerdictPassesWhenEverySubjectPropertyIsAsExpected) {
   const CampaignOutcome ok = runCampaign(loadCampaign(writeCampaign("ok.yaml", campaign("{}"))));
   ASSERT_EQ(ok.scenarios.size(), 1u);
-  EXPECT_EQ(ok.scenarios[0].properties.size(), 9u);
+  EXPECT_EQ(ok.scenarios[0].properties.size(), 10u);  // contact_energy included
   for (const auto& p : ok.scenarios[0].properties) EXPECT_TRUE(p.pass) << p.id << ": " << p.detail;
   EXPECT_EQ(ok.verdict, "pass");
   // Negative twin: the same run against an expectation it does not meet.

@@ -135,10 +135,7 @@ ScenarioOutcome runOne(const simulation::Scenario& sc, double agreement) {
   ScenarioOutcome o;
   o.scenario = sc;
   o.run = simulation::runScenario(sc);
-  model::ChainOptions options;
-  options.base = sc.base;
-  options.tip = sc.tip;
-  const model::RobotModel robot(model::loadUrdfChain(sc.urdf, options));
+  const model::RobotModel robot(simulation::modelChain(sc));
   const StructuralChecks structural = structuralChecks(sc, o.run, robot);
   o.properties = {energyBound(sc, o.run),
                   lyapunovIdentity(sc, o.run),
@@ -148,7 +145,8 @@ ScenarioOutcome runOne(const simulation::Scenario& sc, double agreement) {
                   structural.mass_matrix_pd,
                   gainPositivity(sc, o.run),
                   convergence(sc, o.run),
-                  integratorAgreement(sc, o.run, agreement)};
+                  integratorAgreement(sc, o.run, agreement),
+                  contactEnergy(sc, o.run)};
   for (const auto& p : o.properties) {
     const auto e = sc.expect.find(p.id);
     o.expected.push_back(e == sc.expect.end() ? "pass" : e->second);

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <random>
 
 #include "verification/dynamics_properties.h"
@@ -141,6 +142,66 @@ PropertyResult convergence(const simulation::Scenario& sc, const simulation::Run
                                   sc.settle->joint, p.value)
                     : fmt::format("{} still outside its band at the end ({:.3g} s after the last disturbance)",
                                   sc.settle->joint, p.limit);
+  return p;
+}
+
+ContactEnergySample contactEnergyAt(const simulation::ContactPoint& contact, const model::RobotModel& plant,
+                                    const simulation::TraceRow& row) {
+  ContactEnergySample e;
+  e.t = row.t;
+  const Eigen::Vector3d v = plant.pointJacobian(row.q, contact.link, contact.point) * row.qd;
+  e.speed_m_s = v.norm();
+  if (e.speed_m_s == 0.0) return e;  // at rest: no energy to transfer, and no direction
+  e.robot_mass_kg = plant.effectiveMass(row.q, contact.link, contact.point, v);
+  e.reduced_mass_kg = contact.region.reducedMass(e.robot_mass_kg);
+  e.energy_J = 0.5 * e.reduced_mass_kg * e.speed_m_s * e.speed_m_s;
+  e.ratio = e.energy_J / contact.energy_limit_J;
+  return e;
+}
+
+std::vector<std::vector<ContactEnergySample>> contactEnergySeries(const simulation::Scenario& sc,
+                                                                  const simulation::RunResult& run,
+                                                                  const model::RobotModel* plant) {
+  std::vector<std::vector<ContactEnergySample>> out(sc.contacts.size());
+  if (sc.contacts.empty()) return out;
+  std::unique_ptr<model::RobotModel> own;
+  if (!plant) {
+    own = std::make_unique<model::RobotModel>(simulation::plantChain(sc));
+    plant = own.get();
+  }
+  for (std::size_t c = 0; c < sc.contacts.size(); ++c) {
+    out[c].reserve(run.trace.size());
+    for (const auto& row : run.trace) out[c].push_back(contactEnergyAt(sc.contacts[c], *plant, row));
+  }
+  return out;
+}
+
+PropertyResult contactEnergy(const simulation::Scenario& sc, const simulation::RunResult& run,
+                             const model::RobotModel* plant) {
+  PropertyResult p{"contact_energy", sc.name, true, 0.0, 1.0, ""};
+  if (sc.contacts.empty()) {
+    p.detail = "no contacts in the scenario";
+    return p;
+  }
+  const auto series = contactEnergySeries(sc, run, plant);
+  ContactEnergySample worst;
+  std::size_t worst_contact = 0;
+  for (std::size_t c = 0; c < series.size(); ++c)
+    for (const ContactEnergySample& e : series[c])
+      if (e.ratio > worst.ratio) worst = e, worst_contact = c;
+  p.value = worst.ratio;
+  p.pass = p.value <= p.limit;
+  const simulation::ContactPoint& at = sc.contacts[worst_contact];
+  const auto permissible = [&](double m_R) { return at.region.permissibleSpeed(at.contact, m_R); };
+  p.detail = worst.ratio == 0.0
+                 ? fmt::format("{} contact point(s); none moved", sc.contacts.size())
+                 : fmt::format("largest ½ μ v² / L_max {:.4g} at contact {} ({} [{:g}, {:g}, {:g}] m, {} {}) at "
+                               "t = {:.3f} s: |v| {:.4g} m/s, m_R {:.4g} kg, m_H {:g} kg, μ {:.4g} kg, ½ μ v² "
+                               "{:.4g} J against L_max = F²/(2k) {:.4g} J; permissible speed there {:.4g} m/s",
+                               worst.ratio, worst_contact, at.link, at.point.x(), at.point.y(), at.point.z(),
+                               at.region.name, model::toString(at.contact), worst.t, worst.speed_m_s,
+                               worst.robot_mass_kg, at.region.effective_mass_kg, worst.reduced_mass_kg,
+                               worst.energy_J, at.energy_limit_J, permissible(worst.robot_mass_kg));
   return p;
 }
 

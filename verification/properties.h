@@ -50,6 +50,25 @@ PropertyResult gainPositivity(const simulation::Scenario& sc, const simulation::
 // trivially (value 0) for a scenario without `settle`.
 PropertyResult convergence(const simulation::Scenario& sc, const simulation::RunResult& run);
 
+// ISO/TS 15066's transferred energy at each of the scenario's contacts (CONTRACT.md): at every
+// tick, with v = J q̇ the point's velocity, u = v/|v|, m_R = 1/(uᵀ J M⁻¹ Jᵀ u) the plant's
+// effective mass along u (armature and mass_scale included) and m_H the region's effective
+// body mass, E = ½ μ |v|² with μ = (1/m_R + 1/m_H)⁻¹, held to the region's L_max = F²/(2k).
+// value = the largest E / L_max over ticks and contacts, limit 1; detail: the worst contact,
+// tick, speed, masses and the permissible speed there. Passes trivially (value 0) without
+// contacts. `plant` may be given (tests do); by default it is built from the scenario.
+struct ContactEnergySample {  // one tick of one contact
+  double t = 0, speed_m_s = 0, robot_mass_kg = 0, reduced_mass_kg = 0, energy_J = 0, ratio = 0;
+};
+ContactEnergySample contactEnergyAt(const simulation::ContactPoint& contact, const model::RobotModel& plant,
+                                    const simulation::TraceRow& row);
+// Every tick of every contact: series[c][k] for contact c at trace row k (empty without contacts).
+std::vector<std::vector<ContactEnergySample>> contactEnergySeries(const simulation::Scenario& sc,
+                                                                  const simulation::RunResult& run,
+                                                                  const model::RobotModel* plant = nullptr);
+PropertyResult contactEnergy(const simulation::Scenario& sc, const simulation::RunResult& run,
+                             const model::RobotModel* plant = nullptr);
+
 // Structural checks of the model along the trajectory (every `stride`-th tick) and at
 // `random_configs` configurations inside the joint limits (fixed seed): skew symmetry of
 // Ṁ − 2C, C q̇ = c, M ≻ 0. `coriolis_matrix` may be replaced (tests do, with a wrong C).
