@@ -8,10 +8,7 @@
 namespace ecpd::tuning {
 
 Feasibility checkFeasibility(const simulation::Scenario& sc) {
-  model::ChainOptions options;
-  options.base = sc.base;
-  options.tip = sc.tip;
-  const model::RobotModel robot(model::loadUrdfChain(sc.urdf, options));
+  const model::RobotModel robot(simulation::modelChain(sc));
   const Eigen::VectorXd& q0 = sc.q0;
   std::vector<model::PointForce> forces;
   for (const auto& d : sc.disturbances) {
