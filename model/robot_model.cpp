@@ -294,7 +294,7 @@ Eigen::MatrixXd RobotModel::massMatrix(const Eigen::VectorXd& q) const {
   Eigen::MatrixXd out(dof(), dof());
   for (int r = 0; r < dof(); ++r)
     for (int c = 0; c < dof(); ++c) out(r, c) = M(r, c);
-  out.diagonal() += impl_->armature;
+  if (impl_->has_armature) out.diagonal() += impl_->armature;
   return out;
 }
 
@@ -303,7 +303,7 @@ const Eigen::VectorXd& RobotModel::armature() const { return impl_->armature; }
 bool RobotModel::hasArmature() const { return impl_->has_armature; }
 
 double RobotModel::armatureEnergy(const Eigen::VectorXd& qd) const {
-  return 0.5 * qd.dot(impl_->armature.cwiseProduct(qd));
+  return impl_->has_armature ? 0.5 * qd.dot(impl_->armature.cwiseProduct(qd)) : 0.0;
 }
 
 double RobotModel::effectiveMass(const Eigen::VectorXd& q, const std::string& link,
@@ -338,7 +338,8 @@ double RobotModel::kineticEnergy(const Eigen::VectorXd& q, const Eigen::VectorXd
   // for calcKineticEnergy (tests hold it to ½ q̇ᵀ M q̇ with Simbody's M).
   impl_->setPositionKinematics(q);
   impl_->spatialChain(impl_->screws, impl_->inertias);
-  return kineticEnergyOfSerialChain(impl_->screws, impl_->inertias, qd) + armatureEnergy(qd);
+  const double T = kineticEnergyOfSerialChain(impl_->screws, impl_->inertias, qd);
+  return impl_->has_armature ? T + armatureEnergy(qd) : T;  // untouched without (T + 0.0 turns −0 into +0)
 }
 
 void RobotModel::gravityAndKineticEnergy(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
@@ -349,7 +350,8 @@ void RobotModel::gravityAndKineticEnergy(const Eigen::VectorXd& q, const Eigen::
   impl_->spatialChain(impl_->screws, impl_->inertias);
   G = biasTorquesOfSerialChain(impl_->screws, impl_->inertias, Eigen::VectorXd::Zero(dof()),
                                toEigen3(impl_->gravity));
-  T = kineticEnergyOfSerialChain(impl_->screws, impl_->inertias, qd) + armatureEnergy(qd);
+  T = kineticEnergyOfSerialChain(impl_->screws, impl_->inertias, qd);
+  if (impl_->has_armature) T += armatureEnergy(qd);
 }
 
 Eigen::VectorXd RobotModel::coriolis(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const {

@@ -106,6 +106,8 @@ nlohmann::json verificationJson(const verification::Campaign& campaign,
   for (const auto& o : outcome.scenarios) {
     files.insert(o.scenario.source.substr(0, o.scenario.source.find(": ")));
     files.insert(o.scenario.urdf);
+    if (!o.scenario.srdf.empty()) files.insert(o.scenario.srdf);              // the armature's source
+    if (!o.scenario.body_model.empty()) files.insert(o.scenario.body_model);  // the ISO/TS 15066 table
   }
   nlohmann::json inputs = nlohmann::json::array();
   for (const auto& f : files) inputs.push_back({{"file", f}, {"sha256", sha256OfFile(f)}});

@@ -283,7 +283,7 @@ ScenarioFigures loadFigures(const std::string& dir, const Field& entry) {
     if (contacts.rows() != n)
       throw InputError(fmt::format("{}: {} rows, expected {} (one per row of trace.csv)", contacts.path,
                                    contacts.rows(), n));
-    Panel panel{"Contact energy ½μv² / L_max (ISO/TS 15066)", "t (s)", "1", t, {}, pushes};
+    Panel panel{"Contact energy ½μv² / L_max (ISO/TS 15066)", "t (s)", "ratio (≤ 1 passes)", t, {}, pushes};
     const std::vector<Field> list = s["contacts"].items();
     for (std::size_t c = 0; c < list.size(); ++c)
       panel.series.push_back(series(fmt::format("contact {}: {}, {}", c, list[c]["body_region"].str(),

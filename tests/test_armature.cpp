@@ -14,6 +14,7 @@
 #include "simulation/closed_loop.h"
 #include "simulation/scenario.h"
 #include "tests/urdf_writer.h"
+#include "verification/campaign.h"
 #include "verification/dynamics_properties.h"
 
 namespace ecpd {
@@ -247,6 +248,19 @@ TEST(ArmatureScenario, RefusesBadArmatureAndSimbodyIntegratorsNamingTheField) {
   }
   // Zero armature: Simbody's integrators stay available.
   EXPECT_EQ(scenarioRejection({"model.armature=0", "integrator.method=simbody-rkm"}), "");
+}
+
+// The bundled armature campaign: every as-written experiment of the thesis campaign, each with
+// the SRDF armature (loading only; `ecpd verify` runs it, docs/thesis-comparison.md reports it).
+TEST(ArmatureCampaign, EveryAsWrittenExperimentWithTheSrdfArmature) {
+  const verification::Campaign c = verification::loadCampaign(bundledFile("scenarios/thesis-campaign-armature.yaml"));
+  ASSERT_EQ(c.scenarios.size(), 15u);
+  for (const auto& sc : c.scenarios) {
+    EXPECT_TRUE(sc.armature.isApprox(Eigen::VectorXd::Constant(7, 0.1), 1e-15)) << sc.name;
+    EXPECT_EQ(sc.controller.rate_hz, 1000.0) << sc.name;  // as written: sampled at 1 kHz
+    EXPECT_TRUE(sc.controller.torque_limits) << sc.name;
+    EXPECT_NE(sc.name.find("-armature"), std::string::npos) << sc.name;
+  }
 }
 
 }  // namespace

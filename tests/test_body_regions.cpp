@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -257,6 +258,55 @@ TEST_F(BodyRegions, ModelContactPrintsTheHandComputedMassAndSpeeds) {
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
     EXPECT_NE(r.err.find(expected), std::string::npos) << args << ": " << r.err;
   }
+}
+
+// The property in a campaign on the TALOS arm, through `ecpd verify` and `ecpd report`: a
+// slow contact on the hand passes; the same push felt by the face (quasi-static, L_max 0.028 J)
+// fails, as its expectation says; the report draws the contact panel from the files alone.
+TEST_F(BodyRegions, ContactEnergyInACampaignAndItsReportPanel) {
+  const std::string common = R"(
+    model: {srdf: model/talos/talos_right_arm.srdf}
+    controller: {type: adaptive, rate_hz: 0, torque_limits: none, energy_limit: {body_region: hand_finger, contact: transient}}
+    initial: {q: [0.2, -0.8, 0.3, -1.0, 0.2, 0.1, 0.0]}
+    disturbances:
+      - {type: force, link: arm_right_4_link, direction: {tangent_of: arm_right_2_joint}, magnitude: 25, start: 0.1, end: 0.4}
+    duration: 0.6
+    integrator: {method: cvode-adams}
+)";
+  write("campaign.yaml", "name: contacts\nscenarios:\n"
+                         "  - name: hand\n    contacts: [{link: arm_right_7_link, point: [0, 0, -0.1], body_region: hand_finger, contact: transient}]" +
+                             common +
+                             "  - name: face\n    expect: {contact_energy: fail}\n"
+                             "    contacts: [{link: arm_right_7_link, point: [0, 0, -0.1], body_region: face, contact: quasi_static}]" +
+                             common);
+  const std::string out = (dir_ / "verify").string();
+  const Run run = ecpd("verify " + (dir_ / "campaign.yaml").string() + " --out " + out);
+  ASSERT_TRUE(run.code == 0 || run.code == 1) << run.out << run.err;  // the verdict is not what is tested here
+  std::ifstream in(out + "/verification.json");
+  const auto v = nlohmann::json::parse(in);
+  std::map<std::string, nlohmann::json> found;
+  for (const auto& p : v["properties"])
+    if (p["id"] == "contact_energy") found[p["scenario"].get<std::string>()] = p;
+  ASSERT_EQ(found.size(), 2u) << v.dump();
+  EXPECT_EQ(found["hand"]["status"], "pass") << found["hand"].dump();
+  EXPECT_GT(found["hand"]["value"].get<double>(), 0.0);
+  EXPECT_EQ(found["face"]["status"], "fail") << found["face"].dump();
+  // Same motion, same m_R: the ratio scales with μ / L_max between the two regions.
+  const double mu_hand_over_face_bound = 0.6 / 4.4;  // μ_hand/μ_face ≥ this (m_H ratio, m_R alike)
+  const double L_ratio = (78400.0 / 150000.0) / (65.0 * 65.0 / 150000.0);
+  EXPECT_GT(found["face"]["value"].get<double>(), found["hand"]["value"].get<double>() * L_ratio * mu_hand_over_face_bound);
+  std::ifstream summary_in(out + "/hand/summary.json");
+  const auto summary = nlohmann::json::parse(summary_in);
+  EXPECT_EQ(summary["energy_limit_source"], "body_region:hand_finger:transient");
+  EXPECT_NEAR(summary["energy_limit_J"].get<double>(), 78400.0 / 150000.0, 1e-12);
+  EXPECT_EQ(summary["armature_kg_m2"].size(), 7u);
+  EXPECT_TRUE(fs::exists(out + "/hand/contact_energy.csv"));
+  std::ifstream report_in(out + "/report.html");
+  std::stringstream report;
+  report << report_in.rdbuf();
+  EXPECT_NE(report.str().find("Contact energy"), std::string::npos);
+  const Run rebuilt = ecpd("report " + out);
+  EXPECT_EQ(rebuilt.code, 0) << rebuilt.err;
 }
 
 }  // namespace
