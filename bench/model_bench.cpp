@@ -50,6 +50,23 @@ void BM_ForwardDynamics(benchmark::State& st) {
 }
 BENCHMARK(BM_ForwardDynamics);
 
+// The same with the SRDF's 0.1 kg·m² armature on every joint: (M + A)⁻¹ by a Cholesky solve of
+// the composite-rigid-body M instead of Simbody's articulated-body M⁻¹.
+void BM_ForwardDynamicsWithArmature(benchmark::State& st) {
+  auto& f = fixture();
+  static const RobotModel robot = [] {
+    ecpd::model::Chain chain = ecpd::model::loadUrdfChain(ecpd::bundledFile(ecpd::kBundledUrdf), {});
+    for (auto& j : chain.joints) j.armature = 0.1;
+    return RobotModel(std::move(chain));
+  }();
+  int i = 0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(robot.forwardDynamics(f.qs[i], f.qds[i], f.taus[i]));
+    i = (i + 1) % Fixture::kStates;
+  }
+}
+BENCHMARK(BM_ForwardDynamicsWithArmature);
+
 void BM_MassMatrix(benchmark::State& st) {
   auto& f = fixture();
   int i = 0;
