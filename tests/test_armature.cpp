@@ -13,6 +13,7 @@
 #include "model/urdf_chain.h"
 #include "simulation/closed_loop.h"
 #include "simulation/scenario.h"
+#include "simulation/scenario_list.h"
 #include "tests/urdf_writer.h"
 #include "verification/campaign.h"
 #include "verification/dynamics_properties.h"
@@ -261,6 +262,35 @@ TEST(ArmatureCampaign, EveryAsWrittenExperimentWithTheSrdfArmature) {
     EXPECT_TRUE(sc.controller.torque_limits) << sc.name;
     EXPECT_NE(sc.name.find("-armature"), std::string::npos) << sc.name;
   }
+}
+
+// Campaign entries {file, set}: the entry's overrides apply to that file only; bad entries are
+// named.
+TEST(ArmatureCampaign, FileEntriesWithTheirOwnOverridesAndTheirRefusals) {
+  const std::string folder = bundledFile("scenarios");
+  const auto list = [&](const std::string& yaml) {
+    return simulation::scenarioList(YAML::Load(yaml), folder + "/probe.yaml", "scenarios");
+  };
+  const auto both = list("[sim-adaptive-15N.yaml, {file: sim-adaptive-15N.yaml, set: [name=x, model.armature=0.3]}]");
+  ASSERT_EQ(both.size(), 2u);
+  EXPECT_EQ(both[0].armature.sum(), 0.0);
+  EXPECT_EQ(both[1].name, "x");
+  EXPECT_DOUBLE_EQ(both[1].armature[6], 0.3);
+  const auto rejection = [&](const std::string& yaml) {
+    try {
+      list(yaml);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(rejection("[{file: sim-adaptive-15N.yaml, sets: []}]").find("scenarios[0].sets: unknown key"), std::string::npos);
+  EXPECT_NE(rejection("[{file: sim-adaptive-15N.yaml, set: name=x}]").find("scenarios[0].set: expected a list"),
+            std::string::npos);
+  EXPECT_NE(rejection("[{file: [a], set: []}]").find("scenarios[0].file: expected a scenario file name"),
+            std::string::npos);
+  EXPECT_NE(rejection("[{file: sim-adaptive-15N.yaml, set: [model.armature=-2]}]").find("model.armature: -2"),
+            std::string::npos);
 }
 
 }  // namespace
