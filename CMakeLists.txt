@@ -55,6 +55,7 @@ add_subdirectory(simulation)
 add_subdirectory(verification)
 add_subdirectory(tuning)
 add_subdirectory(reports)
+add_subdirectory(falsification)
 add_subdirectory(apps)
 
 enable_testing()

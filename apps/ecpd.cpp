@@ -9,6 +9,8 @@
 #include "ecpd/version.h"
 #include "common/errors.h"
 #include "common/paths.h"
+#include "falsification/falsify.h"
+#include "falsification/falsify_output.h"
 #include "model/robot_model.h"
 #include "model/urdf_chain.h"
 #include "reports/atomic_file.h"
@@ -221,6 +223,56 @@ int runTune(const TuneArgs& args) {
   return outcome.verification.verdict == "pass" ? 0 : 1;
 }
 
+struct FalsifyArgs {
+  std::string spec;
+  std::string out = "out/falsify";
+  std::optional<std::size_t> runs;
+  std::optional<std::uint64_t> seed;
+  unsigned threads = 0;
+  bool resume = false, quiet = false, pdf = false;
+};
+
+void addFalsifyCommand(CLI::App& app, FalsifyArgs& args) {
+  CLI::App* cmd = app.add_subcommand(
+      "falsify", "Sample a class of pushes, bound the violation probability, search for the worst push");
+  cmd->add_option("spec", args.spec, "falsification spec (YAML), e.g. scenarios/falsify-thesis.yaml")->required();
+  cmd->add_option("--out", args.out, "output folder")->capture_default_str();
+  cmd->add_option("--runs", args.runs, "sampled runs (overrides sampling.runs)");
+  cmd->add_option("--seed", args.seed, "design seed (overrides sampling.seed)");
+  cmd->add_option("--threads", args.threads, "threads per process (0 = one per core)")->capture_default_str();
+  cmd->add_flag("--resume", args.resume, "complete an interrupted run from DIR/runs.sqlite");
+  cmd->add_flag("--quiet", args.quiet, "no progress on stderr");
+  cmd->add_flag("--pdf", args.pdf, "also write DIR/report.pdf");
+}
+
+int runFalsify(const FalsifyArgs& args) {
+  using namespace ecpd;
+  const falsification::Distributed world;  // MPI when started by mpirun
+  const falsification::FalsifySpec spec = falsification::loadFalsifySpec(args.spec, args.runs, args.seed);
+  if (world.rank() == 0 && !args.resume) reports::prepareOutputDirectory(args.out);
+  if (world.rank() == 0 && args.resume) reports::requireWritableDirectory(args.out);
+  world.barrier();
+  falsification::FalsifyOptions options;
+  options.out = args.out;
+  options.resume = args.resume;
+  options.quiet = args.quiet;
+  options.threads = args.threads;
+  const falsification::FalsifyOutcome outcome = falsification::runFalsification(spec, options, world);
+  if (world.rank() != 0) return 0;
+  falsification::writeFalsification(args.out, spec, outcome);
+  if (args.pdf) {
+    // PDF CALL SITE (issue 12): the reports branch's PDF writer renders DIR/report.html to
+    // DIR/report.pdf; the lead wires it here at merge.
+    std::cerr << "ecpd: --pdf: no PDF writer in this build yet; wrote report.html only\n";
+  }
+  std::cout << falsification::coverageStatement(spec, outcome) << "\n";
+  std::cout << fmt::format("wrote {0}/falsification.json, {0}/report.html, {0}/runs.sqlite{1}\n", args.out,
+                           outcome.worst ? fmt::format(", {}/worst/scenario.yaml", args.out) : "");
+  if (outcome.failed == spec.runs && outcome.search.empty()) return 3;
+  const bool violated = outcome.violations > 0 || (outcome.worst && outcome.worst->robustness < 0.0);
+  return violated ? 1 : 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -237,6 +289,8 @@ int main(int argc, char** argv) {
   addTuneCommand(app, tune_args);
   ReportArgs report_args;
   addReportCommand(app, report_args);
+  FalsifyArgs falsify_args;
+  addFalsifyCommand(app, falsify_args);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -249,6 +303,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("verify")) return runVerify(verify_args);
     if (app.got_subcommand("tune")) return runTune(tune_args);
     if (app.got_subcommand("report")) return runReport(report_args);
+    if (app.got_subcommand("falsify")) return runFalsify(falsify_args);
   } catch (const ecpd::InputError& e) {
     std::cerr << "ecpd: " << e.what() << "\n";
     return 2;

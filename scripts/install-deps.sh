@@ -14,6 +14,10 @@ packages=(
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev
   libssl-dev            # SHA-256 of input files (report provenance)
   gnuplot-nox           # the report's plots
+  libnlopt-cxx-dev      # NLopt 2.7: ecpd falsify's derivative-free search
+  libsqlite3-dev        # SQLite 3: ecpd falsify's run database (runs.sqlite, --resume)
+  libboost-math-dev     # Boost.Math 1.74: the Clopper-Pearson bound (and Boost.Random's Sobol, header-only)
+  libopenmpi-dev openmpi-bin   # Open MPI 4.1: mpirun -n N build/ecpd falsify ... (optional at build time)
 )
 
 missing=()

@@ -16,7 +16,6 @@
 #include "common/yaml_reader.h"
 
 namespace ecpd::simulation {
-namespace {
 
 // --set a.b.0.c=VALUE on the YAML tree (VALUE parsed as YAML).
 void applyOverride(YAML::Node root, const std::string& assignment, const std::string& source) {
@@ -70,6 +69,8 @@ void applyOverride(YAML::Node root, const std::string& assignment, const std::st
     last[parts.back()] = value;
   }
 }
+
+namespace {
 
 controller::Stability stabilityFrom(const std::string& s) {
   return s == "thesis" ? controller::Stability::Thesis

@@ -2,6 +2,7 @@
 // A closed-loop scenario (CONTRACT.md, "Scenario file"): read from YAML, with `--set`
 // overrides, validated completely before anything runs.
 #include <Eigen/Core>
+#include <yaml-cpp/yaml.h>
 #include <map>
 #include <optional>
 #include <string>
@@ -85,6 +86,10 @@ struct Scenario {
 // syntax, applied before validation. Joint-vector fields are checked against the joint names
 // of the scenario's own model, so the model is loaded here (names only). Throws InputError
 // naming the file and the field.
+// One "dotted.path=VALUE" assignment (--set) applied to a scenario's YAML tree, as parseScenario
+// applies its overrides (the falsifier builds each drawn scenario this way). Throws InputError.
+void applyOverride(YAML::Node root, const std::string& assignment, const std::string& source);
+
 Scenario loadScenario(const std::string& path, const std::vector<std::string>& overrides = {});
 Scenario parseScenario(const std::string& yaml_text, const std::string& source,
                        const std::vector<std::string>& overrides = {});
