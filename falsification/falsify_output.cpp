@@ -285,6 +285,7 @@ void writeFalsification(const std::string& dir, const FalsifySpec& spec, const F
     worst_html = svgBlock(reports::plotSvgs(worstPanels(d.scenario, run)));
   }
   if (!listed.empty()) {
+    fs::create_directories(fs::path(dir) / "counterexamples");
     std::string campaign = "# The counterexamples of an ecpd falsify run: `ecpd verify` on this file re-runs each.\n"
                            "name: " + safeName(spec) + "-counterexamples\nscenarios:\n";
     for (const auto& f : listed) campaign += "  - " + f + "\n";
@@ -315,7 +316,7 @@ void writeFalsification(const std::string& dir, const FalsifySpec& spec, const F
 <html lang="en"><head><meta charset="utf-8"><title>ecpd falsification: {name}</title>
 <style>body{{font-family:sans-serif;margin:2em;max-width:1400px}} table{{border-collapse:collapse}}
 td,th{{border:1px solid #999;padding:3px 6px;font-size:13px}} .statement{{font-size:17px;padding:10px;border:2px solid {color};background:{bg}}}
-.panel{{display:inline-block}}</style></head><body>
+.panel{{display:inline-block;margin:4px}} .panel svg{{width:640px;height:300px}}</style></head><body>
 <h1>Falsification: {name}</h1>
 <p class="statement">{statement}</p>
 <p>Requirement: {requirement} (robustness ρ = L_lim − max<sub>t</sub> L, J; ρ &lt; 0 is a violation). Design: {design},

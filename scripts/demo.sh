@@ -30,3 +30,11 @@ set -e
 echo "[demo] verdict table: out/verify/report.html; properties and evidence: out/verify/verification.json (exit $rc)"
 echo "[demo] why the as-written runs exceed the limit (effort-limit sag, 1 kHz wrist limit cycle) and the"
 echo "       thesis's figures beside ecpd's: docs/thesis-comparison.md"
+echo
+echo "[demo] falsification: the thesis's law over pushes of 5-50 N at links 3-7 (scenarios/falsify-thesis.yaml),"
+echo "       a short run of 8 sampled runs and its 16 search evaluations (the full 48 runs: about 20 min on 2 cores):"
+set +e
+build/ecpd falsify scenarios/falsify-thesis.yaml --runs 8 --out out/falsify
+rc=$?
+set -e
+echo "[demo] statement, histogram, worst case: out/falsify/report.html; counterexamples: out/falsify/counterexamples/ (exit $rc: 1 = a violation found)"
