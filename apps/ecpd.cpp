@@ -249,8 +249,7 @@ int runFalsify(const FalsifyArgs& args) {
   using namespace ecpd;
   const falsification::Distributed world;  // MPI when started by mpirun
   const falsification::FalsifySpec spec = falsification::loadFalsifySpec(args.spec, args.runs, args.seed);
-  if (world.rank() == 0 && !args.resume) reports::prepareOutputDirectory(args.out);
-  if (world.rank() == 0 && args.resume) reports::requireWritableDirectory(args.out);
+  if (world.rank() == 0) reports::prepareOutputDirectory(args.out);  // --resume: runs.sqlite must be there
   world.barrier();
   falsification::FalsifyOptions options;
   options.out = args.out;
