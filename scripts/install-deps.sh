@@ -19,6 +19,10 @@ packages=(
   python3-numpy python3-pytest python3-matplotlib python3-pandas   # its tests and examples/
   chromium              # --pdf (headless print-to-PDF) and the tests that render the reports
   poppler-utils         # the tests that render report.pdf's first page (pdftoppm, pdftotext)
+  libnlopt-cxx-dev      # NLopt 2.7: ecpd falsify's derivative-free search
+  libsqlite3-dev        # SQLite 3: ecpd falsify's run database (runs.sqlite, --resume)
+  libboost-math-dev     # Boost.Math 1.74: the Clopper-Pearson bound (and Boost.Random's Sobol, header-only)
+  libopenmpi-dev openmpi-bin   # Open MPI 4.1: mpirun -n N build/ecpd falsify ... (optional at build time)
 )
 
 missing=()

@@ -21,7 +21,6 @@
 #include "common/yaml_reader.h"
 
 namespace ecpd::simulation {
-namespace {
 
 // --set a.b.0.c=VALUE on the YAML tree (VALUE parsed as YAML). Every step of the path must
 // exist up to the last, which may be new.
@@ -146,6 +145,8 @@ std::pair<model::BodyRegion, model::ContactType> regionAndContact(const Reader& 
   }
   return {region, contact};
 }
+
+namespace {
 
 controller::Stability stabilityFrom(const std::string& s) {
   return s == "thesis" ? controller::Stability::Thesis
