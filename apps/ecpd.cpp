@@ -362,11 +362,7 @@ int runFalsify(const FalsifyArgs& args) {
   const falsification::FalsifyOutcome outcome = falsification::runFalsification(spec, options, world);
   if (world.rank() != 0) return 0;
   falsification::writeFalsification(args.out, spec, outcome);
-  if (args.pdf) {
-    // PDF CALL SITE (issue 12): the reports branch's PDF writer renders DIR/report.html to
-    // DIR/report.pdf; the lead wires it here at merge.
-    std::cerr << "ecpd: --pdf: no PDF writer in this build yet; wrote report.html only\n";
-  }
+  if (args.pdf) reports::printToPdf(args.out + "/report.html", args.out + "/report.pdf");
   std::cout << falsification::coverageStatement(spec, outcome) << "\n";
   std::cout << fmt::format("wrote {0}/falsification.json, {0}/report.html, {0}/runs.sqlite{1}\n", args.out,
                            outcome.worst ? fmt::format(", {}/worst/scenario.yaml", args.out) : "");

@@ -16,7 +16,7 @@ set(ECPD_PYTHON_INSTALL_DIR "lib/python3/dist-packages"
 
 # NO_EXTRAS: no LTO or stripping (the libraries are not LTO objects); visibility stays hidden.
 pybind11_add_module(ecpd_python NO_EXTRAS module.cpp)
-target_link_libraries(ecpd_python PRIVATE ecpd_reports ecpd_scenario_tuning ecpd_verification ecpd_simulation
+target_link_libraries(ecpd_python PRIVATE ecpd_falsification ecpd_reports ecpd_scenario_tuning ecpd_verification ecpd_simulation
                                           ecpd_model fmt::fmt)
 set_target_properties(ecpd_python PROPERTIES
   OUTPUT_NAME _ecpd
@@ -43,7 +43,7 @@ set(ECPD_PYTEST_ENVIRONMENT
   "ECPD_SOURCE_DIR=${CMAKE_SOURCE_DIR}"
   "MPLBACKEND=Agg"
   "PYTHONDONTWRITEBYTECODE=1")  # nothing written into the source tree
-foreach(name bindings simulate verify_tune threads example)
+foreach(name bindings simulate verify_tune falsify threads example)
   add_test(NAME python.${name}
            COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
                    --basetemp=${CMAKE_BINARY_DIR}/tests/pytest-${name}  # one per test: they run in parallel

@@ -18,6 +18,9 @@
 #include "common/errors.h"
 #include "common/paths.h"
 #include "ecpd/version.h"
+#include "falsification/falsify.h"
+#include "falsification/falsify_output.h"
+#include "model/armature.h"
 #include "model/robot_model.h"
 #include "model/urdf_chain.h"
 #include "reports/atomic_file.h"
@@ -65,8 +68,6 @@ Eigen::Vector3d pointArgument(const py::handle& value, const char* name) {
 
 std::unique_ptr<RobotModel> makeModel(const std::optional<std::string>& urdf, const std::string& base,
                                       const std::string& tip, const py::object& armature, const py::handle& gravity) {
-  // Issue 14 brings armature to the library; until then only the default is accepted.
-  if (!armature.is_none()) throw py::value_error("armature is not supported yet");
   ecpd::model::ChainOptions options;
   options.base = base;
   options.tip = tip;
@@ -74,7 +75,14 @@ std::unique_ptr<RobotModel> makeModel(const std::optional<std::string>& urdf, co
   if (g.size() != 3 || !g.allFinite())
     throw py::value_error(fmt::format("gravity: {} values, expected 3 finite numbers (x, y, z in m/s²)", g.size()));
   options.gravity = g;
-  return ecpd::model::loadRobotModel(urdf ? *urdf : ecpd::bundledFile(ecpd::kBundledUrdf), options);
+  ecpd::model::Chain chain = ecpd::model::loadUrdfChain(urdf ? *urdf : ecpd::bundledFile(ecpd::kBundledUrdf), options);
+  if (!armature.is_none()) {  // kg·m², one number for every joint or one per joint (CONTRACT.md)
+    Eigen::VectorXd a = py::isinstance<py::float_>(armature) || py::isinstance<py::int_>(armature)
+                            ? Eigen::VectorXd::Constant(chain.dof(), armature.cast<double>())
+                            : vectorArgument(armature, "armature");
+    ecpd::model::setArmature(chain, a, "armature");
+  }
+  return std::make_unique<RobotModel>(std::move(chain));
 }
 
 // Columns of a CSV the library writes, as numpy arrays by name (the values exactly as in the
@@ -142,6 +150,24 @@ std::tuple<std::string, std::string> tune(const std::string& path, const std::op
 }
 
 }  // namespace
+
+// Returns falsification.json's text. A falsification always has a folder: runs.sqlite is its
+// record of finished runs (and what --resume reads).
+std::string falsify(const std::string& path, const std::string& out, std::optional<std::size_t> runs,
+                    std::optional<std::uint64_t> seed, bool resume, unsigned threads) {
+  py::gil_scoped_release release;
+  const ecpd::falsification::Distributed world;  // one process: not started by mpirun
+  const ecpd::falsification::FalsifySpec spec = ecpd::falsification::loadFalsifySpec(path, runs, seed);
+  ecpd::reports::prepareOutputDirectory(out);
+  ecpd::falsification::FalsifyOptions options;
+  options.out = out;
+  options.resume = resume;
+  options.quiet = true;
+  options.threads = threads;
+  const ecpd::falsification::FalsifyOutcome outcome = ecpd::falsification::runFalsification(spec, options, world);
+  ecpd::falsification::writeFalsification(out, spec, outcome);
+  return ecpd::falsification::falsificationJson(spec, outcome).dump();
+}
 
 PYBIND11_MODULE(_ecpd, m) {
   m.doc() = "ecpd's library: the robot model's dynamics, scenarios, campaigns, tuning";
@@ -219,5 +245,6 @@ PYBIND11_MODULE(_ecpd, m) {
   m.def("_simulate", &simulate, py::arg("scenario"), py::arg("is_path"), py::arg("overrides"), py::arg("out"));
   m.def("_verify", &verify, py::arg("campaign"), py::arg("overrides"), py::arg("out"), py::arg("threads"));
   m.def("_tune", &tune, py::arg("tuning"), py::arg("out"), py::arg("threads"));
-  // Issue 13 adds `_falsify` here (falsify spec → falsification.json text), beside _tune.
+  m.def("_falsify", &falsify, py::arg("spec"), py::arg("out"), py::arg("runs"), py::arg("seed"), py::arg("resume"),
+        py::arg("threads"));
 }

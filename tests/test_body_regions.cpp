@@ -276,7 +276,7 @@ TEST_F(BodyRegions, ContactEnergyInACampaignAndItsReportPanel) {
   write("campaign.yaml", "name: contacts\nscenarios:\n"
                          "  - name: hand\n    contacts: [{link: arm_right_7_link, point: [0, 0, -0.1], body_region: hand_finger, contact: transient}]" +
                              common +
-                             "  - name: face\n    expect: {contact_energy: fail}\n"
+                             "  - name: face\n    expect: {contact_energy: {status: fail, why: \"a quasi-static face contact at this speed is over its limit\"}}\n"
                              "    contacts: [{link: arm_right_7_link, point: [0, 0, -0.1], body_region: face, contact: quasi_static}]" +
                              common);
   const std::string out = (dir_ / "verify").string();

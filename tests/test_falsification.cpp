@@ -112,7 +112,7 @@ class Spec : public ::testing::Test {
     std::filesystem::create_directories(dir_);
     std::ofstream(dir_ / "base.yaml") << "controller: {type: adaptive, rate_hz: 0, energy_limit: 0.8, beta: 0.6}\n"
                                           "initial: {q: [0, -1, 0, -0.5, 0, 0, 0]}\n"
-                                          "expect: {energy_bound: pass}\nduration: 1.0\n";
+                                          "expect: {energy_bound: {status: pass, why: \"the test base holds the limit\"}}\nduration: 1.0\n";
   }
   void TearDown() override { std::filesystem::remove_all(dir_); }
   // A valid spec with `line` replacing the line that starts with the same key (or appended).

@@ -98,7 +98,7 @@ TEST_F(Tuning, TheTuningFileIsValidatedFieldByField) {
   }
   for (const auto& [extra, expected] : std::vector<std::pair<std::string, std::string>>{
            {"objective: {settle: -1}\n", "objective.settle: expected a weight ≥ 0"},
-           {"limits: {max_iterations: 2.5}\n", "limits.max_iterations: expected a whole number"},
+           {"limits: {max_iterations: 2.5}\n", "limits.max_iterations: 2.5, expected a whole number"},
            {"colour: red\n", "colour: unknown key"}}) {
     try {
       loadTuningSpec(shortProblem(ok, extra));

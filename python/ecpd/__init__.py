@@ -146,5 +146,12 @@ def tune(tuning, out=None, *, threads=0):
     return result
 
 
-# ecpd.falsify (issue 13) goes here: falsify(spec, out=None, **options) over _ecpd._falsify,
-# returning falsification.json's content, on the same inputs as `ecpd falsify`.
+def falsify(spec, out, *, runs=None, seed=None, resume=False, threads=0):
+    """Samples a class of pushes and searches for the worst, like ``ecpd falsify SPEC --out OUT``;
+    returns falsification.json's content (a dict). out: the folder for falsification.json,
+    runs.sqlite, report.html and the counterexamples (required: runs.sqlite records every
+    finished run, and resume=True completes an interrupted falsification from it). runs and
+    seed override the spec's sampling.runs and sampling.seed, as --runs and --seed do."""
+    text = _ecpd._falsify(_path(spec, "spec"), _path(out, "out"), None if runs is None else int(runs),
+                          None if seed is None else int(seed), bool(resume), int(threads))
+    return _json.loads(text)

@@ -123,7 +123,15 @@ def test_bad_models_raise_value_error_with_ecpds_message(ecpd, tmp_path):
     assert p.stderr.strip() == "ecpd: " + str(e.value)
 
 
-def test_armature_is_refused_until_it_exists(ecpd):
-    assert ecpd.Model(armature=None).dof == 7
-    with pytest.raises(ValueError, match="armature is not supported yet"):
-        ecpd.Model(armature=0.1)
+def test_armature_equals_the_command_lines(ecpd):
+    with_armature = model_json(Q, QD, "--armature", "0.1")
+    arm = ecpd.Model(armature=0.1)
+    np.testing.assert_array_equal(arm.mass_matrix(Q), np.array(with_armature["M"]))
+    per_joint = ecpd.Model(armature=[0.1] * 7)
+    np.testing.assert_array_equal(per_joint.mass_matrix(Q), arm.mass_matrix(Q))
+    # The twin: without it M differs by the armature on the diagonal.
+    np.testing.assert_allclose(arm.mass_matrix(Q) - ecpd.Model().mass_matrix(Q), 0.1 * np.eye(7), atol=1e-12)
+    with pytest.raises(ValueError, match="armature"):
+        ecpd.Model(armature=[0.1, 0.2])
+    with pytest.raises(ValueError, match="armature"):
+        ecpd.Model(armature=-1.0)

@@ -3,7 +3,8 @@ scenarios:
   - sim-pd-15N.yaml
   - name: inline-probe
     role: baseline
-    expect: {energy_bound: fail, convergence: pass}
+    expect: {energy_bound: {status: fail, why: "a probe for the fuzzer"}, convergence: pass}
+    why: "the one-word form with a top-level reason"
     model: {joint_friction: urdf, mass_scale: 1.05}
     controller: {type: adaptive, rate_hz: 0, kp0: [10, 10, 10, 10, 10, 10, 10], kd_max: 30}
     initial: {q: [0, -1, 0, 0, 0, 0, 0], qd: 0}

@@ -5,7 +5,19 @@
 # neither); URDF friction on.
 name: hw-adaptive-sudden
 role: subject
-expect: {energy_bound: fail, stability_condition: fail, convergence: fail, integrator_agreement: fail}   # what ecpd finds as written (docs/thesis-comparison.md)
+expect:   # what ecpd finds, each with its reason (the report lists them as accepted deviations)
+  energy_bound:
+    status: fail
+    why: "As the thesis reports (6.2.4): the sudden push's kinetic energy crosses 0.15 J within 0.14 s of its onset (peak L 0.278 J, 0.12 s over) (docs/thesis-comparison.md)."
+  stability_condition:
+    status: fail
+    why: "b > a on 27 % (gradual) to 41 % (sudden) of the 1 kHz ticks, by at most 0.38 W, with the hardware-like gains (kp0 5, kd_max 0.5) and the URDF's Coulomb friction: measured here, not explained further; the hardware-like runs are qualitative (docs/thesis-comparison.md)."
+  convergence:
+    status: fail
+    why: "The URDF's Coulomb friction (1 N·m) against kp = 5 N·m/rad leaves a dead band of up to 0.2 rad, wider than the 5 % band (0.0125 rad): no hardware-like run settles; the thesis saw friction-driven wobble but settled in 4.3 s (docs/thesis-comparison.md)."
+  integrator_agreement:
+    status: fail
+    why: "Inside the Coulomb friction's dead band (up to 0.2 rad against kp = 5 N·m/rad) where the arm comes to rest depends on small differences: rk4 and cvode-bdf end 0.01–0.05 rad apart, above the 1e-4 rad tolerance (docs/thesis-comparison.md)."
 controller: {type: adaptive, kp0: 5, kd0: 0, kd_max: 0.5, energy_limit: 0.15, alpha: 3, beta: 0.13}
 initial: {q: [-0.25, 0, 0, 0, 0, 0, 0]}
 model: {joint_friction: urdf}

@@ -3,7 +3,19 @@
 # The thesis does not give the push duration: 2 s here.
 name: sim-adaptive-30N
 role: subject
-expect: {energy_bound: fail, stability_condition: fail, convergence: fail, integrator_agreement: fail}   # what ecpd finds as written (docs/thesis-comparison.md)
+expect:   # what ecpd finds, each with its reason (the report lists them as accepted deviations)
+  energy_bound:
+    status: fail
+    why: "As written the wrist limit cycle and the sag push L to 4.83 J, over 0.8 J for 1.26 s (arm_right_2_joint reaches its stop); the proof's idealisation stays under (0.783 J) (docs/thesis-comparison.md)."
+  stability_condition:
+    status: fail
+    why: "b > a on about half of the 1 kHz ticks (43–51 % measured): the thesis's kd0 = 6 is beyond this model's sampled-data stability bound at arm_right_5_joint (kd·dt·λmax(M⁻¹) ≈ 3.2 > 2), and the wrist's ±3 N·m limit cycle at 500 Hz alternates the sign of the gains' change (docs/thesis-comparison.md, 'Two properties of the model')."
+  convergence:
+    status: fail
+    why: "The wrist's 1 kHz limit cycle and the sag under arm_right_2_joint's effort limit (G = 23.2 N·m needed at the start pose, 22.3 N·m allowed) keep arm_right_2_joint out of its 2 % band: it never settles (docs/thesis-comparison.md, table: settle never)."
+  integrator_agreement:
+    status: fail
+    why: "The as-written 1 kHz run is chaotic: the thesis's kd0 = 6 is beyond this model's sampled-data stability bound at arm_right_5_joint (kd·dt·λmax(M⁻¹) = 6·0.001·527 ≈ 3.2 > 2), and the wrist's ±3 N·m limit cycle lets two integrations part by more than 1e-4 rad (docs/thesis-comparison.md)."
 controller: {type: adaptive, kp0: 10, kd0: 6, kd_max: 20, energy_limit: 0.8, alpha: 10, beta: 0.6}
 initial: {q: [0, -1, 0, 0, 0, 0, 0]}
 disturbances:

@@ -4,7 +4,13 @@
 # energy it holds (L) at the step: the report computes how far.
 name: sim-adaptive-reference-step
 role: subject
-expect: {stability_condition: fail, integrator_agreement: fail}   # what ecpd finds
+expect:   # what ecpd finds, each with its reason (the report lists them as accepted deviations)
+  stability_condition:
+    status: fail
+    why: "b > a on 31 % of the 1 kHz ticks: the thesis's kd0 = 6 is beyond the wrist's sampled-data stability bound (kd·dt·λmax(M⁻¹) ≈ 3.2 > 2), whose limit cycle alternates the gains' change, and at the step the law sees L_ctrl = 1.54 J where the arm holds 0.02 J (docs/thesis-comparison.md)."
+  integrator_agreement:
+    status: fail
+    why: "At 1 kHz with the thesis's kd0 = 6 the wrist is beyond its sampled-data stability bound (kd·dt·λmax(M⁻¹) ≈ 3.2 > 2): two integrations part by more than 1e-4 rad (docs/thesis-comparison.md)."
 controller: {type: adaptive, kp0: 10, kd0: 6, kd_max: 20, energy_limit: 0.8, alpha: 10, beta: 0.6}
 initial: {q: [0, -1, 0, 0, 0, 0, 0]}
 reference:
