@@ -42,8 +42,16 @@ find_package(urdfdom REQUIRED CONFIG)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED CONFIG)
 find_package(fmt REQUIRED)
-find_package(GTest REQUIRED)
-find_package(benchmark REQUIRED)
+# A library-only build: -DECPD_BUILD_TESTS=OFF -DECPD_BUILD_BENCHMARKS=OFF needs neither
+# GoogleTest nor Google Benchmark.
+option(ECPD_BUILD_TESTS "Build the test suite (ctest)" ON)
+option(ECPD_BUILD_BENCHMARKS "Build the Google Benchmark programs in bench/" ON)
+if(ECPD_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+endif()
+if(ECPD_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()
 
 # Version and git revision, for provenance in every output.
 execute_process(COMMAND git -C ${CMAKE_SOURCE_DIR} rev-parse --short=12 HEAD
@@ -67,9 +75,13 @@ add_subdirectory(reports)
 add_subdirectory(falsification)
 add_subdirectory(apps)
 
-enable_testing()
-add_subdirectory(tests)
-add_subdirectory(bench)
+if(ECPD_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(ECPD_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
 
 # The Python module (pybind11, for /usr/bin/python3) and its tests; the CMake package.
 option(ECPD_PYTHON "Build the Python module ecpd (python/)" ON)

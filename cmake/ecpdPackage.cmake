@@ -85,8 +85,11 @@ set(ECPD_PACKAGE_TEST_PYTHON)
 if(ECPD_PYTHON)
   set(ECPD_PACKAGE_TEST_PYTHON -DPYTHON=${Python3_EXECUTABLE} -DPYTHON_DIR=${ECPD_PYTHON_INSTALL_DIR})
 endif()
+if(ECPD_BUILD_TESTS)
 add_test(NAME package.consumer
          COMMAND ${CMAKE_COMMAND} -DBUILD=${CMAKE_BINARY_DIR} -DSOURCE=${CMAKE_SOURCE_DIR}/tests/package
                  -DWORK=${CMAKE_BINARY_DIR}/tests/package_test -DECPD=$<TARGET_FILE:ecpd>
                  -DSCENARIO=${CMAKE_SOURCE_DIR}/tests/package/short.yaml -DECPD_SOURCE_DIR=${CMAKE_SOURCE_DIR}
                  ${ECPD_PACKAGE_TEST_PYTHON} -P ${CMAKE_SOURCE_DIR}/tests/package/run.cmake)
+set_tests_properties(package.consumer PROPERTIES LABELS end-to-end)
+endif()

@@ -43,10 +43,12 @@ set(ECPD_PYTEST_ENVIRONMENT
   "ECPD_SOURCE_DIR=${CMAKE_SOURCE_DIR}"
   "MPLBACKEND=Agg"
   "PYTHONDONTWRITEBYTECODE=1")  # nothing written into the source tree
+if(ECPD_BUILD_TESTS)
 foreach(name bindings simulate verify_tune falsify threads example)
   add_test(NAME python.${name}
            COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
                    --basetemp=${CMAKE_BINARY_DIR}/tests/pytest-${name}  # one per test: they run in parallel
                    ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_${name}.py)
-  set_tests_properties(python.${name} PROPERTIES ENVIRONMENT "${ECPD_PYTEST_ENVIRONMENT}")
+  set_tests_properties(python.${name} PROPERTIES ENVIRONMENT "${ECPD_PYTEST_ENVIRONMENT}" LABELS end-to-end)
 endforeach()
+endif()

@@ -191,7 +191,11 @@ std::string verdictsSection(const Field& root) {
       row += "<td>—</td><td>—</td><td>—</td>";
     }
     row += requirementCell(find(name, "stability_condition"), "");
-    if (contacts) row += requirementCell(find(name, "contact_energy"), "");
+    if (contacts) {  // a scenario without contact points has nothing to hold: say so, not "held"
+      const Field* c = find(name, "contact_energy");
+      row += c && (*c)["detail"].str() == "no contacts in the scenario" ? "<td>none (no contact points)</td>"
+                                                                         : requirementCell(c, "");
+    }
     const std::optional<double> settle = summary["settle_time_s"].numOrNull();
     row += requirementCell(find(name, "convergence"),
                            settle ? fmt::format("settles {:.2f} s after the last push", *settle) : "does not settle");

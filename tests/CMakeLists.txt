@@ -1,5 +1,12 @@
 include(GoogleTest)
 
+# ctest labels: `unit` (in-process, fast: `ctest -L unit`), `simulation` (closed-loop runs in
+# process), `end-to-end` (the ecpd program on files, the bundled campaign, the browser).
+set(ECPD_END_TO_END_TESTS test_bad_input test_report test_tuning test_thesis_campaign test_hardening
+                          test_body_regions test_falsification_runs)
+set(ECPD_SIMULATION_TESTS test_closed_loop test_ode_integrators test_campaign test_findings test_properties
+                          test_armature)
+
 function(ecpd_test name)
   add_executable(${name} ${name}.cpp ${ARGN})
   target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR})
@@ -8,7 +15,14 @@ function(ecpd_test name)
   target_compile_definitions(${name} PRIVATE
     ECPD_BINARY="$<TARGET_FILE:ecpd>" ECPD_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     ECPD_ARTEFACT_DIR="${CMAKE_BINARY_DIR}/test-artefacts")  # screenshots and rendered pages the tests keep
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  if(name IN_LIST ECPD_END_TO_END_TESTS)
+    set(label end-to-end)
+  elseif(name IN_LIST ECPD_SIMULATION_TESTS)
+    set(label simulation)
+  else()
+    set(label unit)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label})
 endfunction()
 
 ecpd_test(test_simbody_build)
