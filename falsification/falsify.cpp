@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "common/errors.h"
+#include "verification/properties.h"
 #include "common/parallel.h"
 #include "common/progress.h"
 #include "falsification/design.h"
@@ -95,6 +96,8 @@ double robustness(const FalsifySpec& spec, const simulation::Scenario& scenario,
   double rho = INFINITY;
   for (const auto& r : spec.requirements)
     if (r == "energy") rho = std::min(rho, scenario.controller.law.energy_limit - run.summary.peak_energy_J);
+    else if (r == "contact_energy")  // 1 − the largest ½ μ v² / L_max over ticks and contacts
+      rho = std::min(rho, 1.0 - verification::contactEnergy(scenario, run).value);
   return rho;
 }
 

@@ -125,7 +125,7 @@ std::vector<std::size_t> FalsifySpec::drawnDims() const {
 }
 
 const std::vector<std::string>& knownRequirements() {
-  static const std::vector<std::string> known{"energy"};
+  static const std::vector<std::string> known{"energy", "contact_energy"};
   return known;
 }
 
@@ -282,7 +282,10 @@ FalsifySpec parseFalsifySpec(const std::string& yaml_text, const std::string& so
       const auto& known = knownRequirements();
       if (std::find(known.begin(), known.end(), v) == known.end())
         r.fail(fmt::format("requirements[{}]", i),
-               "'" + v + "' is not a requirement this build computes (expected: energy)");
+               "'" + v + "' is not a requirement this build computes (expected: energy | contact_energy)");
+      if (v == "contact_energy" && !spec.base["contacts"])
+        r.fail(fmt::format("requirements[{}]", i),
+               "contact_energy needs contact points: the base scenario has no contacts: list");
       if (std::find(spec.requirements.begin(), spec.requirements.end(), v) == spec.requirements.end())
         spec.requirements.push_back(v);
     }

@@ -61,7 +61,7 @@ class Falsify : public ::testing::Test {
     std::ofstream(p) << "name: " << name << "\nbase: " << base << "\nclass:\n  magnitude: " << magnitude
                      << "\n  onset: [0.05, 0.3]\n  duration: [0.2, 0.8]\n  link: [arm_right_4_link, arm_right_5_link]\n"
                         "  direction: {tangent_of: [arm_right_2_joint]}\n"
-                     << extra << "requirements: [energy]\nsampling: {design: sobol, runs: " << runs
+                     << extra << "requirements: " << requirements_ << "\nsampling: {design: sobol, runs: " << runs
                      << ", seed: 3}\nsearch: {evaluations: " << evaluations << ", starts: 2}\n";
     return p.string();
   }
@@ -90,6 +90,7 @@ class Falsify : public ::testing::Test {
     return n;
   }
   fs::path dir_;
+  std::string requirements_ = "[energy]";
 };
 
 TEST_F(Falsify, FindsAViolationAndItsFilesReproduceIt) {
@@ -115,6 +116,29 @@ TEST_F(Falsify, FindsAViolationAndItsFilesReproduceIt) {
   const std::string html = slurp(out / "report.html");
   EXPECT_NE(html.find("<p class=\"statement\">Violation"), std::string::npos);
   EXPECT_NE(html.find("<svg"), std::string::npos);
+}
+
+// contact_energy as the requirement: ρ = 1 − the largest ½ μ v² / L_max at the base's contact
+// points. The elbow pushed hard against a face (quasi-static, L_max 0.028 J) violates it; the
+// same pushes against a hand (transient) at 1 N do not.
+TEST_F(Falsify, ContactEnergyIsARequirementWithItsTwin) {
+  auto base = [&](const std::string& name, const std::string& region, const std::string& contact) {
+    std::ofstream(dir_ / name) << kBase << "contacts: [{link: arm_right_4_link, point: [0, 0, 0], body_region: " << region
+                               << ", contact: " << contact << "}]\n";
+    return name;
+  };
+  requirements_ = "[contact_energy]";
+  const fs::path hard = dir_ / "hard", soft = dir_ / "soft";
+  const ProgramRun face = ecpd("falsify " + spec("face", "[-50, -30]", 4, 0, "", base("base-face.yaml", "face", "quasi_static")) +
+                               " --quiet --out " + hard.string());
+  ASSERT_EQ(face.exit_code, 1) << face.err << face.out;
+  EXPECT_EQ(result(hard)["requirement"], "contact_energy");
+  EXPECT_LT(result(hard)["worst"]["robustness"].get<double>(), 0.0);
+  const ProgramRun hand = ecpd("falsify " + spec("hand", "[1, 2]", 4, 0, "", base("base-hand.yaml", "hand_finger", "transient")) +
+                               " --quiet --out " + soft.string());
+  ASSERT_EQ(hand.exit_code, 0) << hand.err << hand.out;
+  EXPECT_GT(result(soft)["worst"]["robustness"].get<double>(), 0.0);
+  EXPECT_LE(result(soft)["worst"]["robustness"].get<double>(), 1.0);
 }
 
 TEST_F(Falsify, AHarmlessClassHasNoViolationAndABound) {
