@@ -22,11 +22,7 @@ constexpr double kDeg = M_PI / 180.0;
 std::string num17(double v) { return fmt::format("{:.17g}", v); }
 
 std::string readText(const std::string& path, const std::string& what) {
-  std::ifstream in(path);
-  if (!in) throw InputError(fmt::format("{}: cannot open {}", path, what));
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
+  return readInputFile(path, what, kMaxYamlBytes);
 }
 
 // A number fixes the dimension; [low, high] draws it. `min_lo` is the smallest value allowed.
@@ -92,11 +88,7 @@ void readBase(const Reader& r, const YAML::Node& node, FalsifySpec& spec) {
   } else {
     r.fail("base", "expected a scenario file name or an inline scenario mapping");
   }
-  try {
-    spec.base = YAML::Load(text);
-  } catch (const YAML::ParserException& e) {
-    throw InputError(fmt::format("{}: line {}: not valid YAML: {}", spec.base_source, e.mark.line + 1, e.msg));
-  }
+  spec.base = loadYaml(text, spec.base_source);
   spec.base_scenario = simulation::parseScenario(text, spec.base_source);
   if (spec.base["model"] && spec.base["model"]["urdf"])
     spec.base["model"]["urdf"] = std::filesystem::absolute(spec.base_scenario.urdf).lexically_normal().string();
@@ -131,12 +123,7 @@ const std::vector<std::string>& knownRequirements() {
 
 FalsifySpec parseFalsifySpec(const std::string& yaml_text, const std::string& source, std::optional<std::size_t> runs,
                              std::optional<std::uint64_t> seed) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::ParserException& e) {
-    throw InputError(fmt::format("{}: line {}: not valid YAML: {}", source, e.mark.line + 1, e.msg));
-  }
+  const YAML::Node root = loadYaml(yaml_text, source);
   const Reader r(source);
   if (!root.IsMap()) r.fail("(top level)", "expected a mapping with base, class, requirements, sampling");
   r.onlyKeys(root, "", {"name", "base", "class", "requirements", "sampling", "search", "confidence"});

@@ -10,6 +10,8 @@
 #include <sstream>
 
 #include "common/errors.h"
+#include "common/input_file.h"
+#include "model/urdf_chain.h"
 
 namespace ecpd::model {
 namespace {
@@ -33,6 +35,9 @@ double attributeNumber(const TiXmlElement& joint, const char* attribute, const s
 
 std::map<std::string, RotorParams> parseSrdfRotorParams(const std::string& xml,
                                                         const std::string& source) {
+  if (const int depth = xmlNestingDepth(xml); depth > kMaxXmlDepth)
+    throw InputError(fmt::format("{}: elements nested {} deep; an SRDF nests a few levels, the limit is {}", source,
+                                 depth, kMaxXmlDepth));
   TiXmlDocument doc;
   doc.Parse(xml.c_str(), nullptr, TIXML_ENCODING_UTF8);
   if (doc.Error())
@@ -64,14 +69,7 @@ std::map<std::string, RotorParams> parseSrdfRotorParams(const std::string& xml,
 }
 
 std::map<std::string, RotorParams> loadSrdfRotorParams(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(fmt::format("{}: cannot open the SRDF file", path));
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (text.str().size() > kMaxSrdfBytes)
-    throw InputError(fmt::format("{}: {} bytes, more than an SRDF's limit of {} bytes", path, text.str().size(),
-                                 kMaxSrdfBytes));
-  return parseSrdfRotorParams(text.str(), path);
+  return parseSrdfRotorParams(readInputFile(path, "SRDF file", kMaxSrdfBytes), path);
 }
 
 Eigen::VectorXd armatureFromRotorParams(const std::map<std::string, RotorParams>& params,

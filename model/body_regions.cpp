@@ -74,12 +74,7 @@ const BodyRegion& BodyModel::region(const std::string& name, const std::string& 
 }
 
 BodyModel parseBodyModel(const std::string& yaml_text, const std::string& source) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::ParserException& e) {
-    throw InputError(fmt::format("{}: line {}: not valid YAML: {}", source, e.mark.line + 1, e.msg));
-  }
+  const YAML::Node root = loadYaml(yaml_text, source);
   const Reader r(source);
   if (!root.IsMap()) r.fail("(top level)", "expected a mapping with `regions`");
   r.onlyKeys(root, "", {"name", "sources", "caveat", "regions"});
@@ -112,14 +107,7 @@ BodyModel parseBodyModel(const std::string& yaml_text, const std::string& source
 }
 
 BodyModel loadBodyModel(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(fmt::format("{}: cannot open the body-region table", path));
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (text.str().size() > kMaxTableBytes)
-    throw InputError(fmt::format("{}: {} bytes, more than a body-region table's limit of {} bytes", path,
-                                 text.str().size(), kMaxTableBytes));
-  return parseBodyModel(text.str(), path);
+  return parseBodyModel(readInputFile(path, "body-region table", kMaxTableBytes), path);
 }
 
 std::string bundledBodyModelPath() { return bundledFile("model/iso_ts_15066_body_regions.yaml"); }

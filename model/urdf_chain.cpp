@@ -64,45 +64,6 @@ ParsedUrdf parseQuietly(const std::string& xml, const std::string& source) {
   return {model, handler.warnings};
 }
 
-// The deepest element nesting of an XML text, found by a scanner that follows only tags,
-// comments, CDATA and quoted attribute values: TinyXML (under urdfdom) recurses per level, so a
-// file nested 50,000 deep would exhaust the stack before any check could run.
-int xmlNestingDepth(const std::string& xml) {
-  int depth = 0, deepest = 0;
-  const std::size_t n = xml.size();
-  auto skipPast = [&](std::size_t from, const char* end) {
-    const std::size_t at = xml.find(end, from);
-    return at == std::string::npos ? n : at + std::strlen(end);
-  };
-  for (std::size_t i = 0; i < n;) {
-    if (xml[i] != '<') {
-      ++i;
-      continue;
-    }
-    if (xml.compare(i, 4, "<!--") == 0) { i = skipPast(i + 4, "-->"); continue; }
-    if (xml.compare(i, 9, "<![CDATA[") == 0) { i = skipPast(i + 9, "]]>"); continue; }
-    if (xml.compare(i, 2, "<?") == 0) { i = skipPast(i + 2, "?>"); continue; }
-    if (xml.compare(i, 2, "<!") == 0) { i = skipPast(i + 2, ">"); continue; }
-    const bool closing = i + 1 < n && xml[i + 1] == '/';
-    std::size_t j = i + 1;
-    char quote = 0;
-    for (; j < n; ++j) {
-      if (quote) {
-        if (xml[j] == quote) quote = 0;
-      } else if (xml[j] == '"' || xml[j] == '\'') {
-        quote = xml[j];
-      } else if (xml[j] == '>') {
-        break;
-      }
-    }
-    const bool self_closing = j < n && j > i + 1 && xml[j - 1] == '/';
-    if (closing) --depth;
-    else if (!self_closing) deepest = std::max(deepest, ++depth);
-    i = j + 1;
-  }
-  return deepest;
-}
-
 // Every name of the file ends up in CSV headers, reports or a terminal (common/names.h).
 void checkNames(const urdf::ModelInterface& urdf, const std::string& source) {
   for (const auto& [name, link] : urdf.links_)
@@ -441,6 +402,45 @@ double Chain::movingMass() const {
   double total = 0.0;
   for (const auto& b : bodies) total += b.mass.mass;
   return total;
+}
+
+// The deepest element nesting of an XML text, found by a scanner that follows only tags,
+// comments, CDATA and quoted attribute values: TinyXML (under urdfdom) recurses per level, so a
+// file nested 50,000 deep would exhaust the stack before any check could run.
+int xmlNestingDepth(const std::string& xml) {
+  int depth = 0, deepest = 0;
+  const std::size_t n = xml.size();
+  auto skipPast = [&](std::size_t from, const char* end) {
+    const std::size_t at = xml.find(end, from);
+    return at == std::string::npos ? n : at + std::strlen(end);
+  };
+  for (std::size_t i = 0; i < n;) {
+    if (xml[i] != '<') {
+      ++i;
+      continue;
+    }
+    if (xml.compare(i, 4, "<!--") == 0) { i = skipPast(i + 4, "-->"); continue; }
+    if (xml.compare(i, 9, "<![CDATA[") == 0) { i = skipPast(i + 9, "]]>"); continue; }
+    if (xml.compare(i, 2, "<?") == 0) { i = skipPast(i + 2, "?>"); continue; }
+    if (xml.compare(i, 2, "<!") == 0) { i = skipPast(i + 2, ">"); continue; }
+    const bool closing = i + 1 < n && xml[i + 1] == '/';
+    std::size_t j = i + 1;
+    char quote = 0;
+    for (; j < n; ++j) {
+      if (quote) {
+        if (xml[j] == quote) quote = 0;
+      } else if (xml[j] == '"' || xml[j] == '\'') {
+        quote = xml[j];
+      } else if (xml[j] == '>') {
+        break;
+      }
+    }
+    const bool self_closing = j < n && j > i + 1 && xml[j - 1] == '/';
+    if (closing) --depth;
+    else if (!self_closing) deepest = std::max(deepest, ++depth);
+    i = j + 1;
+  }
+  return deepest;
 }
 
 Chain chainFromUrdf(const urdf::ModelInterface& urdf, const std::string& source,

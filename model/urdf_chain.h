@@ -16,6 +16,11 @@ namespace ecpd::model {
 inline constexpr int kMaxXmlDepth = 32;  // element nesting; a URDF nests about five
 inline constexpr int kMaxJoints = 64;    // moving joints on the chain
 
+// The deepest element nesting of an XML text, measured by a scanner that follows tags,
+// comments, CDATA and quoted attributes only: checked against kMaxXmlDepth before TinyXML,
+// which recurses per element, sees a URDF or SRDF (ARCHITECTURE.md, pitfall 17).
+int xmlNestingDepth(const std::string& xml);
+
 struct ChainOptions {
   std::string base = "torso_2_link";
   std::string tip = "arm_right_7_link";

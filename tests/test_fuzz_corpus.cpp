@@ -10,6 +10,7 @@
 #include <random>
 #include <sstream>
 
+#include "tests/cli_fixture.h"
 #include "tests/fuzz/fuzz_targets.h"
 
 namespace ecpd::fuzz {
@@ -17,12 +18,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing::slurp;
 
 // The dictionary's "..." entries, with \xNN and \\ \" escapes, as libFuzzer reads them.
 std::vector<std::string> dictionary() {

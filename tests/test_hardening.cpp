@@ -231,6 +231,26 @@ TEST_F(Hardening, AFileLargerThanItsLimitIsRefusedUnread) {
   expectRejected("simulate " + write("big.yaml", big) + " --out " + (dir_ / "o").string(), "larger than the limit of 4 MiB");
 }
 
+// The parsers added with armature, body regions and falsification read through the same gate.
+TEST_F(Hardening, TheSrdfTheBodyTableAndTheFalsifySpecGoThroughTheSameChecks) {
+  std::string deep = "<robot name=\"r\">";
+  for (int i = 0; i < 50000; ++i) deep += "<a>";
+  for (int i = 0; i < 50000; ++i) deep += "</a>";
+  deep += "</robot>";
+  expectRejected("model --srdf " + write("deep.srdf", deep), "nested 50001 deep");
+  const fs::path fifo = dir_ / "table.fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  expectRejected("simulate " + write("s.yaml", quickScenario()) + " --out " + (dir_ / "o").string() +
+                     " --set controller.body_model=" + fifo.string() +
+                     " --set 'controller.energy_limit={body_region: hand_finger, contact: transient}'",
+                 "not a regular file (a FIFO)");
+  const std::string spec = "name: f\nbase: " + write("b.yaml", quickScenario("b")) +
+                           "\nclass: {magnitude: [1, 2], magnitude: [3, 4], onset: [0, 0.01], duration: [0.005, 0.01], "
+                           "link: [arm_right_4_link], direction: {tangent_of: [arm_right_2_joint]}}\n";
+  expectRejected("falsify " + write("f.yaml", spec) + " --out " + (dir_ / "f").string(), "the key 'magnitude' appears twice");
+  EXPECT_EQ(ecpd("model --srdf " + std::string(ECPD_SOURCE_DIR) + "/model/talos/talos_right_arm.srdf").exit_code, 0);
+}
+
 // --- Exit codes and messages ----------------------------------------------------------------
 
 TEST_F(Hardening, MalformedFieldsAreBadInputNamingTheFieldNeverAnInternalError) {
