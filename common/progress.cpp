@@ -1,5 +1,7 @@
 #include "common/progress.h"
 
+#include "common/input_file.h"
+
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -11,14 +13,6 @@ namespace {
 std::string duration(double s) {
   if (s < 60.0) return fmt::format("{:.0f} s", s);
   return fmt::format("{:.0f} min {:02.0f} s", std::floor(s / 60.0), std::fmod(s, 60.0));
-}
-
-// Names come from other people's files: no control character (an escape sequence) reaches the
-// terminal.
-std::string printable(const std::string& s) {
-  std::string out;
-  for (char c : s) out += (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) ? '?' : c;
-  return out;
 }
 
 }  // namespace
@@ -57,7 +51,9 @@ void Progress::print(const std::string& item) {
   if (quiet_) return;
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   const double left = elapsed / static_cast<double>(done_) * static_cast<double>(total_ - done_);
-  const std::string line = fmt::format("[{}] {}/{} {} — {} elapsed{}", what_, done_, total_, printable(item),
+  // Names come from other people's files: no escape sequence reaches the terminal.
+  const std::string line = fmt::format("[{}] {}/{} {} — {} elapsed{}", printableForMessage(what_), done_, total_,
+                                       printableForMessage(item),
                                        duration(elapsed),
                                        done_ < total_ ? ", about " + duration(left) + " left" : "");
   if (live_)

@@ -56,7 +56,9 @@ class CliFixture : public ::testing::Test {
 
   ProgramRun ecpd(const std::string& args) {
     const fs::path out = dir_ / "stdout", err = dir_ / "stderr";
-    const std::string cmd = std::string(ECPD_BINARY) + " " + args + " >" + out.string() + " 2>" + err.string();
+    // `timeout`: a hang (a FIFO read, a run that never ends) fails the test with exit 124
+    // instead of stalling the suite.
+    const std::string cmd = "timeout 300 " + std::string(ECPD_BINARY) + " " + args + " >" + out.string() + " 2>" + err.string();
     const int status = std::system(cmd.c_str());
     ProgramRun r;
     r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);

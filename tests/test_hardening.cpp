@@ -193,7 +193,7 @@ TEST_F(Hardening, AUrdfNestedDeepIsRefusedBeforeTheXmlParserRecurses) {
 TEST_F(Hardening, AFifoOrADeviceIsRefusedInsteadOfReadForever) {
   const fs::path fifo = dir_ / "fifo";
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
-  // `timeout` turns a hang into exit 124, which fails the test instead of stalling the suite.
+  // The fixture runs ecpd under `timeout`: a hang here is exit 124, a failure, not a stall.
   expectRejected("simulate " + fifo.string() + " --out " + (dir_ / "o").string(), "not a regular file (a FIFO)");
   expectRejected("model --urdf " + fifo.string(), "not a regular file (a FIFO)");
   expectRejected("simulate /dev/zero --out " + (dir_ / "o").string(), "not a regular file (a character device)");
