@@ -156,13 +156,26 @@ void BM_ForwardDynamics_ViaRealizeDynamics(benchmark::State& st) {
 }
 BENCHMARK(BM_ForwardDynamics_ViaRealizeDynamics);
 
-// The floor of the chosen path: Simbody's position kinematics alone.
+// The floor of the path taken: the kinematic tree's position kinematics alone (poses, world
+// screws and spatial inertias), then Simbody's for comparison.
+void BM_PositionKinematicsOnly(benchmark::State& st) {
+  auto& f = fixture();
+  auto& impl = f.robot.impl();
+  int i = 0;
+  for (auto _ : st) {
+    impl.tree.kinematics(f.qs[i].data(), impl.tree_ws);
+    i = (i + 1) % Fixture::kStates;
+  }
+}
+BENCHMARK(BM_PositionKinematicsOnly);
+
 void BM_Simbody_PositionKinematicsOnly(benchmark::State& st) {
   auto& f = fixture();
   auto& impl = f.robot.impl();
   int i = 0;
   for (auto _ : st) {
-    impl.setPositionKinematics(f.qs[i]);
+    for (int k = 0; k < 7; ++k) impl.state.updQ()[k] = f.qs[i][k];
+    impl.matter.realizePositionKinematics(impl.state);
     i = (i + 1) % Fixture::kStates;
   }
 }

@@ -1,13 +1,11 @@
 #include "integrators/integrator.h"
-#include "integrators/call_checks.h"
 
 #include <array>
 #include <cmath>
 #include <utility>
 
-#include "integrators/arkode_integrator.h"
-#include "integrators/cvode_integrator.h"
 #include "integrators/rk4_integrator.h"
+#include "integrators/sundials_integrators.h"
 #include "common/errors.h"
 
 namespace ecpd::integrators {
@@ -55,14 +53,15 @@ bool isErrorControlled(Method method) { return method != Method::Rk4; }
 
 std::unique_ptr<Integrator> makeOdeIntegrator(Method method, OdeSystem& system,
                                               const Tolerances& tolerances, double fixed_step) {
+  if (system.size() <= 0) throw std::invalid_argument(toString(method) + ": empty system");
   switch (method) {
     case Method::CvodeBdf:
     case Method::CvodeAdams:
       checkTolerances(method, tolerances);
-      return std::make_unique<CvodeIntegrator>(method, system, tolerances);
+      return makeCvodeIntegrator(method, system, tolerances);
     case Method::ArkodeErk:
       checkTolerances(method, tolerances);
-      return std::make_unique<ArkodeIntegrator>(system, tolerances);
+      return makeArkodeIntegrator(system, tolerances);
     case Method::Rk4:
       return std::make_unique<Rk4Integrator>(system, fixed_step);
     case Method::SimbodyRkm:
@@ -75,21 +74,50 @@ std::unique_ptr<Integrator> makeOdeIntegrator(Method method, OdeSystem& system,
                               std::to_string(static_cast<int>(method)) + ")");
 }
 
+Integrator::Integrator(Method method, int size) : method_(method), size_(size) {
+  if (size <= 0) throw std::invalid_argument(toString(method) + ": empty system");
+}
+
+void Integrator::start(double t0, const std::vector<double>& y0, Start how) {
+  if (static_cast<int>(y0.size()) != size_)
+    throw std::invalid_argument(toString(method_) + ": reset with " + std::to_string(y0.size()) +
+                                " values for a system of size " + std::to_string(size_));
+  if (!std::isfinite(t0))
+    throw std::invalid_argument(toString(method_) + ": reset at t = " + std::to_string(t0));
+  ready_ = false;
+  doReset(t0, y0, how);
+  t_ = t0;
+  y_ = y0;
+  ready_ = true;
+  ++restarts_;
+}
+
+void Integrator::reset(double t0, const std::vector<double>& y0) { start(t0, y0, Start::Cold); }
+
+void Integrator::restartAfterJump(double t0, const std::vector<double>& y0) {
+  start(t0, y0, ready_ ? Start::AfterJump : Start::Cold);
+}
+
+std::vector<double> Integrator::advanceTo(double t_end, std::vector<EventCrossing>* crossings) {
+  if (!ready_) throw std::logic_error(toString(method_) + ": advanceTo before reset");
+  if (!std::isfinite(t_end) || t_end < t_)
+    throw std::invalid_argument(toString(method_) + ": advanceTo(" + std::to_string(t_end) +
+                                ") is before the current time " + std::to_string(t_));
+  if (t_end == t_) return y_;
+  ready_ = false;  // until the method returns: a failure leaves it to be reset
+  std::vector<double> y = doAdvance(t_, t_end, crossings);
+  if (static_cast<int>(y.size()) != size_)
+    throw std::logic_error(toString(method_) + ": advance returned a state of the wrong size");
+  y_ = std::move(y);
+  t_ = t_end;
+  ready_ = true;
+  return y_;
+}
+
+Statistics Integrator::statistics() const {
+  Statistics s = doStatistics();
+  s.restarts = restarts_;
+  return s;
+}
+
 }  // namespace ecpd::integrators
-
-namespace ecpd::integrators::detail {
-
-void requireStateSize(const std::string& method, const std::vector<double>& y0, int size) {
-  if (static_cast<int>(y0.size()) != size)
-    throw std::invalid_argument(method + ": reset with " + std::to_string(y0.size()) +
-                                " values for a system of size " + std::to_string(size));
-}
-
-void requireAdvance(const std::string& method, bool started, double t, double t_end) {
-  if (!started) throw std::logic_error(method + ": advanceTo before reset");
-  if (!std::isfinite(t_end) || t_end < t)
-    throw std::invalid_argument(method + ": advanceTo(" + std::to_string(t_end) +
-                                ") is before the current time " + std::to_string(t));
-}
-
-}  // namespace ecpd::integrators::detail

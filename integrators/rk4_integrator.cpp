@@ -1,5 +1,4 @@
 #include "integrators/rk4_integrator.h"
-#include "integrators/call_checks.h"
 
 #include <cmath>
 #include <limits>
@@ -9,13 +8,12 @@
 namespace ecpd::integrators {
 
 Rk4Integrator::Rk4Integrator(OdeSystem& system, double step)
-    : system_(system), h_(step), n_(system.size()) {
+    : Integrator(Method::Rk4, system.size()), system_(system), h_(step) {
   if (!(step > 0.0) || !std::isfinite(step)) {
     throw std::invalid_argument("rk4: the fixed step must be positive and finite, got " +
                                 std::to_string(step));
   }
-  if (n_ <= 0) throw std::invalid_argument("rk4: empty system");
-  const auto n = static_cast<std::size_t>(n_);
+  const auto n = static_cast<std::size_t>(size());
   y_.assign(n, 0.0);
   k1_.assign(n, 0.0);
   k2_.assign(n, 0.0);
@@ -27,13 +25,10 @@ Rk4Integrator::Rk4Integrator(OdeSystem& system, double step)
   g_.assign(m, 0.0);
 }
 
-void Rk4Integrator::reset(double t0, const std::vector<double>& y0) {
-  detail::requireStateSize("rk4", y0, n_);
+void Rk4Integrator::doReset(double t0, const std::vector<double>& y0, Start) {
   t_ = t0;
   y_ = y0;
   if (!g_prev_.empty()) system_.events(t_, y_.data(), g_prev_.data());
-  started_ = true;
-  ++stats_.restarts;
 }
 
 void Rk4Integrator::step(double t, double h) {
@@ -52,9 +47,8 @@ void Rk4Integrator::step(double t, double h) {
   stats_.rhs_evaluations += 4;
 }
 
-std::vector<double> Rk4Integrator::advanceTo(double t_end,
+std::vector<double> Rk4Integrator::doAdvance(double, double t_end,
                                              std::vector<EventCrossing>* crossings) {
-  detail::requireAdvance("rk4", started_, t_, t_end);
   // Step ends are t_start + k·h rather than a running sum, so that round-off does not
   // accumulate over the interval; the last step ends on t_end exactly.
   const double t_start = t_;

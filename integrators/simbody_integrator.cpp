@@ -14,7 +14,7 @@ class SimbodyIntegrator : public Integrator {
  public:
   SimbodyIntegrator(Method method, const model::RobotModel& plant, OdeSystem& events,
                     const Tolerances& tol)
-      : method_(method), impl_(plant.impl()), events_(events), n_(plant.dof()) {
+      : Integrator(method, events.size()), impl_(plant.impl()), events_(events), n_(plant.dof()) {
     if (method == Method::SimbodyRkm)
       integ_ = std::make_unique<SimTK::RungeKuttaMersonIntegrator>(impl_.system);
     else
@@ -28,9 +28,11 @@ class SimbodyIntegrator : public Integrator {
     integ_->setReturnEveryInternalStep(true);  // to watch the event functions step by step
   }
 
-  Method method() const override { return method_; }
+  ~SimbodyIntegrator() override = default;
 
-  void reset(double t0, const std::vector<double>& y0) override {
+ private:
+  // Simbody's integrators have no notion of a jump: every restart initialises them afresh.
+  void doReset(double t0, const std::vector<double>& y0, Start) override {
     accumulate();
     SimTK::State s = impl_.state;
     s.setTime(t0);
@@ -47,20 +49,19 @@ class SimbodyIntegrator : public Integrator {
     y_ = y0;
     g_.assign(events_.eventCount(), 0.0);
     if (!g_.empty()) events_.events(t_, y_.data(), g_.data());
-    ++restarts_;
   }
 
-  std::vector<double> advanceTo(double t_end, std::vector<EventCrossing>* crossings) override {
+  std::vector<double> doAdvance(double, double t_end, std::vector<EventCrossing>* crossings) override {
     std::vector<double> g_new(g_.size());
     while (t_ < t_end) {
       SimTK::Integrator::SuccessfulStepStatus status;
       try {
         status = integ_->stepTo(t_end, t_end);
       } catch (const std::exception& e) {
-        throw IntegrationFailure(fmt::format("{}: integration failed at t = {}: {}", toString(method_), t_, e.what()));
+        throw IntegrationFailure(fmt::format("{}: integration failed at t = {}: {}", toString(method()), t_, e.what()));
       }
       if (status == SimTK::Integrator::EndOfSimulation)
-        throw IntegrationFailure(fmt::format("{}: integration ended at t = {}: {}", toString(method_), t_,
+        throw IntegrationFailure(fmt::format("{}: integration ended at t = {}: {}", toString(method()), t_,
                                              SimTK::Integrator::getTerminationReasonString(integ_->getTerminationReason())));
       const SimTK::State& s = integ_->getState();
       std::vector<double> y(2 * n_);
@@ -84,9 +85,8 @@ class SimbodyIntegrator : public Integrator {
     return y_;
   }
 
-  Statistics statistics() const override {
+  Statistics doStatistics() const override {
     Statistics s = total_;
-    s.restarts = restarts_;
     if (!initialized_) return s;  // Simbody asserts on statistics before initialize()
     s.steps += integ_->getNumStepsTaken();
     s.rhs_evaluations += integ_->getNumRealizations();
@@ -95,14 +95,8 @@ class SimbodyIntegrator : public Integrator {
     return s;
   }
 
- private:
-  void accumulate() {
-    const Statistics now = statistics();
-    total_ = now;
-    total_.restarts = 0;
-  }
+  void accumulate() { total_ = doStatistics(); }
 
-  Method method_;
   model::RobotModel::Impl& impl_;
   OdeSystem& events_;
   int n_;
@@ -110,7 +104,6 @@ class SimbodyIntegrator : public Integrator {
   double t_ = 0.0;
   std::vector<double> y_, g_;
   Statistics total_;
-  long restarts_ = 0;
   bool initialized_ = false;
 };
 

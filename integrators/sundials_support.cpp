@@ -62,22 +62,6 @@ void errorHandler(int error_code, const char* module, const char* function, char
                       ": " + (msg ? msg : "");
 }
 
-void throwFailure(CallbackState& state, const std::string& method_name, const char* call,
-                  double t, int flag, const char* flag_name) {
-  if (state.pending) {
-    std::exception_ptr e = state.pending;
-    state.pending = nullptr;
-    std::rethrow_exception(e);
-  }
-  std::ostringstream out;
-  out.precision(std::numeric_limits<double>::max_digits10);
-  out << method_name << ": integration failed at t = " << t << " (" << call << " returned "
-      << (flag_name ? flag_name : "unknown flag") << ", " << flag << ")";
-  if (!state.last_error.empty()) out << ": " << state.last_error;
-  state.last_error.clear();
-  throw IntegrationFailure(out.str());
-}
-
 void check(int flag, const char* call, const std::string& method_name) {
   if (flag < 0) {
     throw IntegrationFailure(method_name + ": " + call + " failed with flag " +
@@ -85,19 +69,99 @@ void check(int flag, const char* call, const std::string& method_name) {
   }
 }
 
-void copyIn(const std::vector<double>& y, N_Vector v) {
-  std::copy(y.begin(), y.end(), N_VGetArrayPointer(v));
+namespace {
+// The solvers refuse (…_TOO_CLOSE) a first step over an interval below their time resolution,
+// 2·unit roundoff·max(|t0|, |tout|); a factor 2 margin over theirs. Such an interval (two event
+// times coinciding within roundoff) changes y by |f|·Δt ≈ 1e-16·|t|·|f|: the wrappers restart at
+// t_end instead.
+bool belowTimeResolution(double t0, double t_end) {
+  const double uround = std::numeric_limits<double>::epsilon();
+  return std::abs(t_end - t0) <= 4.0 * uround * std::max(std::abs(t0), std::abs(t_end));
 }
 
 std::vector<double> copyOut(N_Vector v) {
   const double* data = N_VGetArrayPointer(v);
   return std::vector<double>(data, data + N_VGetLength(v));
 }
+}  // namespace
 
-bool belowTimeResolution(double t0, double t_end) {
-  // CVODE and ARKODE use 2·uround·max(|t0|, |tout|); a factor 2 margin over theirs.
-  const double uround = std::numeric_limits<double>::epsilon();
-  return std::abs(t_end - t0) <= 4.0 * uround * std::max(std::abs(t0), std::abs(t_end));
+SundialsIntegrator::SundialsIntegrator(Method method, OdeSystem& system)
+    : Integrator(method, system.size()), name_(toString(method)),
+      n_events_(system.eventCount()), ctx_(name_) {
+  y_ = makeSerialVector(system.size(), ctx_.get(), name_);
+  callbacks_.system = &system;
+  roots_found_.assign(static_cast<std::size_t>(std::max(0, n_events_)), 0);
+}
+
+SundialsIntegrator::~SundialsIntegrator() = default;
+
+void SundialsIntegrator::keepCounters() {
+  const Statistics s = counters();
+  done_.steps += s.steps;
+  done_.rhs_evaluations += s.rhs_evaluations;
+  done_.error_test_failures += s.error_test_failures;
+  done_.solver_failures += s.solver_failures;
+}
+
+Statistics SundialsIntegrator::doStatistics() const {
+  Statistics total = done_;
+  if (mem_) {
+    const Statistics c = counters();
+    total.steps += c.steps;
+    total.rhs_evaluations += c.rhs_evaluations;
+    total.error_test_failures += c.error_test_failures;
+    total.solver_failures += c.solver_failures;
+  }
+  return total;
+}
+
+void SundialsIntegrator::doReset(double t0, const std::vector<double>& y0, Start start) {
+  std::copy(y0.begin(), y0.end(), N_VGetArrayPointer(y_.get()));
+  reinit(t0, start);
+  fresh_ = true;
+  callbacks_.pending = nullptr;
+  callbacks_.last_error.clear();
+}
+
+void SundialsIntegrator::fail(const char* call, double t, int flag) {
+  if (callbacks_.pending) {
+    std::exception_ptr e = callbacks_.pending;
+    callbacks_.pending = nullptr;
+    std::rethrow_exception(e);
+  }
+  std::ostringstream out;
+  out.precision(std::numeric_limits<double>::max_digits10);
+  const char* flag_name = flagName(flag);
+  out << name_ << ": integration failed at t = " << t << " (" << call << " returned "
+      << (flag_name ? flag_name : "unknown flag") << ", " << flag << ")";
+  if (!callbacks_.last_error.empty()) out << ": " << callbacks_.last_error;
+  callbacks_.last_error.clear();
+  throw IntegrationFailure(out.str());
+}
+
+std::vector<double> SundialsIntegrator::doAdvance(double t, double t_end,
+                                                  std::vector<EventCrossing>* crossings) {
+  if (fresh_ && belowTimeResolution(t, t_end)) {
+    reinit(t_end, Start::Cold);  // the solver would refuse this first step; y does not change measurably
+    return copyOut(y_.get());
+  }
+  check(setStopTime(t_end), "set the stop time", name_);
+  for (;;) {
+    double t_reached = t;
+    const int flag = evolve(t_end, &t_reached);
+    if (flag < 0) fail("the solver", t_reached, flag);
+    fresh_ = false;
+    if (isRootReturn(flag)) {
+      check(rootInfo(roots_found_.data()), "get the roots found", name_);
+      for (int i = 0; i < n_events_; ++i) {
+        const int direction = roots_found_[static_cast<std::size_t>(i)];
+        if (direction != 0 && crossings) crossings->push_back({t_reached, i, direction});
+      }
+      if (t_reached < t_end) continue;  // a root exactly at t_end ends the advance too
+    }
+    break;  // the stop time: at t_end
+  }
+  return copyOut(y_.get());
 }
 
 }  // namespace ecpd::integrators::detail

@@ -1,6 +1,6 @@
 #pragma once
 // Internal to integrators/: what the CVODE and ARKODE wrappers share. Includes SUNDIALS, so
-// only the two .cpp files include it; the public headers stay free of SUNDIALS types.
+// only their .cpp files include it; the public headers stay free of SUNDIALS types.
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 
@@ -10,7 +10,6 @@
 #include <type_traits>
 #include <vector>
 
-#include "integrators/call_checks.h"
 #include "integrators/integrator.h"
 
 namespace ecpd::integrators::detail {
@@ -50,68 +49,53 @@ int rootCallback(double t, N_Vector y, double* g, void* user_data);
 void errorHandler(int error_code, const char* module, const char* function, char* msg,
                   void* user_data);
 
-// After a negative flag: rethrows the system's own exception if there is one, otherwise throws
-// IntegrationFailure naming the method, the time reached and the flag.
-[[noreturn]] void throwFailure(CallbackState& state, const std::string& method_name,
-                               const char* call, double t, int flag, const char* flag_name);
 // For set-up calls whose failure is a bug or an allocation failure, not the system's.
 void check(int flag, const char* call, const std::string& method_name);
 
-void copyIn(const std::vector<double>& y, N_Vector v);
-std::vector<double> copyOut(N_Vector v);
+// What the CVODE and ARKODE wrappers have in common: the solver memory's context, state vector
+// and callbacks, the restart, the advance loop with its root reports and failures, and the
+// counters summed over re-initialisations. A wrapper supplies its solver's calls.
+class SundialsIntegrator : public Integrator {
+ protected:
+  SundialsIntegrator(Method method, OdeSystem& system);
+  ~SundialsIntegrator() override;
 
-// The solvers refuse (…_TOO_CLOSE) a first step over an interval below their time resolution,
-// 2·unit roundoff·max(|t0|, |tout|). Such an interval (two event times coinciding within
-// roundoff) changes y by |f|·Δt ≈ 1e-16·|t|·|f|: the wrappers restart at t_end instead.
-bool belowTimeResolution(double t0, double t_end);
+  // The solver's calls, on mem() and y().
+  virtual int setStopTime(double t) = 0;
+  virtual int evolve(double t_end, double* t_reached) = 0;  // one-step-to-tout, normal mode
+  virtual int rootInfo(int* roots) = 0;
+  virtual const char* flagName(int flag) const = 0;
+  virtual bool isRootReturn(int flag) const = 0;
+  // Re-initialise at t0 from the state already in y(). A solver whose counters restart from
+  // zero there calls keepCounters() first.
+  virtual void reinit(double t0, Start start) = 0;
+  virtual Statistics counters() const = 0;  // the solver's, since its last (Re)Init
+  void keepCounters();
 
-// The restart and the advance loop both wrappers run over their own solver API. `Solver` is
-// a wrapper's Impl: mem, y, t, n, fresh, started, done, n_events, roots_found, callbacks,
-// name, reinit(t0). `Api` names the solver's calls and return flags:
-//   static int setStopTime(void*, double); static int evolve(void*, double, N_Vector, double*);
-//   static int rootInfo(void*, int*); static const char* flagName(int);
-//   static constexpr int kRootReturn; static constexpr const char* kEvolve, kSetStopTime, kRootInfo.
-template <class Solver>
-void restart(Solver& s, double t0, const std::vector<double>& y0) {
-  requireStateSize(s.name, y0, s.n);
-  copyIn(y0, s.y.get());
-  s.reinit(t0);
-  s.callbacks.pending = nullptr;
-  s.callbacks.last_error.clear();
-  s.started = true;
-  ++s.done.restarts;
-}
+  // The solver memory the wrapper created (and frees in its own destructor).
+  void setMem(void* mem) { mem_ = mem; }
+  void* mem() const { return mem_; }
+  N_Vector y() const { return y_.get(); }
+  SUNContext context() const { return ctx_.get(); }
+  CallbackState* callbacks() { return &callbacks_; }
+  const std::string& name() const { return name_; }
+  int eventCount() const { return n_events_; }
 
-template <class Api, class Solver>
-std::vector<double> advance(Solver& s, double t_end, std::vector<EventCrossing>* crossings) {
-  requireAdvance(s.name, s.started, s.t, t_end);
-  if (t_end == s.t) return copyOut(s.y.get());
-  if (s.fresh && belowTimeResolution(s.t, t_end)) {
-    s.reinit(t_end);  // the solver would refuse this first step (…_TOO_CLOSE); y does not change measurably
-    return copyOut(s.y.get());
-  }
-  check(Api::setStopTime(s.mem, t_end), Api::kSetStopTime, s.name);
-  for (;;) {
-    double t_reached = s.t;
-    const int flag = Api::evolve(s.mem, t_end, s.y.get(), &t_reached);
-    if (flag < 0) {
-      s.t = t_reached;
-      throwFailure(s.callbacks, s.name, Api::kEvolve, t_reached, flag, Api::flagName(flag));
-    }
-    s.fresh = false;
-    s.t = t_reached;
-    if (flag == Api::kRootReturn) {
-      check(Api::rootInfo(s.mem, s.roots_found.data()), Api::kRootInfo, s.name);
-      for (int i = 0; i < s.n_events; ++i) {
-        const int direction = s.roots_found[static_cast<std::size_t>(i)];
-        if (direction != 0 && crossings) crossings->push_back({t_reached, i, direction});
-      }
-      if (t_reached < t_end) continue;  // a root exactly at t_end ends the advance too
-    }
-    break;  // the stop time: at t_end
-  }
-  s.t = t_end;
-  return copyOut(s.y.get());
-}
+ private:
+  void doReset(double t0, const std::vector<double>& y0, Start start) final;
+  std::vector<double> doAdvance(double t, double t_end, std::vector<EventCrossing>* crossings) final;
+  Statistics doStatistics() const final;
+  [[noreturn]] void fail(const char* call, double t, int flag);
+
+  std::string name_;
+  int n_events_;
+  SunContext ctx_;  // before everything made from it: destroyed last
+  NVectorPtr y_;
+  void* mem_ = nullptr;
+  CallbackState callbacks_;
+  std::vector<int> roots_found_;
+  bool fresh_ = false;  // no step taken since the last (re)initialisation
+  Statistics done_;     // counters of the solver runs before the last ReInit
+};
 
 }  // namespace ecpd::integrators::detail

@@ -2,6 +2,7 @@ add_library(ecpd_model
   mass_properties.cpp
   urdf_chain.cpp
   spatial.cpp
+  kinematic_tree.cpp
   robot_model.cpp
   armature.cpp
   body_regions.cpp)

@@ -26,13 +26,6 @@ SimTK::Vec3 toVec3(const Eigen::Vector3d& v) { return SimTK::Vec3(v.x(), v.y(), 
 
 Eigen::Vector3d toEigen3(const SimTK::Vec3& v) { return Eigen::Vector3d(v[0], v[1], v[2]); }
 
-Eigen::Matrix3d toEigen33(const SimTK::Mat33& m) {
-  Eigen::Matrix3d out;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) out(r, c) = m(r, c);
-  return out;
-}
-
 SimTK::MassProperties toSimTK(const MassProperties& mp) {
   const Eigen::Matrix3d I = mp.inertiaAboutOrigin();
   // Simbody wants the inertia about the body origin, in the body frame.
@@ -90,7 +83,8 @@ Eigen::VectorXd toEigen(const SimTK::Vector& v) {
 }
 
 RobotModel::Impl::Impl(const Chain& chain_)
-    : chain(chain_), matter(system), forces(system), gravity(toVec3(chain_.gravity)) {
+    : chain(chain_), tree(chain_), tree_ws(chain_.dof()), matter(system), forces(system),
+      gravity(toVec3(chain_.gravity)) {
   for (const ChainJoint& joint : chain.joints) {
     const int k = static_cast<int>(bodies.size());
     const ChainBody& body = chain.bodies[k];
@@ -164,78 +158,17 @@ void RobotModel::Impl::gravityForces(const SimTK::State& s,
   }
 }
 
-void RobotModel::Impl::setPositionKinematics(const Eigen::VectorXd& q) {
-  assignIfChanged(q, state.getQ(), &SimTK::State::updQ, state);
-  // Setting q leaves Instance valid; it is only missing on a fresh state.
-  if (state.getSystemStage() < SimTK::Stage::Instance) system.realize(state, SimTK::Stage::Instance);
-  matter.realizePositionKinematics(state);  // returns at once if q has not changed
-}
-
-void RobotModel::Impl::spatialChain(std::vector<Motion>& S, std::vector<SpatialInertia>& I) const {
-  const int n = static_cast<int>(bodies.size());
-  // The same q as last time (the controller, the plant and the event function of one
-  // right-hand side): the last result stands.
-  bool same = spatial_q_.size() == n && static_cast<int>(S.size()) == n && &S == &screws;
-  for (int i = 0; same && i < n; ++i) same = spatial_q_[i] == state.getQ()[i];
-  if (same) return;
-  S.resize(n);
-  I.resize(n);
-  for (int k = 0; k < n; ++k) {
-    const SimTK::Transform& X_GB = bodies[k].getBodyTransform(state);
-    const Eigen::Matrix3d R = toEigen33(X_GB.R().asMat33());
-    const Eigen::Vector3d p = toEigen3(X_GB.p());
-    // The joint axis is fixed in the child body's frame and passes through its origin.
-    const Eigen::Vector3d a = R * chain.joints[k].axis;
-    S[k] = chain.joints[k].type == JointType::Prismatic ? prismaticScrew(a) : revoluteScrew(a, p);
-    const MassProperties& mp = chain.bodies[k].mass;
-    I[k] = spatialInertia(mp.mass, p + R * mp.com, R * mp.inertia_about_com * R.transpose());
-  }
-  if (&S == &screws) {
-    spatial_q_.resize(n);
-    for (int i = 0; i < n; ++i) spatial_q_[i] = state.getQ()[i];
-  }
-}
-
-void RobotModel::Impl::externalSpatialForces(const std::vector<PointForce>& forces,
-                                             std::vector<Motion>& per_body) const {
+void RobotModel::Impl::externalSpatialForces(const Eigen::VectorXd& q,
+                                             const std::vector<PointForce>& forces,
+                                             std::vector<Motion>& per_body) {
   per_body.assign(bodies.size(), Motion::Zero());
   for (const PointForce& f : forces) {
     if (f.body < 0) continue;  // on the fixed base
-    const SimTK::Transform& X_GB = bodies[f.body].getBodyTransform(state);
-    const Eigen::Vector3d p =
-        toEigen3(X_GB.p()) + toEigen33(X_GB.R().asMat33()) * f.point_in_body;
+    const Eigen::Vector3d p = tree.pointInWorld(q.data(), f.body, f.point_in_body, tree_ws);
     Motion F;
     F << p.cross(f.force_world), f.force_world;  // moment about the world origin; force
     per_body[f.body] += F;
   }
-}
-
-const SimTK::Vector& RobotModel::Impl::accelerations(const Eigen::VectorXd& qd,
-                                                     const Eigen::VectorXd& tau,
-                                                     const std::vector<PointForce>& forces) {
-  // Measured on TALOS (callgrind; bench/model_bench has the times): realize(Dynamics) and
-  // calcAccelerationIgnoringConstraints cost ~116k instructions; position and velocity
-  // kinematics, Simbody's residual and multiplyByMInv ~92k; this path, position kinematics
-  // (25k), our Newton–Euler bias and multiplyByMInv (articulated-body inertias 20k + 8k)
-  // less again. tests/test_forward_dynamics.cpp holds it to Simbody's full realization.
-  spatialChain(screws, inertias);
-  if (!forces.empty()) externalSpatialForces(forces, external);
-  const Eigen::VectorXd rhs =
-      tau - biasTorquesOfSerialChain(screws, inertias, qd, toEigen3(gravity),
-                                     forces.empty() ? std::vector<Motion>{} : external);
-  if (has_armature) {
-    // Simbody's articulated-body M⁻¹ knows nothing of the armature: solve (M + A) q̈ = rhs.
-    Eigen::MatrixXd M = massMatrixOfSerialChain(screws, inertias);
-    M.diagonal() += armature;
-    const Eigen::VectorXd qdd = M.llt().solve(rhs);
-    udot.resize(static_cast<int>(qdd.size()));
-    for (int i = 0; i < qdd.size(); ++i) udot[i] = qdd[i];
-    return udot;
-  }
-  mobility_forces.resize(static_cast<int>(rhs.size()));
-  for (int i = 0; i < rhs.size(); ++i) mobility_forces[i] = rhs[i];
-  matter.multiplyByMInv(state, mobility_forces, udot);
-  return udot;
 }
 
 RobotModel::RobotModel(Chain chain) : chain_(std::move(chain)) {
@@ -337,37 +270,25 @@ double RobotModel::effectiveMass(const Eigen::VectorXd& q, const std::string& li
 
 Eigen::VectorXd RobotModel::gravity(const Eigen::VectorXd& q) const {
   checkState(q, "q");
-  impl_->setPosition(q);
-  SimTK::Vector_<SimTK::SpatialVec> forces_G;
-  impl_->gravityForces(impl_->state, forces_G);
-  SimTK::Vector f;
-  impl_->matter.multiplyBySystemJacobianTranspose(impl_->state, forces_G, f);
-  // Jᵀ F is gravity's generalized force; G(q) on the left-hand side is its negative
-  // (+ 0.0 so that a joint gravity cannot turn prints as 0, not -0).
-  return (-toEigen(f)).array() + 0.0;
+  Eigen::VectorXd G(dof());
+  impl_->tree.gravityAndKineticEnergy(q.data(), nullptr, impl_->tree_ws, G.data(), nullptr);
+  return G.array() + 0.0;  // + 0.0: a joint gravity cannot turn prints as 0, not -0
 }
 
 double RobotModel::kineticEnergy(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const {
   checkState(q, "q");
   checkState(qd, "qd");
-  // Position kinematics and spatial algebra: cheaper than realizing Simbody's Velocity stage
-  // for calcKineticEnergy (tests hold it to ½ q̇ᵀ M q̇ with Simbody's M).
-  impl_->setPositionKinematics(q);
-  impl_->spatialChain(impl_->screws, impl_->inertias);
-  const double T = kineticEnergyOfSerialChain(impl_->screws, impl_->inertias, qd);
-  return impl_->has_armature ? T + armatureEnergy(qd) : T;  // untouched without (T + 0.0 turns −0 into +0)
+  double T = 0.0;
+  impl_->tree.gravityAndKineticEnergy(q.data(), qd.data(), impl_->tree_ws, nullptr, &T);
+  return T;
 }
 
 void RobotModel::gravityAndKineticEnergy(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                                          Eigen::VectorXd& G, double& T) const {
   checkState(q, "q");
   checkState(qd, "qd");
-  impl_->setPositionKinematics(q);
-  impl_->spatialChain(impl_->screws, impl_->inertias);
-  G = biasTorquesOfSerialChain(impl_->screws, impl_->inertias, Eigen::VectorXd::Zero(dof()),
-                               toEigen3(impl_->gravity));
-  T = kineticEnergyOfSerialChain(impl_->screws, impl_->inertias, qd);
-  if (impl_->has_armature) T += armatureEnergy(qd);
+  G.resize(dof());
+  impl_->tree.gravityAndKineticEnergy(q.data(), qd.data(), impl_->tree_ws, G.data(), &T);
 }
 
 Eigen::VectorXd RobotModel::coriolis(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const {
@@ -384,11 +305,8 @@ Eigen::VectorXd RobotModel::coriolis(const Eigen::VectorXd& q, const Eigen::Vect
 
 std::vector<Eigen::MatrixXd> RobotModel::massMatrixPartials(const Eigen::VectorXd& q) const {
   checkState(q, "q");
-  impl_->setPositionKinematics(q);
-  std::vector<Motion> screws;
-  std::vector<SpatialInertia> inertias;
-  impl_->spatialChain(screws, inertias);
-  return massMatrixPartialsOfSerialChain(screws, inertias);
+  impl_->tree.kinematics(q.data(), impl_->tree_ws);
+  return massMatrixPartialsOfSerialChain(impl_->tree_ws.S, impl_->tree_ws.I);
 }
 
 Eigen::MatrixXd RobotModel::massMatrixDerivative(const Eigen::VectorXd& q,
@@ -412,8 +330,14 @@ Eigen::VectorXd RobotModel::forwardDynamics(const Eigen::VectorXd& q, const Eige
   checkState(q, "q");
   checkState(qd, "qd");
   checkState(tau, "tau");
-  impl_->setPositionKinematics(q);
-  return toEigen(impl_->accelerations(qd, tau, forces));
+  Eigen::VectorXd qdd(dof());
+  const Motion* external = nullptr;
+  if (!forces.empty()) {
+    impl_->externalSpatialForces(q, forces, impl_->external);
+    external = impl_->external.data();
+  }
+  impl_->tree.forwardDynamics(q.data(), qd.data(), tau.data(), external, impl_->tree_ws, qdd.data());
+  return qdd;
 }
 
 namespace {
@@ -465,11 +389,10 @@ PointForce RobotModel::pointOnBody(const std::string& link,
 Eigen::VectorXd RobotModel::generalizedForce(const Eigen::VectorXd& q,
                                              const std::vector<PointForce>& forces) const {
   checkState(q, "q");
-  impl_->setPositionKinematics(q);
-  impl_->spatialChain(impl_->screws, impl_->inertias);  // reused when q is the last one
-  std::vector<Motion> external;
-  impl_->externalSpatialForces(forces, external);
-  return jointTorquesOfSpatialForces(impl_->screws, external);
+  impl_->externalSpatialForces(q, forces, impl_->external);
+  Eigen::VectorXd tau(dof());
+  impl_->tree.jointTorques(q.data(), impl_->external.data(), impl_->tree_ws, tau.data());
+  return tau;
 }
 
 std::unique_ptr<RobotModel> loadRobotModel(const std::string& urdf_path,

@@ -7,6 +7,7 @@
 
 #include "model/robot_model.h"
 #include "model/simbody_guard.h"
+#include "model/kinematic_tree.h"
 #include "model/spatial.h"
 
 namespace ecpd::model {
@@ -15,6 +16,9 @@ struct RobotModel::Impl {
   explicit Impl(const Chain& chain);
   const Chain& chain;
   Eigen::VectorXd armature;  // per joint, kg·m² (Chain's ChainJoint::armature)
+  // The dynamics queries' own recursive algorithms (model/kinematic_tree.h) and their scratch.
+  KinematicTree tree;
+  TreeWorkspace tree_ws;
   bool has_armature = false;  // some joint's armature is non-zero
 
   SimTK::MultibodySystem system;
@@ -30,21 +34,9 @@ struct RobotModel::Impl {
   void setPosition(const Eigen::VectorXd& q, SimTK::Stage stage = SimTK::Stage::Position);
   void setPositionAndVelocity(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                               SimTK::Stage stage = SimTK::Stage::Velocity);
-  // Sets q and realizes only Simbody's position kinematics (a lazily evaluated cache), not
-  // the system's stages: all that spatialChain() and accelerations() need.
-  void setPositionKinematics(const Eigen::VectorXd& q);
-  // The world-frame joint screws S_k and body spatial inertias I_k at the world origin, from
-  // the realized position kinematics (model/spatial.h).
-  void spatialChain(std::vector<Motion>& screws, std::vector<SpatialInertia>& inertias) const;
-  // q̈ = M⁻¹(τ − c(q, q̇) − G(q)) at the q set by setPositionKinematics(): the bias c + G by
-  // recursive Newton–Euler on Simbody's kinematics, then Simbody's articulated-body M⁻¹ — or,
-  // when a joint has an armature A (which Simbody's system does not carry), (M + A)⁻¹ by a
-  // Cholesky solve of the composite-rigid-body M plus diag(A).
-  const SimTK::Vector& accelerations(const Eigen::VectorXd& qd, const Eigen::VectorXd& tau,
-                                     const std::vector<PointForce>& forces);
-  // Point forces as spatial forces at the world origin on each body (after spatialChain).
-  void externalSpatialForces(const std::vector<PointForce>& forces,
-                             std::vector<Motion>& per_body) const;
+  // Point forces as spatial forces at the world origin on each body, at q.
+  void externalSpatialForces(const Eigen::VectorXd& q, const std::vector<PointForce>& forces,
+                             std::vector<Motion>& per_body);
 
   // The forces Simbody's own integrators see when they realize the system to Acceleration:
   // gravity always, plus whatever this function adds (joint torques τ and point forces) at
@@ -56,11 +48,7 @@ struct RobotModel::Impl {
 
   // Scratch space reused by the queries (sized on first use).
   SimTK::Vector_<SimTK::SpatialVec> body_forces;
-  SimTK::Vector mobility_forces, udot;
-  std::vector<Motion> screws;
-  std::vector<SpatialInertia> inertias;
   std::vector<Motion> external;
-  mutable Eigen::VectorXd spatial_q_;  // the q that `screws` and `inertias` belong to
   // Gravity on every body, as spatial forces at body origins in Ground (state ≥ Position).
   void gravityForces(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& forces_G) const;
   SimTK::MobilizedBodyIndex bodyIndexOf(int chain_body) const;

@@ -422,8 +422,10 @@ RunResult runScenario(const Scenario& sc, const StopModel& stops, bool power_bud
     stops_here.push_back(t_next);
     try {
       for (std::size_t i = 0; i + 1 < stops_here.size(); ++i) {
+        // The right-hand side jumps at a tick (the held torque) and at a switch: the state
+        // carries on, so a one-step method keeps its step size (Integrator::restartAfterJump).
         if (controller.sampled() || i > 0 || std::binary_search(switches.begin(), switches.end(), t))
-          integrator->reset(stops_here[i], y);
+          integrator->restartAfterJump(stops_here[i], y);
         if (i > 0) {
           const Eigen::Map<const Eigen::VectorXd> q_s(y.data(), n), qd_s(y.data() + n, n);
           ode.fixDirections(stops_here[i], q_s);

@@ -196,15 +196,23 @@ namespace {
 // the integration error (the tuner, which skips them, optimises the motion the verification
 // checks). Twin: a looser tolerance moves it by more than that bound. (Sampled runs as written
 // are chaotic: there any difference grows to centiradians, so they are not compared.)
-TEST(ClosedLoop, ThePowerBudgetMovesTheMotionLessThanTheIntegrationError) {
+// The budget's quadratures ride along in the error control (integrators/ode.h Tolerances), so
+// they change the step sequence; what must hold is that the motion stays as accurate as the
+// run's tolerance asks, with or without them: within 10·rtol (rad) of a run at rtol 1e-11.
+TEST(ClosedLoop, ThePowerBudgetLeavesTheMotionWithinTheIntegrationError) {
   const char* file = "scenarios/ideal-elbow-adaptive-30N.yaml";
   const Scenario sc = loadScenario(bundled(file), {"duration=3.0"});
   const RunResult with = runScenario(sc), without = runScenario(sc, {}, false);
   ASSERT_TRUE(with.budgeted);
   ASSERT_FALSE(without.budgeted);
-  EXPECT_LT(maxJointDifference(with, without), 1e-8);
+  const RunResult tight = runScenario(
+      loadScenario(bundled(file), {"duration=3.0", "integrator.rtol=1e-11", "integrator.atol=1e-13"}), {}, false);
+  const double bound = 10 * sc.tolerances.rtol;
+  EXPECT_LT(maxJointDifference(with, tight), bound);
+  EXPECT_LT(maxJointDifference(without, tight), bound);
+  // The twin: a run at rtol 1e-6 is not that close, so the bound can fail.
   const RunResult loose = runScenario(loadScenario(bundled(file), {"duration=3.0", "integrator.rtol=1e-6"}), {}, false);
-  EXPECT_GT(maxJointDifference(without, loose), 1e-8);
+  EXPECT_GT(maxJointDifference(loose, tight), bound);
 }
 
 }  // namespace

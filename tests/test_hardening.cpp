@@ -7,6 +7,8 @@
 #include <sys/stat.h>
 
 #include <chrono>
+#include <cmath>
+#include <regex>
 #include <thread>
 
 #include "common/errors.h"
@@ -295,8 +297,14 @@ TEST_F(Hardening, ADivergingRunIsANumericalFailureWithItsTraceKept) {
     EXPECT_EQ(r.exit_code, 3) << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
     EXPECT_NE(r.err.find("became"), std::string::npos) << r.err;
+    // The trace holds every tick up to the one the message names (1 kHz: t/1 ms + 1 rows).
+    std::smatch kept;
+    ASSERT_TRUE(std::regex_search(r.err, kept, std::regex("trace up to t = ([0-9.e-]+) s is kept"))) << r.err;
+    const double t_kept = std::stod(kept[1]);
     const std::string trace = slurp(out / "trace.csv");
-    EXPECT_GT(std::count(trace.begin(), trace.end(), '\n'), 50) << "the trace up to the failure is kept";
+    EXPECT_EQ(std::count(trace.begin(), trace.end(), '\n'), std::lround(t_kept / 1e-3) + 2) << "header and rows 0 … t";
+    const std::string last = trace.substr(trace.rfind('\n', trace.size() - 2) + 1);
+    EXPECT_DOUBLE_EQ(std::stod(last.substr(0, last.find(','))), t_kept);
     EXPECT_NE(slurp(out / "summary.json").find("non-finite"), std::string::npos);
   }
   const ProgramRun twin = ecpd("simulate " + s + " --out " + (dir_ / "out").string());

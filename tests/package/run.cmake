@@ -40,7 +40,9 @@ endif()
 
 run(${ECPD} simulate ${SCENARIO} --out ${WORK}/cli)
 file(READ ${WORK}/cli/summary.json summary)
-string(JSON peak GET "${summary}" peak_energy_J)
+# The number as written (string(JSON) would re-print it with 17 digits, not round-trip shortest).
+string(REGEX MATCH "\"peak_energy_J\": *([^,}]*)" _ "${summary}")
+set(peak "${CMAKE_MATCH_1}")
 string(REGEX MATCH "peak_energy_J ([^\n]*)" _ "${consumer}")
 if(NOT CMAKE_MATCH_1 STREQUAL peak)
   message(FATAL_ERROR "consumer peak_energy_J ${CMAKE_MATCH_1}, ecpd simulate ${peak}")
