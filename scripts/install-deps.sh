@@ -23,6 +23,7 @@ packages=(
   libsqlite3-dev        # SQLite 3: ecpd falsify's run database (runs.sqlite, --resume)
   libboost-math-dev     # Boost.Math 1.74: the Clopper-Pearson bound (and Boost.Random's Sobol, header-only)
   libopenmpi-dev openmpi-bin   # Open MPI 4.1: mpirun -n N build/ecpd falsify ... (optional at build time)
+  libmujoco-dev         # MuJoCo 2.2: bench/mujoco_bench's peer only (never a product dependency)
 )
 
 missing=()
