@@ -384,6 +384,7 @@ void passiveForces(const mjModel* m, mjData* d) {
 struct MjRun {
   std::vector<Eigen::VectorXd> q;  // at every tick
   double peak_energy_J = 0;        // max over ticks of L = T + U
+  double peak_stop_energy_J = 0;   // max over ticks of Σ ½ k x² in the joint-limit stops
   double forward_per_tick = 0;
   double wall_s = 0;
   bool failed = false;
@@ -447,6 +448,15 @@ MjRun runOnMujoco(const simulation::Scenario& sc, const model::Chain& chain, MjA
     const controller::ControlUpdate u = controller.tick(q, qd, sc.referenceAt(t));
     run.q.push_back(q);
     run.peak_energy_J = std::max(run.peak_energy_J, u.T + u.U);
+    if (sc.joint_stops) {
+      double stop_energy = 0.0;
+      for (int i = 0; i < n; ++i) {
+        const auto& lim = chain.joints[i].limits;
+        const double x = q[i] - std::clamp(q[i], lim.lower, lim.upper);
+        stop_energy += 0.5 * context.stops.stiffness * x * x;
+      }
+      run.peak_stop_energy_J = std::max(run.peak_stop_energy_J, stop_energy);
+    }
     if (k == ticks) break;
     for (int i = 0; i < n; ++i) d->qfrc_applied[arm.dadr[i]] = u.tau[i];
     for (int s = 0; s < substeps; ++s) {
@@ -612,6 +622,7 @@ void mujocoLoop(benchmark::State& st, ScenarioFixture& f, int substeps) {
   for (auto _ : st) run = runOnMujoco(f.sc, f.chain, f.arm, substeps);
   st.counters["wall_s"] = run.wall_s;
   st.counters["forward_per_tick"] = run.forward_per_tick;
+  st.counters["peak_stop_energy_J"] = run.peak_stop_energy_J;
   st.counters["failed"] = run.failed;
   accuracy(st, f, run.q, run.peak_energy_J);
 }
@@ -626,11 +637,12 @@ void ecpdLoop(benchmark::State& st, ScenarioFixture& f, const std::vector<std::s
   st.counters["wall_s"] = run.summary.wall_s;
   st.counters["rhs_per_tick"] = static_cast<double>(run.summary.integrator.rhs_evaluations) / static_cast<double>(sc.ticks());
   st.counters["failed"] = run.summary.failure.empty() ? 0 : 1;
+  st.counters["peak_stop_energy_J"] = run.summary.peak_stop_energy_J;
   accuracy(st, f, q, run.summary.peak_energy_J);
 }
 
-// The two references against each other (and their peak energies); the time is that of
-// computing both (ecpd's arkode-erk at 1e-12, MuJoCo's RK4 with 64 sub-steps per tick).
+// The two references against each other (and their peak energies); the time is that of ecpd's
+// (arkode-erk at rtol 1e-12, atol 1e-14), MuJoCo's (RK4 with 64 sub-steps per tick) is not timed.
 void references(benchmark::State& st, ScenarioFixture& f) {
   for (auto _ : st) benchmark::DoNotOptimize(f.ecpdReference());
   st.counters["max_err_rad"] = maxError(f.mujocoReference(), f.ecpdReference());
@@ -656,6 +668,10 @@ void registerClosedLoops() {
     reg("mujoco-rk4x16", [fixture](benchmark::State& st) { mujocoLoop(st, *fixture, 16); });
     reg("ecpd-as-written", [fixture](benchmark::State& st) { ecpdLoop(st, *fixture, {}); });
     reg("ecpd-arkode-erk", [fixture](benchmark::State& st) { ecpdLoop(st, *fixture, {"integrator.method=arkode-erk"}); });
+    // one decade tighter than the bundled scenarios' rtol 1e-8 / atol 1e-10
+    reg("ecpd-arkode-erk-rtol1e-9", [fixture](benchmark::State& st) {
+      ecpdLoop(st, *fixture, {"integrator.method=arkode-erk", "integrator.rtol=1e-9", "integrator.atol=1e-11"});
+    });
   }
 }
 
