@@ -76,8 +76,10 @@ model::MassProperties inertial(const TiXmlElement* link) {
   model::MassProperties mp;
   const TiXmlElement* in = link->FirstChildElement("inertial");
   if (!in) return mp;
-  in->FirstChildElement("mass")->QueryDoubleAttribute("value", &mp.mass);
+  const TiXmlElement* mass = in->FirstChildElement("mass");
   const TiXmlElement* i = in->FirstChildElement("inertia");
+  if (!mass || !i) throw std::runtime_error(fmt::format("URDF link {}: <inertial> without <mass> or <inertia>", link->Attribute("name")));
+  mass->QueryDoubleAttribute("value", &mp.mass);
   auto get = [i](const char* a) { double v = 0; i->QueryDoubleAttribute(a, &v); return v; };
   Eigen::Matrix3d I;
   I << get("ixx"), get("ixy"), get("ixz"), get("ixy"), get("iyy"), get("iyz"), get("ixz"), get("iyz"), get("izz");
