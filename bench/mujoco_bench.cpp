@@ -575,14 +575,21 @@ BENCHMARK(BM_EcpdForwardDynamics);
 
 // One scenario of the comparison: the file read once by ecpd's loader for both sides.
 struct ScenarioFixture {
-  explicit ScenarioFixture(const std::string& file)
-      : sc(simulation::loadScenario(bundledFile(file))), chain(simulation::modelChain(sc)),
-        arm(loadArm(sc.urdf, chain)) {}
+  ScenarioFixture(const std::string& file, std::vector<std::string> overrides_)
+      : overrides(std::move(overrides_)), sc(simulation::loadScenario(bundledFile(file), overrides)),
+        chain(simulation::modelChain(sc)), arm(loadArm(sc.urdf, chain)) {}
+
+  // The scenario with more --set overrides (the fixture's own first).
+  simulation::Scenario with(const std::vector<std::string>& more) const {
+    std::vector<std::string> all = overrides;
+    all.insert(all.end(), more.begin(), more.end());
+    return simulation::loadScenario(sc.source, all);
+  }
 
   const std::vector<Eigen::VectorXd>& ecpdReference() {
     if (ecpd_ref.empty()) {
-      const simulation::Scenario tight = simulation::loadScenario(
-          sc.source, {"integrator.method=arkode-erk", "integrator.rtol=1e-12", "integrator.atol=1e-14"});
+      const simulation::Scenario tight =
+          with({"integrator.method=arkode-erk", "integrator.rtol=1e-12", "integrator.atol=1e-14"});
       const simulation::RunResult r = simulation::runScenario(tight, {}, false);
       for (const auto& row : r.trace) ecpd_ref.push_back(row.q);
       ecpd_ref_peak = r.summary.peak_energy_J;
@@ -598,6 +605,7 @@ struct ScenarioFixture {
     return mj_ref;
   }
 
+  std::vector<std::string> overrides;
   simulation::Scenario sc;
   model::Chain chain;
   MjArm arm;
@@ -630,7 +638,7 @@ void mujocoLoop(benchmark::State& st, ScenarioFixture& f, int substeps) {
 }
 
 void ecpdLoop(benchmark::State& st, ScenarioFixture& f, const std::vector<std::string>& overrides) {
-  const simulation::Scenario sc = simulation::loadScenario(f.sc.source, overrides);
+  const simulation::Scenario sc = f.with(overrides);
   simulation::RunResult run;
   for (auto _ : st) run = simulation::runScenario(sc, {}, false);
   std::vector<Eigen::VectorXd> q;
@@ -654,13 +662,21 @@ void references(benchmark::State& st, ScenarioFixture& f) {
 }
 
 // (a) the thesis's experiment as written (chaotic: compare peak energies); (b) the PD baseline
-// at 15 N (the non-chaotic accuracy comparison).
-const char* kScenarios[] = {"scenarios/sim-adaptive-30N.yaml", "scenarios/sim-pd-15N.yaml"};
+// at 15 N (the non-chaotic accuracy comparison), as written and (c) without the joint-limit
+// stops, which it grazes: a smooth right-hand side, where RK4 shows its order.
+struct Case {
+  const char* file;
+  std::vector<std::string> overrides;
+  const char* suffix;
+};
+const Case kCases[] = {{"scenarios/sim-adaptive-30N.yaml", {}, ""},
+                       {"scenarios/sim-pd-15N.yaml", {}, ""},
+                       {"scenarios/sim-pd-15N.yaml", {"model.joint_stops=none"}, "-nostops"}};
 
 void registerClosedLoops() {
-  for (const char* file : kScenarios) {
-    auto fixture = std::make_shared<ScenarioFixture>(file);
-    const std::string name = "ClosedLoop/" + fixture->sc.name + "/";
+  for (const Case& c : kCases) {
+    auto fixture = std::make_shared<ScenarioFixture>(c.file, c.overrides);
+    const std::string name = "ClosedLoop/" + fixture->sc.name + c.suffix + "/";
     auto reg = [&](const std::string& what, auto fn) {
       benchmark::RegisterBenchmark((name + what).c_str(), fn)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
     };
