@@ -327,17 +327,24 @@ Eigen::MatrixXd RobotModel::coriolisMatrix(const Eigen::VectorXd& q,
 Eigen::VectorXd RobotModel::forwardDynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                                             const Eigen::VectorXd& tau,
                                             const std::vector<PointForce>& forces) const {
+  Eigen::VectorXd qdd(dof());
+  forwardDynamics(q, qd, tau, forces, qdd);
+  return qdd;
+}
+
+void RobotModel::forwardDynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                 const Eigen::VectorXd& tau, const std::vector<PointForce>& forces,
+                                 Eigen::VectorXd& qdd) const {
   checkState(q, "q");
   checkState(qd, "qd");
   checkState(tau, "tau");
-  Eigen::VectorXd qdd(dof());
+  qdd.resize(dof());
   const Motion* external = nullptr;
   if (!forces.empty()) {
     impl_->externalSpatialForces(q, forces, impl_->external);
     external = impl_->external.data();
   }
   impl_->tree.forwardDynamics(q.data(), qd.data(), tau.data(), external, impl_->tree_ws, qdd.data());
-  return qdd;
 }
 
 namespace {

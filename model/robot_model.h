@@ -55,11 +55,15 @@ class RobotModel : public Dynamics {
   //   C_kj = Σ_i ½ (∂M_kj/∂q_i + ∂M_ki/∂q_j − ∂M_ij/∂q_k) q̇_i,
   // the choice for which Ṁ − 2C is skew symmetric (thesis section 2.1.2).
   Eigen::MatrixXd coriolisMatrix(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const;
-  // q̈ from joint torques τ at (q, q̇), with gravity and the given point forces: Simbody's
-  // position kinematics, the bias by Newton–Euler, Simbody's articulated-body M⁻¹.
+  // q̈ from joint torques τ at (q, q̇), with gravity and the given point forces, by the
+  // articulated-body algorithm (model/kinematic_tree.h), armature included.
   Eigen::VectorXd forwardDynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                                   const Eigen::VectorXd& tau,
                                   const std::vector<PointForce>& forces = {}) const;
+  // The same into qdd (resized to dof() if needed): no allocation once qdd has its size.
+  void forwardDynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                       const Eigen::VectorXd& tau, const std::vector<PointForce>& forces,
+                       Eigen::VectorXd& qdd) const;
   // The joint torques equivalent to point forces, Σ J_pᵀ f (N·m).
   Eigen::VectorXd generalizedForce(const Eigen::VectorXd& q,
                                    const std::vector<PointForce>& forces) const;

@@ -23,4 +23,4 @@ disturbances:
      magnitude: -18, start: 2.9, end: 6.4, profile: ramp}
 duration: 12.0
 settle: {joint: arm_right_1_joint, band: 0.05, relative_to: reference}
-integrator: {method: cvode-bdf, rtol: 1.0e-8, atol: 1.0e-10}
+integrator: {method: arkode-erk, rtol: 1.0e-8, atol: 1.0e-10}

@@ -13,4 +13,4 @@ disturbances:
      magnitude: -18, start: 2.8, end: 6.3, profile: ramp}
 duration: 12.0
 settle: {joint: arm_right_1_joint, band: 0.05, relative_to: reference}
-integrator: {method: cvode-bdf, rtol: 1.0e-8, atol: 1.0e-10}
+integrator: {method: arkode-erk, rtol: 1.0e-8, atol: 1.0e-10}

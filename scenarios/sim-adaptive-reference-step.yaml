@@ -18,4 +18,4 @@ reference:
   steps: [{t: 1.0, q: [0, -0.6, 0, -0.4, 0, 0, 0]}]
 duration: 4.0
 settle: {joint: arm_right_2_joint, band: 0.02, relative_to: reference}
-integrator: {method: cvode-bdf, rtol: 1.0e-8, atol: 1.0e-10}
+integrator: {method: arkode-erk, rtol: 1.0e-8, atol: 1.0e-10}

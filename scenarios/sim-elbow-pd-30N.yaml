@@ -10,4 +10,4 @@ disturbances:
      magnitude: 30, start: 1.0, end: 3.0, profile: step}
 duration: 8.0
 settle: {joint: arm_right_2_joint, band: 0.02, relative_to: reference}
-integrator: {method: cvode-bdf, rtol: 1.0e-8, atol: 1.0e-10}
+integrator: {method: arkode-erk, rtol: 1.0e-8, atol: 1.0e-10}

@@ -64,42 +64,61 @@ class ClosedLoopOde : public integrators::OdeSystem {
   bool budgeted() const { return budget_; }
   int eventCount() const override { return 1; }
 
+  // Called several times per step: the state goes into the members q_ and qd_, and every
+  // intermediate into a member, so that a right-hand side allocates nothing in the sampled case.
   void derivative(double t, const double* y, double* ydot) override {
-    const Eigen::Map<const Eigen::VectorXd> q(y, n_), qd(y + n_, n_);
-    Eigen::VectorXd tau;
-    std::vector<model::PointForce> forces;
-    controller::ControlUpdate law;  // the continuous-time law's update, reused by the budget
-    appliedForces(t, q, qd, tau, forces, &law);
-    const Eigen::VectorXd qdd = plant_.forwardDynamics(q, qd, tau, forces);
+    q_ = Eigen::Map<const Eigen::VectorXd>(y, n_);
+    qd_ = Eigen::Map<const Eigen::VectorXd>(y + n_, n_);
+    if (controller_.sampled()) {
+      tau_ = tau_held_;
+    } else {
+      law_ = controller_.evaluate(q_, qd_, q_ref_held_);  // reused by the budget
+      tau_ = law_.tau;
+    }
+    addPassiveTorques(q_, qd_, tau_);
+    pointForcesInto(t, forces_);
+    plant_.forwardDynamics(q_, qd_, tau_, forces_, qdd_);
     std::copy(y + n_, y + 2 * n_, ydot);
-    std::copy(qdd.data(), qdd.data() + n_, ydot + n_);
-    if (budget_) powers(q, qd, qdd, forces, law, ydot + 2 * n_);
+    std::copy(qdd_.data(), qdd_.data() + n_, ydot + n_);
+    if (budget_) powers(q_, qd_, qdd_, forces_, law_, ydot + 2 * n_);
   }
 
   // The budget's powers (W) at (t, q, q̇); see BudgetTerm. q̈ gives the continuous-time law's
   // K̇_p along the motion; `law` is that law's update at (q, q̇) (unused when sampled).
-  void powers(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
-              const Eigen::VectorXd& qdd, const std::vector<model::PointForce>& forces,
-              const controller::ControlUpdate& law, double* P) const {
-    Eigen::VectorXd G_ctrl, G_plant;
+  void powers(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd,
+              const std::vector<model::PointForce>& forces, const controller::ControlUpdate& law,
+              double* P) {
     double T = 0.0;
-    controller_model_.gravityAndKineticEnergy(q, qd, G_ctrl, T);
-    if (&plant_ == &controller_model_) G_plant = G_ctrl;
-    else plant_.gravityAndKineticEnergy(q, qd, G_plant, T);
-    const Eigen::VectorXd qe = controller_.positionError(q, q_ref_held_);
-    P[kGravity] = qd.dot(G_ctrl - G_plant);
+    controller_model_.gravityAndKineticEnergy(q, qd, G_ctrl_, T);
+    const bool same_model = &plant_ == &controller_model_;
+    if (!same_model) plant_.gravityAndKineticEnergy(q, qd, G_plant_, T);
+    qe_ = controller_.positionError(q, q_ref_held_);
+    P[kGravity] = same_model ? 0.0 : qd.dot(G_ctrl_ - G_plant_);
     P[kExternal] = forces.empty() ? 0.0 : qd.dot(plant_.generalizedForce(q, forces));
-    P[kFriction] = qd.dot(frictionTorques(qd));
-    P[kStops] = qd.dot(stopTorques(q, qd));
+    P[kFriction] = 0.0;
+    P[kStops] = 0.0;
+    for (int i = 0; i < n_; ++i) {
+      P[kFriction] += qd[i] * frictionTorque(i, qd[i]);
+      P[kStops] += qd[i] * stopTorque(i, q[i], qd[i]);
+    }
     if (controller_.sampled()) {
-      const Eigen::VectorXd tau_now = -kp_held_.cwiseProduct(qe) - kd_held_.cwiseProduct(qd) + G_ctrl;
-      P[kDamping] = -qd.dot(kd_held_.cwiseProduct(qd));
-      P[kSampling] = qd.dot(tau_cmd_held_ - tau_now);
-      P[kSaturation] = qd.dot(tau_held_ - tau_cmd_held_);
+      // τ_now = −K_p q_e − K_d q̇ + G: what the law would command now, against the held τ_cmd.
+      double damping = 0.0, sampling = 0.0, saturation = 0.0;
+      for (int i = 0; i < n_; ++i) {
+        const double kd_qd = kd_held_[i] * qd[i];
+        const double tau_now = -kp_held_[i] * qe_[i] - kd_qd + G_ctrl_[i];
+        damping -= qd[i] * kd_qd;
+        sampling += qd[i] * (tau_cmd_held_[i] - tau_now);
+        saturation += qd[i] * (tau_held_[i] - tau_cmd_held_[i]);
+      }
+      P[kDamping] = damping;
+      P[kSampling] = sampling;
+      P[kSaturation] = saturation;
       P[kGainRate] = 0.0;  // the gains are held over the tick; their jump is dV_gain
       return;
     }
-    // The continuous-time law: no hold, and gains that are functions of the state. K̇_p is the
+    const Eigen::VectorXd& qe = qe_;
+  // The continuous-time law: no hold, and gains that are functions of the state. K̇_p is the
     // derivative of K_p(q, q̇) along the motion (q̇, q̈), by a central difference over ±h in time
     // (h = 1e-6 s: the state moves by ~1e-6 of its scale, so truncation is ~1e-12 and the
     // consistent-energy solve's rounding ~1e-10 relative).
@@ -153,25 +172,19 @@ class ClosedLoopOde : public integrators::OdeSystem {
   // Friction (URDF <dynamics>, when enabled) and the joint-limit stops.
   Eigen::VectorXd passiveTorques(const Eigen::Ref<const Eigen::VectorXd>& q,
                                  const Eigen::Ref<const Eigen::VectorXd>& qd) const {
-    return frictionTorques(qd) + stopTorques(q, qd);
-  }
-
-  Eigen::VectorXd frictionTorques(const Eigen::Ref<const Eigen::VectorXd>& qd) const {
     Eigen::VectorXd tau = Eigen::VectorXd::Zero(n_);
-    if (!sc_.joint_friction) return tau;
-    const auto& joints = plant_.chain().joints;
-    for (int i = 0; i < n_; ++i)
-      tau[i] = -(joints[i].dynamics.damping * qd[i] +
-                 joints[i].dynamics.friction * std::tanh(qd[i] / kCoulombSmoothing));
+    addPassiveTorques(q, qd, tau);
     return tau;
   }
+  void addPassiveTorques(const Eigen::Ref<const Eigen::VectorXd>& q,
+                         const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::VectorXd& tau) const {
+    for (int i = 0; i < n_; ++i) tau[i] += frictionTorque(i, qd[i]) + stopTorque(i, q[i], qd[i]);
+  }
 
-  Eigen::VectorXd stopTorques(const Eigen::Ref<const Eigen::VectorXd>& q,
-                              const Eigen::Ref<const Eigen::VectorXd>& qd) const {
-    Eigen::VectorXd tau = Eigen::VectorXd::Zero(n_);
-    if (!sc_.joint_stops) return tau;
-    for (int i = 0; i < n_; ++i) tau[i] = stopTorque(i, q[i], qd[i]);
-    return tau;
+  double frictionTorque(int i, double qd) const {
+    if (!sc_.joint_friction) return 0.0;
+    const model::JointDynamics& d = plant_.chain().joints[i].dynamics;
+    return -(d.damping * qd + d.friction * std::tanh(qd / kCoulombSmoothing));
   }
 
   double stopEnergy(const Eigen::VectorXd& q) const {
@@ -186,6 +199,11 @@ class ClosedLoopOde : public integrators::OdeSystem {
 
   std::vector<model::PointForce> pointForces(double t) const {
     std::vector<model::PointForce> out;
+    pointForcesInto(t, out);
+    return out;
+  }
+  void pointForcesInto(double t, std::vector<model::PointForce>& out) const {
+    out.clear();
     for (const auto& a : applied_) {
       const double m = a.spec->magnitudeAt(t);
       if (m == 0.0) continue;
@@ -193,7 +211,6 @@ class ClosedLoopOde : public integrators::OdeSystem {
       f.force_world = m * a.direction;
       out.push_back(f);
     }
-    return out;
   }
 
   // The tangent direction of `tangent_of` forces is fixed when they begin (CONTRACT.md): the
@@ -235,6 +252,7 @@ class ClosedLoopOde : public integrators::OdeSystem {
   }
 
   double stopTorque(int i, double q, double qd) const {
+    if (!sc_.joint_stops) return 0.0;
     const double x = penetration(i, q);
     if (x == 0.0) return 0.0;
     // Spring-damper against the penetration; it may push out, never pull in.
@@ -251,6 +269,10 @@ class ClosedLoopOde : public integrators::OdeSystem {
   bool budget_;
   std::vector<Applied> applied_;
   Eigen::VectorXd tau_held_, tau_cmd_held_, kp_held_, kd_held_, q_ref_held_;
+  // Scratch of derivative() and powers() (sized once, reused).
+  Eigen::VectorXd q_, qd_, tau_, qdd_, G_ctrl_, G_plant_, qe_;
+  std::vector<model::PointForce> forces_;
+  controller::ControlUpdate law_;
 };
 
 std::vector<double> switchTimesOf(const Scenario& sc) {

@@ -477,6 +477,7 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source,
     sc.settle = spec;
   }
 
+  sc.method = defaultMethod(sc.controller);
   if (const YAML::Node in = root["integrator"]) {
     r.onlyKeys(in, "integrator", {"method", "rtol", "atol"});
     if (in["method"]) {
@@ -499,6 +500,10 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source,
   if (sc.method == integrators::Method::Rk4 && sc.controller.rate_hz == 0.0)
     r.fail("integrator.method", "rk4 takes its step from rate_hz, which is 0 (continuous); give rate_hz > 0 or another method");
   return sc;
+}
+
+integrators::Method defaultMethod(const controller::ControllerConfig& controller) {
+  return controller.rate_hz > 0.0 ? integrators::Method::ArkodeErk : integrators::Method::CvodeBdf;
 }
 
 Scenario loadScenario(const std::string& path, const std::vector<std::string>& overrides) {

@@ -115,6 +115,7 @@ struct Scenario {
   std::vector<ForceDisturbance> disturbances;
   double duration = 0.0;
   std::optional<SettleSpec> settle;
+  // Without integrator.method: defaultMethod(controller), set when the file is read.
   integrators::Method method = integrators::Method::CvodeBdf;
   integrators::Tolerances tolerances;
 
@@ -135,6 +136,14 @@ struct Scenario {
 // One "dotted.path=VALUE" assignment (--set) applied to a scenario's YAML tree, as parseScenario
 // applies its overrides (the falsifier builds each drawn scenario this way). Throws InputError.
 void applyOverride(YAML::Node root, const std::string& assignment, const std::string& source);
+
+// The method a scenario gets when its file names none, from the measured table in
+// ARCHITECTURE.md ("Performance"): the sampled law's right-hand side is not stiff within a tick
+// and jumps at every tick, so a one-step explicit method that keeps its step across ticks
+// (arkode-erk) is 4–6× faster than BDF restarted each tick; the continuous-time law carries the
+// wrist's stiff damping mode (kd·λmax(M⁻¹) ≈ 3,000 s⁻¹), where BDF (cvode-bdf) takes the fewest
+// evaluations.
+integrators::Method defaultMethod(const controller::ControllerConfig& controller);
 
 Scenario loadScenario(const std::string& path, const std::vector<std::string>& overrides = {});
 Scenario parseScenario(const std::string& yaml_text, const std::string& source,

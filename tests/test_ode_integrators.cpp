@@ -17,6 +17,8 @@
 #include <vector>
 
 #include "integrators/integrator.h"
+#include "integrators/simbody_integrator.h"
+#include "model/urdf_chain.h"
 #include "common/errors.h"
 #include "model/simbody_guard.h"
 
@@ -144,8 +146,10 @@ TEST(Accuracy, MethodsAgreeWithEachOtherAndWithRk4) {
 // ---------------------------------------------------------------------------------------
 // 2. Restarts, as the closed loop does them: reset at every 1 ms tick with the state fed back.
 
+enum class Restart { Cold, AfterJump };
+
 std::vector<double> advanceWithRestarts(Integrator& integ, double t_end, double dt,
-                                        bool through_float = false) {
+                                        bool through_float = false, Restart how = Restart::Cold) {
   std::vector<double> y = kY0;
   integ.reset(0.0, y);
   const int n = static_cast<int>(std::lround(t_end / dt));
@@ -154,7 +158,8 @@ std::vector<double> advanceWithRestarts(Integrator& integ, double t_end, double 
     if (through_float) {
       for (double& v : y) v = static_cast<float>(v);
     }
-    integ.reset(k * dt, y);
+    if (how == Restart::Cold) integ.reset(k * dt, y);
+    else integ.restartAfterJump(k * dt, y);
   }
   return y;
 }
@@ -189,6 +194,67 @@ TEST_P(AnyMethod, StateFedBackThroughFloatBreaksTheRestartComparison) {
   const std::vector<double> y_one = one->advanceTo(0.5, nullptr);
   const std::vector<double> y_many = advanceWithRestarts(*many, 0.5, 1e-3, true);
   EXPECT_GT(maxAbsDiff(y_one, y_many), 10 * kRestartBound);
+}
+
+// A restart after a jump (the closed loop's tick) is as exact as a cold one for every method.
+TEST_P(AnyMethod, RestartsAfterAJumpEvery1msGiveTheSameSolutionAsOneAdvance) {
+  Oscillator a(kOmega, kZeta), b(kOmega, kZeta);
+  auto one = make(GetParam(), a, kRestartRtol, kRestartAtol);
+  auto many = make(GetParam(), b, kRestartRtol, kRestartAtol);
+  one->reset(0.0, kY0);
+  const std::vector<double> y_one = one->advanceTo(0.5, nullptr);
+  const std::vector<double> y_many = advanceWithRestarts(*many, 0.5, 1e-3, false, Restart::AfterJump);
+  EXPECT_LE(maxAbsDiff(y_one, y_many), kRestartBound);
+  EXPECT_EQ(many->statistics().restarts, 501);
+}
+
+// What restartAfterJump buys: ARKODE's ERK keeps its step size, so 1 ms ticks cost about one
+// step each instead of a fresh start's several; the multistep CVODE methods restart cold either
+// way, the same number of steps (the twin: the comparison sees a method that keeps nothing).
+TEST(RestartAfterJump, KeepsTheOneStepMethodsStepSizeAndNotTheMultistepMethods) {
+  const auto steps = [](Method m, Restart how) {
+    Oscillator osc(kOmega, kZeta);
+    auto integ = make(m, osc, 1e-8, 1e-10);
+    advanceWithRestarts(*integ, 0.5, 1e-3, false, how);
+    return static_cast<double>(integ->statistics().steps);
+  };
+  EXPECT_LT(steps(Method::ArkodeErk, Restart::AfterJump), 0.6 * steps(Method::ArkodeErk, Restart::Cold));
+  EXPECT_EQ(steps(Method::CvodeBdf, Restart::AfterJump), steps(Method::CvodeBdf, Restart::Cold));
+  EXPECT_EQ(steps(Method::CvodeAdams, Restart::AfterJump), steps(Method::CvodeAdams, Restart::Cold));
+}
+
+// The interface checks its arguments for every method: no implementation can skip them.
+TEST_P(AnyMethod, TheInterfaceRefusesMisuse) {
+  Oscillator osc(kOmega, kZeta);
+  auto integ = make(GetParam(), osc, 1e-8, 1e-10);
+  EXPECT_THROW(integ->advanceTo(1.0, nullptr), std::logic_error);             // before reset
+  EXPECT_THROW(integ->reset(0.0, {1.0}), std::invalid_argument);              // wrong size
+  EXPECT_THROW(integ->reset(std::nan(""), kY0), std::invalid_argument);       // no time
+  integ->reset(1.0, kY0);
+  EXPECT_THROW(integ->advanceTo(0.5, nullptr), std::invalid_argument);        // backwards
+  EXPECT_THROW(integ->advanceTo(std::nan(""), nullptr), std::invalid_argument);
+  EXPECT_EQ(integ->advanceTo(1.0, nullptr), kY0);                             // no time passes
+  EXPECT_NO_THROW(integ->advanceTo(1.001, nullptr));
+  EXPECT_EQ(integ->statistics().restarts, 1);
+}
+
+// Simbody's integrators drive the plant's own system, and go through the same checks.
+TEST(SimbodyMethods, TheInterfaceRefusesMisuse) {
+  const ecpd::model::RobotModel plant(
+      ecpd::model::loadUrdfChain(std::string(ECPD_SOURCE_DIR) + "/model/talos/talos_right_arm.urdf", {}));
+  struct Still : OdeSystem {
+    int size() const override { return 14; }
+    void derivative(double, const double*, double* ydot) override { std::fill(ydot, ydot + 14, 0.0); }
+  } events;
+  for (Method m : {Method::SimbodyRkm, Method::SimbodyCpodes}) {
+    SCOPED_TRACE(toString(m));
+    auto integ = ecpd::integrators::makeSimbodyIntegrator(m, plant, events, {});
+    EXPECT_THROW(integ->advanceTo(1.0, nullptr), std::logic_error);
+    EXPECT_THROW(integ->reset(0.0, {1.0, 2.0}), std::invalid_argument);
+    integ->reset(0.0, std::vector<double>(14, 0.0));
+    EXPECT_THROW(integ->advanceTo(-1.0, nullptr), std::invalid_argument);
+    EXPECT_EQ(integ->advanceTo(1e-3, nullptr).size(), 14u);
+  }
 }
 
 TEST_P(AnyMethod, StatisticsAccumulateOverRestartsAndCountEveryRhsCall) {

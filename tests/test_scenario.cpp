@@ -35,6 +35,17 @@ std::string withLine(const std::string& from, const std::string& to) {
   return s.replace(at, from.size(), to);
 }
 
+// Without integrator.method the law's kind picks it (simulation/scenario.h defaultMethod); a
+// method written in the file always wins.
+TEST(Scenario, TheDefaultMethodFollowsTheLawsKindAndAWrittenOneWins) {
+  const auto method = [](const std::string& text) { return parseScenario(text, "probe.yaml").method; };
+  EXPECT_EQ(method(kGood), integrators::Method::ArkodeErk);
+  const std::string continuous = withLine("type: adaptive", "type: adaptive, rate_hz: 0");
+  EXPECT_EQ(method(continuous), integrators::Method::CvodeBdf);
+  EXPECT_EQ(method(continuous + "integrator: {method: cvode-adams}\n"), integrators::Method::CvodeAdams);
+  EXPECT_EQ(method(std::string(kGood) + "integrator: {method: cvode-bdf}\n"), integrators::Method::CvodeBdf);
+}
+
 TEST(Scenario, TheGoodOneParsesWithItsDefaults) {
   const Scenario sc = parseScenario(kGood, "probe.yaml");
   EXPECT_EQ(sc.name, "probe");
@@ -42,7 +53,7 @@ TEST(Scenario, TheGoodOneParsesWithItsDefaults) {
   EXPECT_EQ(sc.q_ref, sc.q0);  // reference.q defaults to initial.q
   EXPECT_EQ(sc.controller.rate_hz, 1000.0);
   EXPECT_EQ(sc.controller.stability, controller::Stability::Ros);
-  EXPECT_EQ(sc.method, integrators::Method::CvodeBdf);
+  EXPECT_EQ(sc.method, integrators::Method::ArkodeErk);  // no integrator.method, sampled law
   EXPECT_TRUE(sc.joint_stops);
   EXPECT_FALSE(sc.joint_friction);
   EXPECT_DOUBLE_EQ(sc.lastDisturbanceEnd(), 3.0);
