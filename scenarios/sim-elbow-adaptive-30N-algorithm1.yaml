@@ -6,9 +6,6 @@ expect:   # what ecpd finds, each with its reason (the report lists them as acce
   energy_bound:
     status: fail
     why: "Algorithm 1 with s < 0 (on most ticks here): line 8 raises the gains where the law lowers them, by up to 1e5 N·m/rad in one tick, and U reaches 2e7 J; the thesis presents line 8 for 0 < s ≤ 1 (docs/thesis-comparison.md, 'Algorithm 1 when s < 0')."
-  lyapunov_identity:
-    status: fail
-    why: "With the gains running away the budget's terms reach 1e8 J (sampling +9.9e7 J, saturation −9.3e7 J over the run) and one tick misses the identity by 1.7 times its tolerance (1e4·rtol of the tick's Σ|terms|, t = 4.15 s): the cancellation of terms that large is at the integration's noise. Before line 8 was written without cancellation (issue 10) the same run passed at its edge; it is chaotic."
   convergence:
     status: fail
     why: "The gains run away (K_p up to 1e5 N·m/rad in a tick): the arm never returns into the 2 % band (docs/thesis-comparison.md)."

@@ -10,6 +10,9 @@ expect:   # what ecpd finds, each with its reason (the report lists them as acce
   stability_condition:
     status: fail
     why: "b > a on about half of the 1 kHz ticks (43–51 % measured): the thesis's kd0 = 6 is beyond this model's sampled-data stability bound at arm_right_5_joint (kd·dt·λmax(M⁻¹) ≈ 3.2 > 2), and the wrist's ±3 N·m limit cycle at 500 Hz alternates the sign of the gains' change (docs/thesis-comparison.md, 'Two properties of the model')."
+  convergence:
+    status: fail
+    why: "At the band's edge: arm_right_2_joint ends 0.02005 rad from its reference against a 0.02 rad band (2 % of |q_ref| = 1 rad), 0.3 % outside; with cvode-bdf the same chaotic run ends 0.01977 rad away and settles at 7.84 s. Which side it falls is the integration's noise (integrator_agreement fails here)."
   integrator_agreement:
     status: fail
     why: "The as-written 1 kHz run is chaotic: the thesis's kd0 = 6 is beyond this model's sampled-data stability bound at arm_right_5_joint (kd·dt·λmax(M⁻¹) = 6·0.001·527 ≈ 3.2 > 2), and the wrist's ±3 N·m limit cycle lets two integrations part by more than 1e-4 rad (docs/thesis-comparison.md)."
