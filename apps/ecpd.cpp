@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <csignal>
 #include <filesystem>
 #include <iostream>
 
@@ -379,6 +380,7 @@ std::string oneLine(const std::string& message) { return ecpd::printableForMessa
 
 int main(int argc, char** argv) {
   ecpd::removeTemporariesOnSignals();  // before any thread starts
+  std::signal(SIGXFSZ, SIG_IGN);  // a file-size limit (ulimit -f) fails a write with a message, not a kill
   CLI::App app{"ecpd: verification, tuning and reports for energy-limiting adaptive PD control"};
   app.set_version_flag("--version", fmt::format("ecpd {} ({})", ecpd::kVersion, ecpd::kGitRevision));
   app.require_subcommand(1);
@@ -432,6 +434,9 @@ int main(int argc, char** argv) {
     return 2;
   } catch (const ecpd::NumericalError& e) {
     std::cerr << "ecpd: numerical failure: " << oneLine(e.what()) << "\n";
+    return 3;
+  } catch (const ecpd::ResourceError& e) {
+    std::cerr << "ecpd: " << oneLine(e.what()) << "\n";
     return 3;
   } catch (const std::filesystem::filesystem_error& e) {
     std::cerr << "ecpd: " << oneLine(e.path1().string()) << ": " << oneLine(e.code().message()) << "\n";

@@ -18,4 +18,11 @@ class NumericalError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The machine ran out of something a run needs that the input does not decide (disk space for
+// the trace's temporary file). The command line prints it once and exits 3.
+class ResourceError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 }  // namespace ecpd

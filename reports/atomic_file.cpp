@@ -43,9 +43,7 @@ mode_t processUmask() {
 }
 mode_t fileMode() { return 0666 & ~processUmask(); }
 
-void writeAll(int fd, const std::string& content, const std::string& path) {
-  const char* p = content.data();
-  std::size_t left = content.size();
+void writeAll(int fd, const char* p, std::size_t left, const std::string& path) {
   while (left > 0) {
     const ssize_t wrote = ::write(fd, p, left);
     if (wrote < 0) {
@@ -55,8 +53,6 @@ void writeAll(int fd, const std::string& content, const std::string& path) {
     p += wrote;
     left -= static_cast<std::size_t>(wrote);
   }
-  if (::fsync(fd) != 0)
-    throw InputError(fmt::format("{}: writing failed ({})", shown(path), std::strerror(errno)));
 }
 
 // Is `dir` a folder ecpd may replace whole: empty, marked, or an output of an earlier ecpd
@@ -77,6 +73,12 @@ bool replaceable(const fs::path& dir, std::string& stranger) {
 }  // namespace
 
 void writeFileAtomically(const std::string& path, const std::string& content) {
+  AtomicFileWriter file(path);
+  file.write(content);
+  file.commit();
+}
+
+AtomicFileWriter::AtomicFileWriter(const std::string& path) : path_(path) {
   const fs::path target(path);
   const fs::path folder = target.has_parent_path() ? target.parent_path() : fs::path(".");
   // mkostemp: a random name, created with O_EXCL (a planted file or link makes it fail, never
@@ -84,29 +86,41 @@ void writeFileAtomically(const std::string& path, const std::string& content) {
   std::string name = (folder / ("." + target.filename().string() + ".tmp.XXXXXX")).string();
   std::vector<char> buffer(name.begin(), name.end());
   buffer.push_back('\0');
-  const int fd = ::mkostemp(buffer.data(), O_CLOEXEC);
-  if (fd < 0) throw InputError(fmt::format("{}: cannot write ({})", shown(path), std::strerror(errno)));
-  const std::string temp(buffer.data());
-  registerTemporary(temp);
-  try {
-    if (::fchmod(fd, fileMode()) != 0)
-      throw InputError(fmt::format("{}: cannot write ({})", shown(path), std::strerror(errno)));
-    writeAll(fd, content, path);
-    if (::close(fd) != 0)
-      throw InputError(fmt::format("{}: writing failed ({})", shown(path), std::strerror(errno)));
-  } catch (...) {
-    ::unlink(temp.c_str());
-    unregisterTemporary(temp);
-    throw;
+  fd_ = ::mkostemp(buffer.data(), O_CLOEXEC);
+  if (fd_ < 0) throw InputError(fmt::format("{}: cannot write ({})", shown(path), std::strerror(errno)));
+  temp_ = buffer.data();
+  registerTemporary(temp_);
+  if (::fchmod(fd_, fileMode()) != 0) {
+    const int error = errno;  // the temporary file goes: the constructor does not complete
+    ::close(fd_);
+    ::unlink(temp_.c_str());
+    unregisterTemporary(temp_);
+    throw InputError(fmt::format("{}: cannot write ({})", shown(path), std::strerror(error)));
   }
+}
+
+AtomicFileWriter::~AtomicFileWriter() {
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = -1;
+  if (!temp_.empty()) {
+    ::unlink(temp_.c_str());
+    unregisterTemporary(temp_);
+    temp_.clear();
+  }
+}
+
+void AtomicFileWriter::write(const char* data, std::size_t bytes) { writeAll(fd_, data, bytes, path_); }
+
+void AtomicFileWriter::commit() {
+  int error = ::fsync(fd_) != 0 ? errno : 0;
+  if (::close(fd_) != 0 && error == 0) error = errno;
+  fd_ = -1;
+  if (error != 0) throw InputError(fmt::format("{}: writing failed ({})", shown(path_), std::strerror(error)));
   // rename() replaces a link at `path` itself, never the file it points to.
-  if (std::rename(temp.c_str(), path.c_str()) != 0) {
-    const std::string why = std::strerror(errno);
-    ::unlink(temp.c_str());
-    unregisterTemporary(temp);
-    throw InputError(fmt::format("{}: cannot replace the file ({})", shown(path), why));
-  }
-  unregisterTemporary(temp);
+  if (std::rename(temp_.c_str(), path_.c_str()) != 0)
+    throw InputError(fmt::format("{}: cannot replace the file ({})", shown(path_), std::strerror(errno)));
+  unregisterTemporary(temp_);
+  temp_.clear();
 }
 
 OutputFolder::OutputFolder(const std::string& dir) {

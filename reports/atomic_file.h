@@ -7,12 +7,32 @@
 //   old summary.json. The old content is removed afterwards. Until then the old folder is
 //   untouched; a staging folder left by an error or a signal is removed (common/cleanup.h), and
 //   one left by a process that was killed outright is removed by the next run.
+#include <cstddef>
 #include <string>
 
 namespace ecpd::reports {
 
 // Writes `content` to `path` atomically. Throws InputError naming the path on failure.
 void writeFileAtomically(const std::string& path, const std::string& content);
+
+// The same for a file written in pieces (a long trace.csv, never whole in memory): the
+// temporary file is created at once, appended to, and renamed over `path` by commit(). Until
+// then `path` is untouched; the destructor removes the temporary file unless committed.
+class AtomicFileWriter {
+ public:
+  explicit AtomicFileWriter(const std::string& path);  // throws InputError naming the path
+  ~AtomicFileWriter();
+  AtomicFileWriter(const AtomicFileWriter&) = delete;
+  AtomicFileWriter& operator=(const AtomicFileWriter&) = delete;
+
+  void write(const char* data, std::size_t bytes);  // throws InputError naming the path
+  void write(const std::string& piece) { write(piece.data(), piece.size()); }
+  void commit();  // flushed to disk, then renamed over the target
+
+ private:
+  std::string path_, temp_;
+  int fd_ = -1;
+};
 
 class OutputFolder {
  public:

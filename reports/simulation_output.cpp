@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <cstddef>
 
 #include "reports/atomic_file.h"
 #include "verification/properties.h"
@@ -27,31 +28,38 @@ void put(fmt::memory_buffer& b, double x, bool first = false) {
   else fmt::format_to(std::back_inserter(b), "{:.10g}", x);
 }
 
-}  // namespace
+// The CSVs in pieces of about 1 MiB, handed to `sink` (a string, or a file being written), so
+// that a long trace is never whole in memory.
+constexpr std::size_t kPiece = 1u << 20;
 
-std::string traceCsv(const simulation::RunResult& run) {
-  std::string out = "t";
+template <class Sink>
+void traceCsvTo(const simulation::RunResult& run, Sink&& sink) {
+  std::string header = "t";
   for (const char* prefix : {"q_", "qd_", "qref_", "tau_", "kp_", "kd_"})
-    for (const auto& j : run.joints) out += std::string(",") + prefix + j;
-  out += ",T,U,L,L_ctrl,r,r_T,a,b,s,V,Vdot_formula,Vdot_measured,P_ext\n";
+    for (const auto& j : run.joints) header += std::string(",") + prefix + j;
+  header += ",T,U,L,L_ctrl,r,r_T,a,b,s,V,Vdot_formula,Vdot_measured,P_ext\n";
+  sink(header.data(), header.size());
   fmt::memory_buffer b;
   for (const auto& row : run.trace) {
     put(b, row.t, true);
-    for (const Eigen::VectorXd* v : {&row.q, &row.qd, &row.q_ref, &row.tau, &row.kp, &row.kd})
+    for (const auto* v : {&row.q, &row.qd, &row.q_ref, &row.tau, &row.kp, &row.kd})
       for (int i = 0; i < v->size(); ++i) put(b, (*v)[i]);
     for (double x : {row.T, row.U, row.L, row.L_ctrl, row.r, row.r_T, row.a, row.b, row.s, row.V,
                      row.Vdot_formula, row.Vdot_measured, row.P_ext})
       put(b, x);
     b.push_back('\n');
+    if (b.size() >= kPiece) sink(b.data(), b.size()), b.clear();
   }
-  return out + fmt::to_string(b);
+  sink(b.data(), b.size());
 }
 
-std::string budgetCsv(const simulation::RunResult& run) {
-  std::string out = "t,dV_flow,dV_gain,dV_reference";
-  for (int b = 0; b < simulation::kBudgetTerms; ++b) out += std::string(",") + simulation::budgetTermName(b);
-  for (const auto& j : run.joints) out += ",tau_cmd_" + j;
-  out += "\n";
+template <class Sink>
+void budgetCsvTo(const simulation::RunResult& run, Sink&& sink) {
+  std::string header = "t,dV_flow,dV_gain,dV_reference";
+  for (int b = 0; b < simulation::kBudgetTerms; ++b) header += std::string(",") + simulation::budgetTermName(b);
+  for (const auto& j : run.joints) header += ",tau_cmd_" + j;
+  header += "\n";
+  sink(header.data(), header.size());
   fmt::memory_buffer b;
   for (const auto& row : run.trace) {
     put(b, row.t, true);
@@ -59,8 +67,23 @@ std::string budgetCsv(const simulation::RunResult& run) {
     for (int k = 0; k < simulation::kBudgetTerms; ++k) put(b, row.budget[k]);
     for (int i = 0; i < row.tau_cmd.size(); ++i) put(b, row.tau_cmd[i]);
     b.push_back('\n');
+    if (b.size() >= kPiece) sink(b.data(), b.size()), b.clear();
   }
-  return out + fmt::to_string(b);
+  sink(b.data(), b.size());
+}
+
+}  // namespace
+
+std::string traceCsv(const simulation::RunResult& run) {
+  std::string out;
+  traceCsvTo(run, [&out](const char* p, std::size_t n) { out.append(p, n); });
+  return out;
+}
+
+std::string budgetCsv(const simulation::RunResult& run) {
+  std::string out;
+  budgetCsvTo(run, [&out](const char* p, std::size_t n) { out.append(p, n); });
+  return out;
 }
 
 std::string contactEnergyCsv(const simulation::Scenario& sc, const simulation::RunResult& run) {
@@ -123,8 +146,12 @@ nlohmann::json summaryJson(const simulation::Scenario& sc, const simulation::Run
 
 void writeSimulation(const std::string& dir, const simulation::Scenario& sc,
                      const simulation::RunResult& run) {
-  writeFileAtomically(dir + "/trace.csv", traceCsv(run));
-  writeFileAtomically(dir + "/budget.csv", budgetCsv(run));
+  AtomicFileWriter trace(dir + "/trace.csv");
+  traceCsvTo(run, [&trace](const char* p, std::size_t n) { trace.write(p, n); });
+  trace.commit();
+  AtomicFileWriter budget(dir + "/budget.csv");
+  budgetCsvTo(run, [&budget](const char* p, std::size_t n) { budget.write(p, n); });
+  budget.commit();
   writeFileAtomically(dir + "/summary.json", summaryJson(sc, run).dump(2) + "\n");
   if (!sc.contacts.empty()) writeFileAtomically(dir + "/contact_energy.csv", contactEnergyCsv(sc, run));
 }

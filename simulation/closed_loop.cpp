@@ -368,14 +368,18 @@ RunResult runScenario(const Scenario& sc, const StopModel& stops, bool power_bud
   double V_before = 0.0, L_before_tick = 0.0;
   bool started_above = false;
   integrator->reset(0.0, y);
+  run.trace.reserve(static_cast<std::size_t>(ticks) + 1);
+  // A tick's row is appended once its integration has given dV_reference, dV_flow and the
+  // budget: at the next tick, or after the loop.
+  TraceRow row;
   for (long k = 0; k <= ticks; ++k) {
+    if (k > 0) run.trace.push_back(row), row = TraceRow();
     const double t = k * dt;
     const Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(y.data(), n);
     const Eigen::VectorXd qd = Eigen::Map<const Eigen::VectorXd>(y.data() + n, n);
     ode.fixDirections(t, q);
     const controller::ControlUpdate u = controller.tick(q, qd, sc.referenceAt(t));
     if (controller.sampled()) ode.hold(u);
-    TraceRow row;
     row.t = t;
     row.q = q;
     row.qd = qd;
@@ -408,7 +412,6 @@ RunResult runScenario(const Scenario& sc, const StopModel& stops, bool power_bud
     const bool above = row.L > sc.controller.law.energy_limit;
     if (k == 0) started_above = above;
     else if (above != (L_before_tick > sc.controller.law.energy_limit)) run.summary.limit_crossings_s.push_back(t);
-    run.trace.push_back(row);
     kp_before = u.kp;
     V_before = row.V;
     if (k == ticks) break;
@@ -428,7 +431,7 @@ RunResult runScenario(const Scenario& sc, const StopModel& stops, bool power_bud
           const Eigen::Map<const Eigen::VectorXd> q_s(y.data(), n), qd_s(y.data() + n, n);
           ode.fixDirections(stops_here[i], q_s);
           if (ode.budgeted())  // V jumps with q_ref at a reference step inside the tick
-            run.trace.back().dV_reference += ode.energyAgainst(sc.referenceAt(stops_here[i]), q_s, qd_s) -
+            row.dV_reference += ode.energyAgainst(sc.referenceAt(stops_here[i]), q_s, qd_s) -
                                              ode.energy(stops_here[i], q_s, qd_s);
         }
         ode.holdReference(sc.referenceAt(stops_here[i]));
@@ -456,11 +459,12 @@ RunResult runScenario(const Scenario& sc, const StopModel& stops, bool power_bud
     // V's change over the tick with the gains held, and the budget that should account for
     // it (the quadratures' increments).
     if (ode.budgeted()) {
-      TraceRow& done = run.trace.back();
-      done.dV_flow = L_before_tick - done.V;
-      for (int b = 0; b < kBudgetTerms; ++b) done.budget[b] = y[2 * n + b] - quadratures_before[b];
+      row.dV_flow = L_before_tick - row.V;
+      for (int b = 0; b < kBudgetTerms; ++b) row.budget[b] = y[2 * n + b] - quadratures_before[b];
     }
   }
+  run.trace.push_back(row);
+  run.trace.seal();
   plant.impl().applied_forces = nullptr;
   summarize(sc, nominal.chain(), run, started_above);
   run.summary.integrator = integrator->statistics();

@@ -9,10 +9,12 @@
 
 #include "integrators/integrator.h"
 #include "simulation/scenario.h"
+#include "simulation/trace.h"
 
 namespace ecpd::simulation {
 
-// One row of trace.csv (CONTRACT.md): a control tick (or an output instant, continuous law).
+// One row of trace.csv (CONTRACT.md), as the closed loop builds it before appending it to the
+// run's Trace (trace.h), which holds its fields under these names: a control tick (or an output instant, continuous law).
 // The power budget of V = ½ q̇ᵀ M q̇ + ½ q_eᵀ K_p q_e over one tick (J): with the gains held and
 // Ṁ − 2C skew, dV/dt = −q̇ᵀK_d q̇ (the proof's eq. 4.10 within a tick) plus one power for each
 // assumption of the proof a real run breaks. At the tick itself V jumps by ½ q_eᵀ ΔK_p q_e
@@ -62,7 +64,7 @@ struct RunSummary {
 
 struct RunResult {
   std::vector<std::string> joints;
-  std::vector<TraceRow> trace;
+  Trace trace;  // rows of TraceRow, in a temporary file (simulation/trace.h)
   RunSummary summary;
   bool budgeted = false;  // TraceRow::budget and dV_flow were integrated (see runScenario)
 };

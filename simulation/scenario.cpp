@@ -69,9 +69,9 @@ void applyOverride(YAML::Node root, const std::string& assignment, const std::st
 }
 
 // A run is a whole number of output periods (control ticks, or the continuous-time law's
-// output instants), each a row of trace.csv held in memory: counted in floating point, so that
-// no overflow turns a huge run into an empty one, and bounded.
-void checkTickCount(const Scenario& sc, int n, const Reader& r) {
+// output instants), each a row of trace.csv: counted in floating point, so that no overflow
+// turns a huge run into an empty one, and bounded.
+void checkTickCount(const Scenario& sc, const Reader& r) {
   const double period = sc.outputPeriod();
   const double ticks = sc.duration / period;
   const std::string what = sc.controller.rate_hz > 0.0 ? fmt::format("control periods of {:g} s (rate_hz {:g})", period, sc.controller.rate_hz)
@@ -81,10 +81,6 @@ void checkTickCount(const Scenario& sc, int n, const Reader& r) {
     r.fail("duration", fmt::format("{:g} s is {:.4g} {}; the limit is {} rows of trace", sc.duration, ticks, what, kMaxTicks));
   if (std::fabs(ticks - std::round(ticks)) > 1e-9 * ticks)
     r.fail("duration", fmt::format("{:g} s is not a whole number of {}; expected a multiple of {:g} s", sc.duration, what, period));
-  const double bytes = (std::round(ticks) + 1.0) * traceRowBytes(n);
-  if (bytes > kMaxTraceBytes)
-    r.fail("duration", fmt::format("{:g} s at {} joints holds about {:.1f} GiB of trace in memory; the limit is {:.0f} GiB",
-                                   sc.duration, n, bytes / (1u << 30), kMaxTraceBytes / (1u << 30)));
 }
 
 // A file the scenario names: relative to the scenario's folder first, then to the bundled data.
@@ -182,8 +178,6 @@ double Scenario::outputPeriod() const {
 }
 
 long Scenario::ticks() const { return std::lround(duration / outputPeriod()); }
-
-double traceRowBytes(int n) { return 7.0 * (8.0 * n + 32.0) + 256.0; }
 
 const Eigen::VectorXd& Scenario::referenceAt(double t) const {
   const Eigen::VectorXd* q = &q_ref;
@@ -461,7 +455,7 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source,
   if (!root["duration"]) r.fail("duration", "missing (seconds of simulated time)");
   sc.duration = r.number(root["duration"], "duration");
   if (!(sc.duration > 0.0)) r.fail("duration", "expected > 0 s");
-  checkTickCount(sc, n, r);
+  checkTickCount(sc, r);
 
   if (const YAML::Node s = root["settle"]) {
     r.onlyKeys(s, "settle", {"joint", "band", "relative_to"});

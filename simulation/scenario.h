@@ -18,10 +18,8 @@ namespace ecpd::simulation {
 // Limits on a run (README, "Limits"), checked when the scenario is read.
 inline constexpr double kMaxRate_hz = 1e6;              // control ticks of 1 µs at the fastest
 inline constexpr long kMaxTicks = 2000000;              // rows of trace.csv (2000 s at 1 kHz)
-inline constexpr double kMaxTraceBytes = 2.0 * (1u << 30);  // the trace held in memory
 inline constexpr double kContinuousOutputPeriod_s = 1e-3;   // the continuous-time law's rows
-// The memory one row of the trace takes for an n-joint chain (an estimate, bytes).
-double traceRowBytes(int n);
+// The trace itself is on disk (trace.h): its space is claimed when the run starts.
 
 enum class ForceProfile {
   Step,   // full magnitude on [start, end), after an optional linear rise of `rise` seconds

@@ -61,6 +61,10 @@ target_link_libraries(test_thesis_campaign PRIVATE ecpd_reports)
 ecpd_test(test_hardening)
 target_link_libraries(test_hardening PRIVATE ecpd_reports)
 add_dependencies(test_hardening ecpd)
+# The trace store, and a full disk during a run of the program.
+list(APPEND ECPD_END_TO_END_TESTS test_trace)
+ecpd_test(test_trace)
+add_dependencies(test_trace ecpd)
 
 # The parsers as fuzzing targets: the corpus run in the suite, libFuzzer programs on request.
 add_library(ecpd_fuzz_targets fuzz/fuzz_targets.cpp)

@@ -39,7 +39,7 @@ ScenarioOutcome algorithm1Trace(double kp_after) {
   a.kp = Eigen::VectorXd::Constant(7, 10.0);
   b.kp = Eigen::VectorXd::Constant(7, kp_after);
   b.s = -0.5;
-  o.run.trace = {a, b};
+  o.run.trace.push_back(a), o.run.trace.push_back(b);
   return o;
 }
 

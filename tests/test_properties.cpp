@@ -130,7 +130,7 @@ TEST(LyapunovIdentity, TheBudgetClosesTheProofsFormulaOnARealRun) {
   // Negative twins: drop one term of the budget (as a proof that ignores the push would), or
   // corrupt one tick's measured change, and the identity no longer closes.
   simulation::RunResult no_external = run;
-  for (auto& row : no_external.trace) row.budget[simulation::kExternal] = 0.0;
+  for (auto row : no_external.trace) row.budget[simulation::kExternal] = 0.0;
   EXPECT_FALSE(lyapunovIdentity(sc, no_external).pass);
   simulation::RunResult corrupted = run;
   corrupted.trace[1500].dV_flow += 1e-3;
@@ -189,7 +189,7 @@ TEST(LyapunovIdentity, AccountsForReferenceStepsOnAndBetweenTicks) {
       EXPECT_GT(std::abs(jumps), 1e-3);
       // Negative twin: without the jump the identity no longer closes on that tick.
       simulation::RunResult no_jump = run;
-      for (auto& row : no_jump.trace) row.dV_reference = 0.0;
+      for (auto row : no_jump.trace) row.dV_reference = 0.0;
       EXPECT_FALSE(lyapunovIdentity(sc, no_jump).pass);
     }
   }
@@ -215,7 +215,7 @@ TEST(LyapunovIdentity, ClosesForTheContinuousTimeLawWithTheGainsMotion) {
   for (const auto& row : run.trace) gain_rate += row.budget[simulation::kGainRate];
   EXPECT_GT(std::abs(gain_rate), 1e-2) << "the gains move";
   simulation::RunResult fixed_gains = run;
-  for (auto& row : fixed_gains.trace) row.budget[simulation::kGainRate] = 0.0;
+  for (auto row : fixed_gains.trace) row.budget[simulation::kGainRate] = 0.0;
   EXPECT_FALSE(lyapunovIdentity(sc, fixed_gains).pass);
   // And a run without the budget says so instead of passing.
   const PropertyResult none = lyapunovIdentity(sc, simulation::runScenario(sc, {}, false));

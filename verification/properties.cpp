@@ -25,7 +25,7 @@ PropertyResult energyBound(const simulation::Scenario& sc, const simulation::Run
   return p;
 }
 
-double appliedB(const simulation::TraceRow& now, const simulation::TraceRow& before, double dt) {
+double appliedB(const simulation::TraceView& now, const simulation::TraceView& before, double dt) {
   const Eigen::VectorXd qe = now.q - now.q_ref;
   return 0.5 * qe.dot(((now.kp - before.kp) / dt).cwiseProduct(qe));
 }
@@ -36,8 +36,8 @@ PropertyResult stabilityCondition(const simulation::Scenario& sc, const simulati
   long ticks = 0, violated = 0, rose = 0;
   double worst = 0.0, worst_t = 0.0;
   for (std::size_t k = 1; k < run.trace.size(); ++k) {
-    const simulation::TraceRow& row = run.trace[k];
-    const simulation::TraceRow& before = run.trace[k - 1];
+    const simulation::TraceView row = run.trace[k];
+    const simulation::TraceView before = run.trace[k - 1];
     if (dt == 0.0) break;  // the continuous-time law has no tick to hold it to
     ++ticks;
     const Eigen::VectorXd qe = row.q - row.q_ref;
@@ -79,7 +79,7 @@ PropertyResult lyapunovIdentity(const simulation::Scenario& sc, const simulation
   double gain_jumps = 0.0, reference_jumps = 0.0, worst_abs = 0.0, worst_t = 0.0;
   long checked = 0;
   for (std::size_t k = 0; k + 1 < run.trace.size(); ++k) {
-    const simulation::TraceRow& row = run.trace[k];
+    const simulation::TraceView row = run.trace[k];
     gain_jumps += run.trace[k + 1].dV_gain;
     double sum = row.dV_reference, scale = std::abs(row.dV_flow) + std::abs(row.dV_reference);
     reference_jumps += row.dV_reference;
@@ -146,7 +146,7 @@ PropertyResult convergence(const simulation::Scenario& sc, const simulation::Run
 }
 
 ContactEnergySample contactEnergyAt(const simulation::ContactPoint& contact, const model::RobotModel& plant,
-                                    const simulation::TraceRow& row) {
+                                    const simulation::TraceView& row) {
   ContactEnergySample e;
   e.t = row.t;
   const Eigen::Vector3d v = plant.pointJacobian(row.q, contact.link, contact.point) * row.qd;

@@ -23,7 +23,7 @@ struct PropertyResult {
 
 // b of eq. 4.15 with the gains actually applied over a tick of dt seconds:
 // ½ q_eᵀ (K_p,k − K_p,k−1)/dt q_e, q_e at tick k (W).
-double appliedB(const simulation::TraceRow& now, const simulation::TraceRow& before, double dt);
+double appliedB(const simulation::TraceView& now, const simulation::TraceView& before, double dt);
 
 // max_t L(t) ≤ L_lim (J): value = peak L, limit = L_lim; detail: time over, first crossing.
 PropertyResult energyBound(const simulation::Scenario& sc, const simulation::RunResult& run);
@@ -61,7 +61,7 @@ struct ContactEnergySample {  // one tick of one contact
   double t = 0, speed_m_s = 0, robot_mass_kg = 0, reduced_mass_kg = 0, energy_J = 0, ratio = 0;
 };
 ContactEnergySample contactEnergyAt(const simulation::ContactPoint& contact, const model::RobotModel& plant,
-                                    const simulation::TraceRow& row);
+                                    const simulation::TraceView& row);
 // Every tick of every contact: series[c][k] for contact c at trace row k (empty without contacts).
 std::vector<std::vector<ContactEnergySample>> contactEnergySeries(const simulation::Scenario& sc,
                                                                   const simulation::RunResult& run,
