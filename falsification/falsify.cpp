@@ -125,6 +125,8 @@ RunRecord evaluateMember(const FalsifySpec& spec, const std::vector<double>& u, 
       rec.status = "ok";
       rec.robustness = robustness(spec, drawn.scenario, run);
     }
+  } catch (const ResourceError&) {  // a full disk is not this member's failure: the search stops
+    throw;
   } catch (const std::exception& e) {  // a member the scenario's validation or the model refuses
     rec.status = "failed";
     rec.failure = e.what();

@@ -313,6 +313,11 @@ TEST(Trace, APassOverALongTraceKeepsAFewMiBMapped) {
 class TraceCli : public ecpd::testing::CliFixture {
  protected:
   ecpd::testing::ProgramRun simulate(const fs::path& out, const fs::path& tmp, long fsize_limit) {
+    const std::string scenario = std::string(ECPD_SOURCE_DIR) + "/scenarios/sim-adaptive-30N.yaml";
+    return run({"simulate", scenario, "--set", "duration=0.4", "--set", "controller.rate_hz=10000", "--out", out.string()},
+               tmp, fsize_limit);
+  }
+  ecpd::testing::ProgramRun run(const std::vector<std::string>& args, const fs::path& tmp, long fsize_limit) {
     const fs::path so = dir_ / "stdout", se = dir_ / "stderr";
     const pid_t pid = ::fork();
     if (pid == 0) {
@@ -323,9 +328,10 @@ class TraceCli : public ecpd::testing::CliFixture {
       }
       ::setenv("TMPDIR", tmp.c_str(), 1);
       if (!std::freopen(so.c_str(), "w", stdout) || !std::freopen(se.c_str(), "w", stderr)) ::_exit(126);
-      const std::string scenario = std::string(ECPD_SOURCE_DIR) + "/scenarios/sim-adaptive-30N.yaml";
-      ::execl(ECPD_BINARY, ECPD_BINARY, "simulate", scenario.c_str(), "--set", "duration=0.4", "--set",
-              "controller.rate_hz=10000", "--out", out.c_str(), static_cast<char*>(nullptr));
+      std::vector<char*> argv{const_cast<char*>(ECPD_BINARY)};
+      for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+      argv.push_back(nullptr);
+      ::execv(ECPD_BINARY, argv.data());
       ::_exit(127);
     }
     int status = 0;
@@ -356,6 +362,25 @@ TEST_F(TraceCli, AFullDiskDuringARunIsOneLineAndExit3WithNothingLeftBehind) {
   const std::string csv = ecpd::testing::slurp(out / "trace.csv");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 4002);
   EXPECT_TRUE(fs::is_empty(tmp));
+}
+
+// Falsification and tuning stop at a full disk (each run would fail alike) rather than record
+// every run as failed: one line, exit 3. The twin is the simulate test above, where the same
+// folder works.
+TEST_F(TraceCli, FalsifyAndTuneStopAtTheFirstRunThatCannotWriteItsTrace) {
+  const fs::path missing = dir_ / "no-such-folder";
+  const std::string src = ECPD_SOURCE_DIR;
+  const auto falsify = run({"falsify", src + "/scenarios/falsify-thesis.yaml", "--runs", "2", "--threads", "1",
+                            "--quiet", "--out", (dir_ / "falsify").string()},
+                           missing, 0);
+  const auto tune = run({"tune", src + "/scenarios/tune-thesis.yaml", "--quiet", "--out", (dir_ / "tune").string()},
+                        missing, 0);
+  for (const auto* r : {&falsify, &tune}) {
+    EXPECT_EQ(r->exit_code, 3) << r->err;
+    EXPECT_EQ(std::count(r->err.begin(), r->err.end(), '\n'), 1) << r->err;
+    EXPECT_EQ(r->err.rfind("ecpd: the trace's temporary file in " + missing.string() + ": cannot create it", 0), 0u)
+        << r->err;
+  }
 }
 
 }  // namespace

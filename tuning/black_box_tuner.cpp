@@ -1,5 +1,7 @@
 #include "tuning/black_box_tuner.h"
 
+#include "common/errors.h"
+
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>
 #include <IpTNLP.hpp>
@@ -51,12 +53,16 @@ class Evaluator {
     const std::size_t jobs = points.size() * cases_;
     std::vector<std::vector<double>> measures(jobs);
     std::vector<std::string> errors(jobs);
-    std::vector<char> failed(jobs, 0);
+    std::vector<char> failed(jobs, 0), resource(jobs, 0);
     std::atomic<std::size_t> next{0};
     auto work = [&] {
       for (std::size_t j; (j = next.fetch_add(1)) < jobs;) {
         try {
           measures[j] = problem_.evaluateCase(points[j / cases_], j % cases_);
+        } catch (const ResourceError& e) {  // a full disk is not this point's failure: the tuning stops
+          failed[j] = 1;
+          errors[j] = e.what();
+          resource[j] = 1;
         } catch (const std::exception& e) {
           failed[j] = 1;
           errors[j] = e.what();
@@ -78,6 +84,8 @@ class Evaluator {
       work();
       for (auto& t : pool) t.join();
     }
+    for (std::size_t j = 0; j < jobs; ++j)
+      if (resource[j]) throw ResourceError(errors[j]);
     case_evaluations_ += jobs;
 
     std::vector<PointOutcome> out(points.size());
