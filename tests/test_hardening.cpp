@@ -289,7 +289,8 @@ TEST_F(Hardening, ADivergingRunIsANumericalFailureWithItsTraceKept) {
   const std::string s = write("s.yaml",
                               "name: s\ncontroller: {type: adaptive, kp0: 5}\nduration: 0.3\n"
                               "disturbances: [{link: arm_right_5_link, direction: {tangent_of: arm_right_2_joint}, "
-                              "magnitude: 30, start: 0.1, end: 0.2}]\n");
+                              "magnitude: 30, start: 0.1, end: 0.2}]\n"
+                              "integrator: {method: cvode-bdf}\n");  // as in the finding (then the default)
   for (const std::string set : {"controller.kd0=1e308", "disturbances.0.magnitude=1e308", "integrator.rtol=1e308"}) {
     SCOPED_TRACE(set);
     const fs::path out = dir_ / "out";
