@@ -65,11 +65,54 @@ void registerAll() {
           ->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
   }
   // The motion alone (above) against the motion with the power budget's quadratures (what
-  // `ecpd verify` integrates): their ratio is the budget's cost.
+  // `ecpd verify` integrates): their ratio is the budget's cost, with each kind's default method.
   for (const bool continuous : {false, true})
-    benchmark::RegisterBenchmark(continuous ? "ContinuousLawWithBudget/cvode-bdf" : "Sampled1kHzWithBudget/cvode-bdf",
-                                 [continuous](benchmark::State& st) { closedLoop(st, "cvode-bdf", continuous, true); })
+    benchmark::RegisterBenchmark(continuous ? "ContinuousLawWithBudget/cvode-bdf" : "Sampled1kHzWithBudget/arkode-erk",
+                                 [continuous](benchmark::State& st) {
+                                   closedLoop(st, continuous ? "cvode-bdf" : "arkode-erk", continuous, true);
+                                 })
         ->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+}
+
+// Convergence: every method at three tolerances against a tight reference (arkode-erk at rtol
+// 1e-12, atol 1e-14) on scenarios that are not chaotic — the sampled PD law with a small push,
+// and the continuous-time law — over their first 3 s. The chaotic as-written adaptive runs are
+// compared by their peak energies (Sampled1kHz/* above; ARCHITECTURE.md "Performance").
+void convergence(benchmark::State& st, const std::string& file, const char* method, double rtol) {
+  const auto load = [&](const std::string& m, double r, double a) {
+    return simulation::loadScenario(bundledFile(file), {"duration=3.0", "integrator.method=" + m,
+                                                        "integrator.rtol=" + std::to_string(r),
+                                                        "integrator.atol=" + std::to_string(a)});
+  };
+  static std::map<std::string, simulation::RunResult> references;
+  auto ref = references.find(file);
+  if (ref == references.end())
+    ref = references.emplace(file, simulation::runScenario(load("arkode-erk", 1e-12, 1e-14), {}, false)).first;
+  const simulation::Scenario sc = load(method, rtol, rtol * 1e-2);
+  simulation::RunResult run;
+  for (auto _ : st) run = simulation::runScenario(sc, {}, false);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < std::min(run.trace.size(), ref->second.trace.size()); ++i)
+    worst = std::max(worst, (run.trace[i].q - ref->second.trace[i].q).cwiseAbs().maxCoeff());
+  st.counters["max_err_rad"] = worst;
+  st.counters["rhs_per_tick"] = run.summary.integrator.rhs_evaluations / static_cast<double>(run.trace.size() - 1);
+  st.counters["failed"] = run.summary.failure.empty() ? 0 : 1;
+}
+
+void registerConvergence() {
+  for (const std::string file : {"scenarios/sim-pd-15N.yaml", "scenarios/ideal-elbow-adaptive-15N.yaml"}) {
+    const bool sampled = file.find("sim-") != std::string::npos;
+    for (const char* m : kMethods) {
+      if (!sampled && std::string(m) == "rk4") continue;  // rk4 steps at the control rate
+      for (const double rtol : {1e-6, 1e-8, 1e-10}) {
+        if (std::string(m) == "rk4" && rtol != 1e-8) continue;  // no tolerance to vary
+        const std::string name = "Convergence/" + file.substr(file.find('/') + 1) + "/" + m + "/rtol:" +
+                                 (rtol == 1e-6 ? "1e-6" : rtol == 1e-8 ? "1e-8" : "1e-10");
+        benchmark::RegisterBenchmark(name.c_str(), [file, m, rtol](benchmark::State& st) { convergence(st, file, m, rtol); })
+            ->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+      }
+    }
+  }
 }
 
 // One sampled controller tick on TALOS: energies, gains, enforcement, torque.
@@ -102,6 +145,7 @@ BENCHMARK(BM_ControllerTick)->Arg(0)->Arg(1)->Arg(2);
 
 int main(int argc, char** argv) {
   registerAll();
+  registerConvergence();
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

@@ -201,7 +201,7 @@ TEST_F(ReportFromFiles, VerificationJsonCarriesWhatTheFiguresNeedAndTheProvenanc
   const auto& a = json_["scenarios"][0];
   const auto& pd = json_["scenarios"][1];
   EXPECT_EQ(a["integrator"], nlohmann::json({{"method", "cvode-adams"}, {"rtol", 1e-7}, {"atol", 1e-9}}));
-  EXPECT_EQ(pd["integrator"]["method"], "cvode-bdf");  // the default
+  EXPECT_EQ(pd["integrator"]["method"], "arkode-erk");  // the default for a sampled law
   EXPECT_EQ(pd["integrator"]["rtol"], 1e-8);
   EXPECT_EQ(a["disturbance_intervals_s"], nlohmann::json::parse("[[0.1, 0.2]]"));
   EXPECT_EQ(pd["disturbance_intervals_s"], nlohmann::json::parse("[[0.05, 0.15]]"));
@@ -223,7 +223,7 @@ TEST_F(ReportFromFiles, VerificationJsonCarriesWhatTheFiguresNeedAndTheProvenanc
   // The provenance table of the report shows the integrator and its tolerances.
   EXPECT_NE(html_.find("<tr><td>adaptive</td><td>cvode-adams</td><td>1e-07</td><td>1e-09</td><td>1000</td><td>adaptive</td>"),
             std::string::npos);
-  EXPECT_NE(html_.find("<tr><td>pd-baseline</td><td>cvode-bdf</td><td>1e-08</td><td>1e-10</td><td>500</td><td>pd</td><td>10, 11, 12, 13, 14, 15, 16</td><td>4</td>"),
+  EXPECT_NE(html_.find("<tr><td>pd-baseline</td><td>arkode-erk</td><td>1e-08</td><td>1e-10</td><td>500</td><td>pd</td><td>10, 11, 12, 13, 14, 15, 16</td><td>4</td>"),
             std::string::npos);
 }
 
