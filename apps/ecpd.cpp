@@ -35,11 +35,11 @@ namespace {
 
 struct ModelArgs {
   std::string urdf;
-  std::string base = "torso_2_link";
-  std::string tip = "arm_right_7_link";
+  std::string base = ecpd::model::ChainOptions().base;
+  std::string tip = ecpd::model::ChainOptions().tip;
   std::string q;
   std::string qd;
-  std::string gravity = "0,0,-9.81";
+  std::string gravity = fmt::format("{}", fmt::join(ecpd::model::ChainOptions().gravity, ","));
   bool json = false;
   bool repair_inertia = false;
   std::string armature;    // X or CSV, kg·m²

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "common/errors.h"
@@ -112,6 +113,23 @@ class Reader {
       fail(field, "'" + v + "', expected " + list);
     }
     return v;
+  }
+
+  // A choice read into a value: `named` lists (name, value) in the order the message shows
+  // them; absent, the field takes `fallback` (the struct's default, which must be among them).
+  template <typename T>
+  T choiceOf(const YAML::Node& parent, const char* key, const std::string& field,
+             const std::vector<std::pair<std::string, T>>& named, const T& fallback) const {
+    std::vector<std::string> names;
+    std::string fallback_name;
+    for (const auto& [name, value] : named) {
+      names.push_back(name);
+      if (value == fallback && fallback_name.empty()) fallback_name = name;
+    }
+    const std::string chosen = choice(parent, key, field, names, fallback_name);
+    for (const auto& [name, value] : named)
+      if (name == chosen) return value;
+    return fallback;
   }
 
   // A number (every joint) or a list of one number per joint.

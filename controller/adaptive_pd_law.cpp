@@ -59,6 +59,10 @@ StabilityOutcome stabilityTerms(const StabilityInput& in) {
 
 }  // namespace
 
+const char* toString(Stability stability) {
+  return stability == Stability::Thesis ? "thesis" : stability == Stability::Ros ? "ros" : "none";
+}
+
 StabilityOutcome enforceAlgorithm1(const StabilityInput& in, double eta) {
   StabilityOutcome out = stabilityTerms(in);
   if (out.s > 1.0) {

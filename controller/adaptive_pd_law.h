@@ -9,13 +9,21 @@
 namespace ecpd::controller {
 
 // Appendix A.0: the nominal gains and the parameters that shape the behaviour.
+// The initialisers are the scenario file's defaults (CONTRACT.md, "Scenario file").
 struct LawParameters {
-  Eigen::VectorXd kp0;     // K_po, nominal proportional gains, N·m/rad (eq. 3.6)
-  Eigen::VectorXd kd0;     // K_do, nominal derivative gains, N·m·s/rad (eq. 3.7)
-  Eigen::VectorXd kd_max;  // K_dmax, derivative gains at high kinetic energy (eq. 3.24)
-  double energy_limit = 0; // L_lim, J
-  double alpha = 0;        // α > 1, sharpness of the cut-off (eq. 3.8)
-  double beta = 0;         // β < L_lim, energy (J) near which the gains change (eq. 3.8)
+  // A scenario that leaves a gain out takes the same value on every joint.
+  static constexpr double kDefaultKp0 = 10.0;    // N·m/rad
+  static constexpr double kDefaultKd0 = 6.0;     // N·m·s/rad
+  static constexpr double kDefaultKdMax = 20.0;  // N·m·s/rad
+  // β left out: the default below, but at most this fraction of a given L_lim (so β < L_lim).
+  static constexpr double kDefaultBetaFractionOfLimit = 0.75;
+
+  Eigen::VectorXd kp0;       // K_po, nominal proportional gains, N·m/rad (eq. 3.6)
+  Eigen::VectorXd kd0;       // K_do, nominal derivative gains, N·m·s/rad (eq. 3.7)
+  Eigen::VectorXd kd_max;    // K_dmax, derivative gains at high kinetic energy (eq. 3.24)
+  double energy_limit = 0.8; // L_lim, J
+  double alpha = 10.0;       // α > 1, sharpness of the cut-off (eq. 3.8)
+  double beta = 0.6;         // β < L_lim, energy (J) near which the gains change (eq. 3.8)
 };
 
 // r = 1 / (1 + (L/β)^α)                                  (eq. 3.8; r_T with T, eq. 3.23)
@@ -67,6 +75,7 @@ enum class Stability {
   // No enforcement: K'_pc = K_pc.
   None,
 };
+const char* toString(Stability stability);  // "thesis" | "ros" | "none", as the scenario file names it
 
 struct StabilityInput {
   Eigen::VectorXd kpc;    // K_pc from the law

@@ -279,7 +279,7 @@ FalsifySpec parseFalsifySpec(const std::string& yaml_text, const std::string& so
   }
   if (const YAML::Node s = root["sampling"]) {
     r.onlyKeys(s, "sampling", {"design", "runs", "seed"});
-    spec.design = r.choice(s, "design", "sampling.design", {"sobol", "lhs", "uniform"}, "sobol");
+    spec.design = r.choice(s, "design", "sampling.design", {"sobol", "lhs", "uniform"}, spec.design);
     if (s["runs"]) spec.runs = count(r, s["runs"], "sampling.runs", 1);
     if (s["seed"]) spec.seed = count(r, s["seed"], "sampling.seed", 0);
   }
@@ -292,7 +292,7 @@ FalsifySpec parseFalsifySpec(const std::string& yaml_text, const std::string& so
     r.onlyKeys(s, "search", {"evaluations", "starts", "algorithm"});
     if (s["evaluations"]) spec.evaluations = count(r, s["evaluations"], "search.evaluations", 0);
     if (s["starts"]) spec.starts = count(r, s["starts"], "search.starts", 1);
-    spec.algorithm = r.choice(s, "algorithm", "search.algorithm", {"cobyla", "bobyqa", "neldermead"}, "cobyla");
+    spec.algorithm = r.choice(s, "algorithm", "search.algorithm", {"cobyla", "bobyqa", "neldermead"}, spec.algorithm);
   }
   if (root["confidence"]) {
     spec.confidence = r.number(root["confidence"], "confidence");

@@ -85,6 +85,12 @@ std::unique_ptr<RobotModel> makeModel(const std::optional<std::string>& urdf, co
   return std::make_unique<RobotModel>(std::move(chain));
 }
 
+// The gravity the model takes when none is given (the C++ default), as Python shows it.
+std::vector<double> defaultGravity() {
+  const Eigen::Vector3d g = ecpd::model::ChainOptions().gravity;
+  return {g.x(), g.y(), g.z()};
+}
+
 // Columns of a CSV the library writes, as numpy arrays by name (the values exactly as in the
 // file the command line writes).
 py::dict columns(const ecpd::reports::NumericCsv& csv) {
@@ -186,9 +192,9 @@ PYBIND11_MODULE(_ecpd, m) {
   });
 
   py::class_<RobotModel>(m, "Model", "A URDF chain from base to tip as a rigid-body model (SI units, rad)")
-      .def(py::init(&makeModel), py::arg("urdf") = py::none(), py::arg("base") = "torso_2_link",
-           py::arg("tip") = "arm_right_7_link", py::arg("armature") = py::none(),
-           py::arg("gravity") = std::vector<double>{0.0, 0.0, -9.81},
+      .def(py::init(&makeModel), py::arg("urdf") = py::none(), py::arg("base") = ecpd::model::ChainOptions().base,
+           py::arg("tip") = ecpd::model::ChainOptions().tip, py::arg("armature") = py::none(),
+           py::arg("gravity") = defaultGravity(),
            "Loads the URDF (default: the bundled TALOS right arm) between base and tip")
       .def_property_readonly("joints",
                              [](const RobotModel& r) {

@@ -54,15 +54,6 @@ nlohmann::json optional(const std::optional<T>& v) {
   return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
 }
 
-const char* stabilityName(controller::Stability s) {
-  switch (s) {
-    case controller::Stability::Thesis: return "thesis";
-    case controller::Stability::Ros: return "ros";
-    case controller::Stability::None: return "none";
-  }
-  return "?";
-}
-
 // The controller as the scenario file writes it (the run adds the URDF's effort limits).
 
 }  // namespace
@@ -83,7 +74,7 @@ nlohmann::json controllerJson(const controller::ControllerConfig& c) {
           {"energy_limit", c.law.energy_limit},
           {"alpha", c.law.alpha},
           {"beta", c.law.beta},
-          {"stability", stabilityName(c.stability)},
+          {"stability", controller::toString(c.stability)},
           {"eta", c.eta},
           {"gain_rise_rate", c.gain_rise_rate},
           {"energy_feedback", c.energy_feedback == controller::EnergyFeedback::Consistent ? "consistent" : "previous"},

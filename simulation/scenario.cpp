@@ -146,16 +146,6 @@ std::pair<model::BodyRegion, model::ContactType> regionAndContact(const Reader& 
   return {region, contact};
 }
 
-namespace {
-
-controller::Stability stabilityFrom(const std::string& s) {
-  return s == "thesis" ? controller::Stability::Thesis
-         : s == "none" ? controller::Stability::None
-                       : controller::Stability::Ros;
-}
-
-}  // namespace
-
 double ForceDisturbance::magnitudeAt(double t) const {
   switch (profile) {
     case ForceProfile::Step:
@@ -248,128 +238,144 @@ std::map<std::string, Expect> parseExpect(const YAML::Node& root, const Reader& 
 const char* toString(Role role) { return role == Role::Baseline ? "baseline" : "subject"; }
 const char* toString(Expectation expectation) { return expectation == Expectation::Fail ? "fail" : "pass"; }
 
-Scenario parseScenario(const std::string& yaml_text, const std::string& source,
-                       const std::vector<std::string>& overrides) {
-  YAML::Node root = loadYaml(yaml_text, source);
-  for (const auto& o : overrides) applyOverride(root, o, source);
-  const Reader r(source);
-  if (!root.IsMap()) r.fail("(top level)", "expected a mapping of scenario fields");
-  r.onlyKeys(root, "", {"name", "role", "expect", "why", "model", "controller", "initial", "reference",
-                        "disturbances", "duration", "settle", "integrator", "contacts"});
-  Scenario sc;
-  sc.source = source;
-  sc.name = root["name"] ? r.text(root["name"], "name")
-                         : std::filesystem::path(source).stem().string();
+namespace {
+
+using controller::ControllerType;
+using controller::EnergyFeedback;
+using controller::Stability;
+
+// Each section reads its fields into `sc` and checks them, in the file's order, so that the
+// first fault found is the one reported. A field left out keeps the struct's initialiser.
+
+// `name` (the file's stem by default), `role`, `expect`.
+void parseIdentity(const YAML::Node& root, const Reader& r, Scenario& sc) {
+  sc.name = root["name"] ? r.text(root["name"], "name") : std::filesystem::path(sc.source).stem().string();
   if (const auto why = fileNameProblem(sc.name))
     r.fail("name", fmt::format("'{}' {}", printableForMessage(sc.name, 60), *why));
-  sc.role = r.choice(root, "role", "role", {"subject", "baseline"}, "subject") == "baseline" ? Role::Baseline
-                                                                                          : Role::Subject;
+  sc.role = r.choiceOf(root, "role", "role", {{"subject", Role::Subject}, {"baseline", Role::Baseline}}, sc.role);
   sc.expect = parseExpect(root, r, sc.name);
+}
 
-  // --- model ---
-  const YAML::Node model = root["model"];
-  std::string urdf = bundledFile(kBundledUrdf);
-  // Copy-constructed (Node's operator= would assign through to the node it refers to).
-  const YAML::Node armature_node = model && model.IsMap() ? model["armature"] : YAML::Node(YAML::NodeType::Undefined);
-  if (model) {
-    r.onlyKeys(model, "model", {"urdf", "base", "tip", "joint_friction", "joint_stops", "mass_scale",
-                                "armature", "srdf"});
-    if (model["srdf"]) sc.srdf = resolveBesideOrBundled(source, r.text(model["srdf"], "model.srdf"));
-    if (model["urdf"]) {
-      urdf = r.text(model["urdf"], "model.urdf");
-      // Relative to the scenario's folder first, then to the bundled data.
-      const auto beside = std::filesystem::path(source).parent_path() / urdf;
-      urdf = std::filesystem::exists(beside) ? beside.string() : bundledFile(urdf);
-    }
-    if (model["base"]) sc.base = r.text(model["base"], "model.base");
-    if (model["tip"]) sc.tip = r.text(model["tip"], "model.tip");
-    sc.joint_friction = r.choice(model, "joint_friction", "model.joint_friction", {"none", "urdf"}, "none") == "urdf";
-    sc.joint_stops = r.choice(model, "joint_stops", "model.joint_stops", {"urdf", "none"}, "urdf") == "urdf";
-    sc.mass_scale = r.number(model, "mass_scale", "model.mass_scale", 1.0);
-    if (!(sc.mass_scale > 0.0)) r.fail("model.mass_scale", "expected a number > 0");
-  }
-  sc.urdf = urdf;
-  model::ChainOptions chain_options;
-  chain_options.base = sc.base;
-  chain_options.tip = sc.tip;
-  model::Chain chain = model::loadUrdfChain(sc.urdf, chain_options);
+// `model`'s own fields; the URDF and the SRDF relative to the scenario's folder first, then to
+// the bundled data.
+void parseModelFields(const YAML::Node& model, const Reader& r, Scenario& sc) {
+  sc.urdf = bundledFile(kBundledUrdf);
+  if (!model) return;
+  r.onlyKeys(model, "model", {"urdf", "base", "tip", "joint_friction", "joint_stops", "mass_scale",
+                              "armature", "srdf"});
+  if (model["srdf"]) sc.srdf = resolveBesideOrBundled(sc.source, r.text(model["srdf"], "model.srdf"));
+  if (model["urdf"]) sc.urdf = resolveBesideOrBundled(sc.source, r.text(model["urdf"], "model.urdf"));
+  if (model["base"]) sc.base = r.text(model["base"], "model.base");
+  if (model["tip"]) sc.tip = r.text(model["tip"], "model.tip");
+  sc.joint_friction = r.choiceOf(model, "joint_friction", "model.joint_friction", {{"none", false}, {"urdf", true}},
+                                 sc.joint_friction);
+  sc.joint_stops = r.choiceOf(model, "joint_stops", "model.joint_stops", {{"urdf", true}, {"none", false}}, sc.joint_stops);
+  sc.mass_scale = r.number(model, "mass_scale", "model.mass_scale", sc.mass_scale);
+  if (!(sc.mass_scale > 0.0)) r.fail("model.mass_scale", "expected a number > 0");
+}
+
+// The reflected rotor inertia: the SRDF's, replaced by model.armature where that is given.
+Eigen::VectorXd parseArmature(const YAML::Node& model, const Reader& r, model::Chain& chain,
+                              const Scenario& sc) {
   const int n = chain.dof();
-  sc.armature = Eigen::VectorXd::Zero(n);
+  Eigen::VectorXd armature = Eigen::VectorXd::Zero(n);
   if (!sc.srdf.empty()) {
     try {
-      sc.armature = model::armatureFromRotorParams(model::loadSrdfRotorParams(sc.srdf), chain, sc.srdf);
+      armature = model::armatureFromRotorParams(model::loadSrdfRotorParams(sc.srdf), chain, sc.srdf);
     } catch (const InputError& e) {
       r.fail("model.srdf", e.what());
     }
   }
-  if (armature_node) {  // overrides the SRDF's
-    sc.armature = r.jointVector(armature_node, "model.armature", n);
-    for (int i = 0; i < n; ++i)
-      if (sc.armature[i] < 0.0)
-        r.fail("model.armature", fmt::format("{} kg·m² for {}, expected ≥ 0", sc.armature[i], chain.joints[i].name));
-  }
+  if (!model || !model["armature"]) return armature;
+  armature = r.jointVector(model["armature"], "model.armature", n);
+  for (int i = 0; i < n; ++i)
+    if (armature[i] < 0.0)
+      r.fail("model.armature", fmt::format("{} kg·m² for {}, expected ≥ 0", armature[i], chain.joints[i].name));
+  return armature;
+}
 
-  // --- controller ---
-  const YAML::Node c = root["controller"];
-  if (!c) r.fail("controller", "missing (controller.type is required)");
-  r.onlyKeys(c, "controller", {"type", "rate_hz", "kp0", "kd0", "kd_max", "energy_limit", "alpha",
-                               "beta", "stability", "eta", "gain_rise_rate", "energy_feedback",
-                               "torque_limits", "body_model"});
-  BodyTable table(r, c["body_model"] ? resolveBesideOrBundled(source, r.text(c["body_model"], "controller.body_model"))
-                                     : model::bundledBodyModelPath(),
-                  c["body_model"] ? "controller.body_model" : "controller.energy_limit");
-  if (!c["type"]) r.fail("controller.type", "missing, expected adaptive | pd");
-  sc.controller.type = r.choice(c, "type", "controller.type", {"adaptive", "pd"}, "adaptive") == "pd"
-                ? controller::ControllerType::Pd
-                : controller::ControllerType::Adaptive;
-  sc.controller.rate_hz = r.number(c, "rate_hz", "controller.rate_hz", 1000.0);
-  if (sc.controller.rate_hz < 0.0 || sc.controller.rate_hz > kMaxRate_hz)
-    r.fail("controller.rate_hz", fmt::format("{} Hz, expected 0 (the continuous-time law) or a rate up to {:g} Hz",
-                                             sc.controller.rate_hz, kMaxRate_hz));
-  sc.controller.law.kp0 = c["kp0"] ? r.jointVector(c["kp0"], "controller.kp0", n) : Eigen::VectorXd::Constant(n, 10.0);
-  sc.controller.law.kd0 = c["kd0"] ? r.jointVector(c["kd0"], "controller.kd0", n) : Eigen::VectorXd::Constant(n, 6.0);
-  sc.controller.law.kd_max = c["kd_max"] ? r.jointVector(c["kd_max"], "controller.kd_max", n) : Eigen::VectorXd::Constant(n, 20.0);
-  for (const auto& [v, what] : {std::pair{&sc.controller.law.kp0, "kp0"}, {&sc.controller.law.kd0, "kd0"}, {&sc.controller.law.kd_max, "kd_max"}})
+// controller.kp0, kd0, kd_max: one number for every joint or one per joint, each ≥ 0.
+void parseGains(const YAML::Node& c, const Reader& r, const model::Chain& chain, controller::LawParameters& law) {
+  using Law = controller::LawParameters;
+  const int n = chain.dof();
+  const auto gain = [&](const char* key, double fallback) {
+    return c[key] ? r.jointVector(c[key], std::string("controller.") + key, n) : Eigen::VectorXd::Constant(n, fallback);
+  };
+  law.kp0 = gain("kp0", Law::kDefaultKp0);
+  law.kd0 = gain("kd0", Law::kDefaultKd0);
+  law.kd_max = gain("kd_max", Law::kDefaultKdMax);
+  for (const auto& [v, what] : {std::pair{&law.kp0, "kp0"}, {&law.kd0, "kd0"}, {&law.kd_max, "kd_max"}})
     for (int i = 0; i < n; ++i)
       if ((*v)[i] < 0.0)
         r.fail(fmt::format("controller.{}", what),
                fmt::format("{} for {} is negative, expected gains ≥ 0", (*v)[i], chain.joints[i].name));
+}
+
+// controller.energy_limit (J, or {body_region, contact} from the body-region table), alpha, beta.
+void parseEnergyShape(const YAML::Node& c, const Reader& r, BodyTable& table, Scenario& sc) {
+  controller::LawParameters& law = sc.controller.law;
   if (c["energy_limit"] && c["energy_limit"].IsMap()) {
     const YAML::Node el = c["energy_limit"];
     r.onlyKeys(el, "controller.energy_limit", {"body_region", "contact"});
     const auto [region, contact] = regionAndContact(r, el, "controller.energy_limit", table);
-    sc.controller.law.energy_limit = region.energyLimit(contact);
+    law.energy_limit = region.energyLimit(contact);
     sc.energy_limit_source = fmt::format("body_region:{}:{}", region.name, model::toString(contact));
   } else {
-    sc.controller.law.energy_limit = r.number(c, "energy_limit", "controller.energy_limit", 0.8);
+    law.energy_limit = r.number(c, "energy_limit", "controller.energy_limit", law.energy_limit);
   }
-  if (!(sc.controller.law.energy_limit > 0.0)) r.fail("controller.energy_limit", "expected L_lim > 0 J");
-  sc.controller.law.alpha = r.number(c, "alpha", "controller.alpha", 10.0);
-  const bool adaptive = sc.controller.type == controller::ControllerType::Adaptive;  // the law's own parameters
-  if (adaptive && !(sc.controller.law.alpha > 1.0)) r.fail("controller.alpha", fmt::format("{}, expected α > 1 (thesis eq. 3.8)", sc.controller.law.alpha));
-  sc.controller.law.beta = r.number(c, "beta", "controller.beta", std::min(0.6, 0.75 * sc.controller.law.energy_limit));
-  if (adaptive && !(sc.controller.law.beta > 0.0 && sc.controller.law.beta < sc.controller.law.energy_limit))
-    r.fail("controller.beta", fmt::format("{}, expected 0 < β < energy_limit = {} (thesis eq. 3.8)", sc.controller.law.beta, sc.controller.law.energy_limit));
-  const bool continuous = sc.controller.rate_hz == 0.0;
-  const std::string stability = r.choice(c, "stability", "controller.stability", {"ros", "thesis", "none"}, continuous ? "none" : "ros");
-  sc.controller.stability = stabilityFrom(stability);
-  sc.controller.eta = r.number(c, "eta", "controller.eta", 1.0);
-  if (!(sc.controller.eta > 0.0 && sc.controller.eta <= 1.0)) r.fail("controller.eta", fmt::format("{}, expected 0 < η ≤ 1", sc.controller.eta));
-  sc.controller.gain_rise_rate = r.number(c, "gain_rise_rate", "controller.gain_rise_rate", 0.01);
-  if (sc.controller.gain_rise_rate < 0.0) r.fail("controller.gain_rise_rate", "expected ≥ 0 N·m/rad per tick");
-  const std::string feedback = r.choice(c, "energy_feedback", "controller.energy_feedback", {"previous", "consistent"}, continuous ? "consistent" : "previous");
-  sc.controller.energy_feedback = feedback == "consistent" ? controller::EnergyFeedback::Consistent
-                                                : controller::EnergyFeedback::Previous;
-  if (continuous && sc.controller.type == controller::ControllerType::Adaptive) {
+  if (!(law.energy_limit > 0.0)) r.fail("controller.energy_limit", "expected L_lim > 0 J");
+  law.alpha = r.number(c, "alpha", "controller.alpha", law.alpha);
+  const bool adaptive = sc.controller.type == ControllerType::Adaptive;  // the law's own parameters
+  if (adaptive && !(law.alpha > 1.0)) r.fail("controller.alpha", fmt::format("{}, expected α > 1 (thesis eq. 3.8)", law.alpha));
+  law.beta = r.number(c, "beta", "controller.beta",
+                      std::min(law.beta, controller::LawParameters::kDefaultBetaFractionOfLimit * law.energy_limit));
+  if (adaptive && !(law.beta > 0.0 && law.beta < law.energy_limit))
+    r.fail("controller.beta", fmt::format("{}, expected 0 < β < energy_limit = {} (thesis eq. 3.8)", law.beta, law.energy_limit));
+}
+
+// controller.stability, eta, gain_rise_rate, energy_feedback: the sampled law's defaults are
+// the struct's; the continuous-time law takes no enforcement and the consistent energy.
+void parseEnforcement(const YAML::Node& c, const Reader& r, controller::ControllerConfig& cfg) {
+  const bool continuous = cfg.rate_hz == 0.0;
+  cfg.stability = r.choiceOf(c, "stability", "controller.stability",
+                             {{"ros", Stability::Ros}, {"thesis", Stability::Thesis}, {"none", Stability::None}},
+                             continuous ? Stability::None : cfg.stability);
+  cfg.eta = r.number(c, "eta", "controller.eta", cfg.eta);
+  if (!(cfg.eta > 0.0 && cfg.eta <= 1.0)) r.fail("controller.eta", fmt::format("{}, expected 0 < η ≤ 1", cfg.eta));
+  cfg.gain_rise_rate = r.number(c, "gain_rise_rate", "controller.gain_rise_rate", cfg.gain_rise_rate);
+  if (cfg.gain_rise_rate < 0.0) r.fail("controller.gain_rise_rate", "expected ≥ 0 N·m/rad per tick");
+  cfg.energy_feedback = r.choiceOf(c, "energy_feedback", "controller.energy_feedback",
+                                   {{"previous", EnergyFeedback::Previous}, {"consistent", EnergyFeedback::Consistent}},
+                                   continuous ? EnergyFeedback::Consistent : cfg.energy_feedback);
+  if (continuous && cfg.type == ControllerType::Adaptive) {
     // Both need a previous tick, which the continuous-time law does not have.
-    if (sc.controller.stability != controller::Stability::None)
-      r.fail("controller.stability", "'" + stability + "' needs a sampled controller (rate_hz > 0); the continuous-time law takes none");
-    if (sc.controller.energy_feedback != controller::EnergyFeedback::Consistent)
+    if (cfg.stability != Stability::None)
+      r.fail("controller.stability", fmt::format("'{}' needs a sampled controller (rate_hz > 0); the continuous-time law takes none",
+                                                 controller::toString(cfg.stability)));
+    if (cfg.energy_feedback != EnergyFeedback::Consistent)
       r.fail("controller.energy_feedback", "'previous' needs a sampled controller (rate_hz > 0); the continuous-time law takes consistent");
   }
-  sc.controller.torque_limits = r.choice(c, "torque_limits", "controller.torque_limits", {"urdf", "none"}, "urdf") == "urdf";
+}
 
-  // --- initial state, reference ---
+// `controller` (already checked for unknown keys): type, rate, the law and its enforcement.
+void parseController(const YAML::Node& c, const Reader& r, const model::Chain& chain, BodyTable& table, Scenario& sc) {
+  controller::ControllerConfig& cfg = sc.controller;
+  if (!c["type"]) r.fail("controller.type", "missing, expected adaptive | pd");
+  cfg.type = r.choiceOf(c, "type", "controller.type", {{"adaptive", ControllerType::Adaptive}, {"pd", ControllerType::Pd}},
+                        cfg.type);
+  cfg.rate_hz = r.number(c, "rate_hz", "controller.rate_hz", cfg.rate_hz);
+  if (cfg.rate_hz < 0.0 || cfg.rate_hz > kMaxRate_hz)
+    r.fail("controller.rate_hz", fmt::format("{} Hz, expected 0 (the continuous-time law) or a rate up to {:g} Hz",
+                                             cfg.rate_hz, kMaxRate_hz));
+  parseGains(c, r, chain, cfg.law);
+  parseEnergyShape(c, r, table, sc);
+  parseEnforcement(c, r, cfg);
+  cfg.torque_limits = r.choiceOf(c, "torque_limits", "controller.torque_limits", {{"urdf", true}, {"none", false}},
+                                 cfg.torque_limits);
+}
+
+// `initial` (q, qd; zero by default) and `reference` (q, the initial q by default; steps).
+void parseInitialAndReference(const YAML::Node& root, const Reader& r, int n, Scenario& sc) {
   sc.q0 = Eigen::VectorXd::Zero(n);
   sc.qd0 = Eigen::VectorXd::Zero(n);
   if (const YAML::Node init = root["initial"]) {
@@ -378,106 +384,126 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source,
     if (init["qd"]) sc.qd0 = r.jointVector(init["qd"], "initial.qd", n);
   }
   sc.q_ref = sc.q0;
-  if (const YAML::Node ref = root["reference"]) {
-    r.onlyKeys(ref, "reference", {"q", "steps"});
-    if (ref["q"]) sc.q_ref = r.jointVector(ref["q"], "reference.q", n);
-    if (const YAML::Node steps = ref["steps"]) {
-      if (!steps.IsSequence()) r.fail("reference.steps", "expected a list of {t, q}");
-      double last = -INFINITY;
-      for (std::size_t i = 0; i < steps.size(); ++i) {
-        const std::string f = fmt::format("reference.steps[{}]", i);
-        r.onlyKeys(steps[i], f, {"t", "q"});
-        if (!steps[i]["t"] || !steps[i]["q"]) r.fail(f, "expected both t and q");
-        ReferenceStep step{r.number(steps[i]["t"], f + ".t"), r.jointVector(steps[i]["q"], f + ".q", n)};
-        if (step.t < 0.0 || step.t <= last) r.fail(f + ".t", "expected times ≥ 0 in increasing order");
-        last = step.t;
-        sc.reference_steps.push_back(step);
-      }
-    }
+  const YAML::Node ref = root["reference"];
+  if (!ref) return;
+  r.onlyKeys(ref, "reference", {"q", "steps"});
+  if (ref["q"]) sc.q_ref = r.jointVector(ref["q"], "reference.q", n);
+  const YAML::Node steps = ref["steps"];
+  if (!steps) return;
+  if (!steps.IsSequence()) r.fail("reference.steps", "expected a list of {t, q}");
+  double last = -INFINITY;
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    const std::string f = fmt::format("reference.steps[{}]", i);
+    r.onlyKeys(steps[i], f, {"t", "q"});
+    if (!steps[i]["t"] || !steps[i]["q"]) r.fail(f, "expected both t and q");
+    ReferenceStep step{r.number(steps[i]["t"], f + ".t"), r.jointVector(steps[i]["q"], f + ".q", n)};
+    if (step.t < 0.0 || step.t <= last) r.fail(f + ".t", "expected times ≥ 0 in increasing order");
+    last = step.t;
+    sc.reference_steps.push_back(step);
   }
+}
 
-  // --- disturbances ---
-  if (const YAML::Node ds = root["disturbances"]) {
-    if (!ds.IsSequence()) r.fail("disturbances", "expected a list");
-    for (std::size_t i = 0; i < ds.size(); ++i) {
-      const std::string f = fmt::format("disturbances[{}]", i);
-      const YAML::Node d = ds[i];
-      r.onlyKeys(d, f, {"type", "link", "point", "direction", "magnitude", "start", "end", "profile", "rise"});
-      r.choice(d, "type", f + ".type", {"force"}, "force");
-      ForceDisturbance fd;
-      if (!d["link"]) r.fail(f + ".link", "missing");
-      fd.link = r.text(d["link"], f + ".link");
-      if (!chain.links.count(fd.link) || chain.links.at(fd.link).body < 0)
-        r.fail(f + ".link", "'" + fd.link + "' is not a moving link of the chain " + sc.base + " -> " + sc.tip);
-      if (d["point"]) fd.point = r.vector3(d["point"], f + ".point");
-      const YAML::Node dir = d["direction"];
-      if (!dir) r.fail(f + ".direction", "missing, expected {tangent_of: JOINT} or [x, y, z]");
-      if (dir.IsMap()) {
-        r.onlyKeys(dir, f + ".direction", {"tangent_of"});
-        fd.tangent_of = r.text(dir["tangent_of"], f + ".direction.tangent_of");
-        if (chain.jointIndex(fd.tangent_of) < 0)
-          r.fail(f + ".direction.tangent_of", "'" + fd.tangent_of + "' is not a joint of the chain");
-      } else {
-        fd.world_direction = r.vector3(dir, f + ".direction");
-        if (fd.world_direction.norm() < 1e-12) r.fail(f + ".direction", "the zero vector has no direction");
-        fd.world_direction.normalize();
-      }
-      if (!d["magnitude"]) r.fail(f + ".magnitude", "missing (newtons)");
-      fd.magnitude = r.number(d["magnitude"], f + ".magnitude");
-      if (!d["start"] || !d["end"]) r.fail(f, "expected start and end (seconds)");
-      fd.start = r.number(d["start"], f + ".start");
-      fd.end = r.number(d["end"], f + ".end");
-      if (fd.start < 0.0) r.fail(f + ".start", "expected ≥ 0 s");
-      if (!(fd.end > fd.start)) r.fail(f + ".end", fmt::format("{} s ends before it starts ({} s)", fd.end, fd.start));
-      const std::string profile = r.choice(d, "profile", f + ".profile", {"step", "ramp", "pulse"}, "step");
-      fd.profile = profile == "ramp" ? ForceProfile::Ramp : profile == "pulse" ? ForceProfile::Pulse : ForceProfile::Step;
-      fd.rise = r.number(d, "rise", f + ".rise", 0.0);
-      if (fd.rise < 0.0) r.fail(f + ".rise", "expected ≥ 0 s");
-      if (fd.rise > 0.0 && fd.profile != ForceProfile::Step) r.fail(f + ".rise", "only a step has a rise");
-      sc.disturbances.push_back(fd);
-    }
+// `field`.link, which must name a link that moves with the chain.
+std::string movingLink(const YAML::Node& node, const Reader& r, const std::string& field, const model::Chain& chain,
+                       const Scenario& sc) {
+  if (!node["link"]) r.fail(field + ".link", "missing");
+  const std::string link = r.text(node["link"], field + ".link");
+  if (!chain.links.count(link) || chain.links.at(link).body < 0)
+    r.fail(field + ".link", "'" + link + "' is not a moving link of the chain " + sc.base + " -> " + sc.tip);
+  return link;
+}
+
+// A disturbance's direction: {tangent_of: JOINT} or a world vector (normalised).
+void parseDirection(const YAML::Node& dir, const Reader& r, const std::string& f, const model::Chain& chain,
+                    ForceDisturbance& fd) {
+  if (!dir) r.fail(f + ".direction", "missing, expected {tangent_of: JOINT} or [x, y, z]");
+  if (dir.IsMap()) {
+    r.onlyKeys(dir, f + ".direction", {"tangent_of"});
+    fd.tangent_of = r.text(dir["tangent_of"], f + ".direction.tangent_of");
+    if (chain.jointIndex(fd.tangent_of) < 0)
+      r.fail(f + ".direction.tangent_of", "'" + fd.tangent_of + "' is not a joint of the chain");
+  } else {
+    fd.world_direction = r.vector3(dir, f + ".direction");
+    if (fd.world_direction.norm() < 1e-12) r.fail(f + ".direction", "the zero vector has no direction");
+    fd.world_direction.normalize();
   }
+}
 
-  // --- contacts ---
-  if (const YAML::Node cs = root["contacts"]) {
-    if (!cs.IsSequence()) r.fail("contacts", "expected a list of {link, point, body_region, contact}");
-    for (std::size_t i = 0; i < cs.size(); ++i) {
-      const std::string f = fmt::format("contacts[{}]", i);
-      r.onlyKeys(cs[i], f, {"link", "point", "body_region", "contact"});
-      ContactPoint cp;
-      if (!cs[i]["link"]) r.fail(f + ".link", "missing");
-      cp.link = r.text(cs[i]["link"], f + ".link");
-      if (!chain.links.count(cp.link) || chain.links.at(cp.link).body < 0)
-        r.fail(f + ".link", "'" + cp.link + "' is not a moving link of the chain " + sc.base + " -> " + sc.tip);
-      if (cs[i]["point"]) cp.point = r.vector3(cs[i]["point"], f + ".point");
-      std::tie(cp.region, cp.contact) = regionAndContact(r, cs[i], f, table);
-      cp.energy_limit_J = cp.region.energyLimit(cp.contact);
-      sc.contacts.push_back(cp);
-    }
+// One entry of `disturbances` (field `f`).
+ForceDisturbance parseDisturbance(const YAML::Node& d, const Reader& r, const std::string& f, const model::Chain& chain,
+                                  const Scenario& sc) {
+  r.onlyKeys(d, f, {"type", "link", "point", "direction", "magnitude", "start", "end", "profile", "rise"});
+  r.choice(d, "type", f + ".type", {"force"}, "force");
+  ForceDisturbance fd;
+  fd.link = movingLink(d, r, f, chain, sc);
+  if (d["point"]) fd.point = r.vector3(d["point"], f + ".point");
+  parseDirection(d["direction"], r, f, chain, fd);
+  if (!d["magnitude"]) r.fail(f + ".magnitude", "missing (newtons)");
+  fd.magnitude = r.number(d["magnitude"], f + ".magnitude");
+  if (!d["start"] || !d["end"]) r.fail(f, "expected start and end (seconds)");
+  fd.start = r.number(d["start"], f + ".start");
+  fd.end = r.number(d["end"], f + ".end");
+  if (fd.start < 0.0) r.fail(f + ".start", "expected ≥ 0 s");
+  if (!(fd.end > fd.start)) r.fail(f + ".end", fmt::format("{} s ends before it starts ({} s)", fd.end, fd.start));
+  fd.profile = r.choiceOf(d, "profile", f + ".profile",
+                          {{"step", ForceProfile::Step}, {"ramp", ForceProfile::Ramp}, {"pulse", ForceProfile::Pulse}},
+                          fd.profile);
+  fd.rise = r.number(d, "rise", f + ".rise", fd.rise);
+  if (fd.rise < 0.0) r.fail(f + ".rise", "expected ≥ 0 s");
+  if (fd.rise > 0.0 && fd.profile != ForceProfile::Step) r.fail(f + ".rise", "only a step has a rise");
+  return fd;
+}
+
+void parseDisturbances(const YAML::Node& ds, const Reader& r, const model::Chain& chain, Scenario& sc) {
+  if (!ds) return;
+  if (!ds.IsSequence()) r.fail("disturbances", "expected a list");
+  for (std::size_t i = 0; i < ds.size(); ++i)
+    sc.disturbances.push_back(parseDisturbance(ds[i], r, fmt::format("disturbances[{}]", i), chain, sc));
+}
+
+// `contacts`: points where the robot may touch a person, with the region's energy limit.
+void parseContacts(const YAML::Node& cs, const Reader& r, const model::Chain& chain, BodyTable& table, Scenario& sc) {
+  if (!cs) return;
+  if (!cs.IsSequence()) r.fail("contacts", "expected a list of {link, point, body_region, contact}");
+  for (std::size_t i = 0; i < cs.size(); ++i) {
+    const std::string f = fmt::format("contacts[{}]", i);
+    r.onlyKeys(cs[i], f, {"link", "point", "body_region", "contact"});
+    ContactPoint cp;
+    cp.link = movingLink(cs[i], r, f, chain, sc);
+    if (cs[i]["point"]) cp.point = r.vector3(cs[i]["point"], f + ".point");
+    std::tie(cp.region, cp.contact) = regionAndContact(r, cs[i], f, table);
+    cp.energy_limit_J = cp.region.energyLimit(cp.contact);
+    sc.contacts.push_back(cp);
   }
-  if (table.loaded()) sc.body_model = table.path();
-  else if (c["body_model"]) table.get(), sc.body_model = table.path();  // a named table is checked even if unused
+}
 
+// `duration`: required, > 0, a whole number of output periods within the limits.
+void parseDuration(const YAML::Node& root, const Reader& r, int n, Scenario& sc) {
   if (!root["duration"]) r.fail("duration", "missing (seconds of simulated time)");
   sc.duration = r.number(root["duration"], "duration");
   if (!(sc.duration > 0.0)) r.fail("duration", "expected > 0 s");
   checkTickCount(sc, n, r);
+}
 
-  if (const YAML::Node s = root["settle"]) {
-    r.onlyKeys(s, "settle", {"joint", "band", "relative_to"});
-    SettleSpec spec;
-    if (!s["joint"]) r.fail("settle.joint", "missing");
-    spec.joint = r.text(s["joint"], "settle.joint");
-    if (chain.jointIndex(spec.joint) < 0) r.fail("settle.joint", "'" + spec.joint + "' is not a joint of the chain");
-    spec.band = r.number(s, "band", "settle.band", 0.02);
-    if (!(spec.band > 0.0)) r.fail("settle.band", "expected > 0");
-    spec.relative_to = r.choice(s, "relative_to", "settle.relative_to", {"reference", "deflection"}, "reference") == "deflection"
-                           ? SettleRelativeTo::Deflection
-                           : SettleRelativeTo::Reference;
-    sc.settle = spec;
-  }
+// `settle`: the joint whose settling time is measured, and its band.
+void parseSettle(const YAML::Node& s, const Reader& r, const model::Chain& chain, Scenario& sc) {
+  if (!s) return;
+  r.onlyKeys(s, "settle", {"joint", "band", "relative_to"});
+  SettleSpec spec;
+  if (!s["joint"]) r.fail("settle.joint", "missing");
+  spec.joint = r.text(s["joint"], "settle.joint");
+  if (chain.jointIndex(spec.joint) < 0) r.fail("settle.joint", "'" + spec.joint + "' is not a joint of the chain");
+  spec.band = r.number(s, "band", "settle.band", spec.band);
+  if (!(spec.band > 0.0)) r.fail("settle.band", "expected > 0");
+  spec.relative_to = r.choiceOf(s, "relative_to", "settle.relative_to",
+                                {{"reference", SettleRelativeTo::Reference}, {"deflection", SettleRelativeTo::Deflection}},
+                                spec.relative_to);
+  sc.settle = spec;
+}
 
-  if (const YAML::Node in = root["integrator"]) {
+// `integrator`: method and tolerances, then what the method cannot do with this scenario.
+void parseIntegrator(const YAML::Node& in, const Reader& r, Scenario& sc) {
+  if (in) {
     r.onlyKeys(in, "integrator", {"method", "rtol", "atol"});
     if (in["method"]) {
       try {
@@ -486,8 +512,8 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source,
         r.fail("integrator.method", e.what());
       }
     }
-    sc.tolerances.rtol = r.number(in, "rtol", "integrator.rtol", 1e-8);
-    sc.tolerances.atol = r.number(in, "atol", "integrator.atol", 1e-10);
+    sc.tolerances.rtol = r.number(in, "rtol", "integrator.rtol", sc.tolerances.rtol);
+    sc.tolerances.atol = r.number(in, "atol", "integrator.atol", sc.tolerances.atol);
     if (!(sc.tolerances.rtol > 0.0) || !(sc.tolerances.atol > 0.0))
       r.fail("integrator", "rtol and atol must be > 0");
   }
@@ -498,6 +524,47 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source,
                                     "or model.srdf use cvode-bdf, cvode-adams, arkode-erk or rk4");
   if (sc.method == integrators::Method::Rk4 && sc.controller.rate_hz == 0.0)
     r.fail("integrator.method", "rk4 takes its step from rate_hz, which is 0 (continuous); give rate_hz > 0 or another method");
+}
+
+}  // namespace
+
+Scenario parseScenario(const std::string& yaml_text, const std::string& source,
+                       const std::vector<std::string>& overrides) {
+  YAML::Node root = loadYaml(yaml_text, source);
+  for (const auto& o : overrides) applyOverride(root, o, source);
+  const Reader r(source);
+  if (!root.IsMap()) r.fail("(top level)", "expected a mapping of scenario fields");
+  r.onlyKeys(root, "", {"name", "role", "expect", "why", "model", "controller", "initial", "reference",
+                        "disturbances", "duration", "settle", "integrator", "contacts"});
+  Scenario sc;
+  sc.source = source;
+  parseIdentity(root, r, sc);
+
+  parseModelFields(root["model"], r, sc);
+  model::ChainOptions chain_options;
+  chain_options.base = sc.base;
+  chain_options.tip = sc.tip;
+  model::Chain chain = model::loadUrdfChain(sc.urdf, chain_options);
+  sc.armature = parseArmature(root["model"], r, chain, sc);
+
+  const YAML::Node c = root["controller"];
+  if (!c) r.fail("controller", "missing (controller.type is required)");
+  r.onlyKeys(c, "controller", {"type", "rate_hz", "kp0", "kd0", "kd_max", "energy_limit", "alpha",
+                               "beta", "stability", "eta", "gain_rise_rate", "energy_feedback",
+                               "torque_limits", "body_model"});
+  BodyTable table(r, c["body_model"] ? resolveBesideOrBundled(source, r.text(c["body_model"], "controller.body_model"))
+                                     : model::bundledBodyModelPath(),
+                  c["body_model"] ? "controller.body_model" : "controller.energy_limit");
+  parseController(c, r, chain, table, sc);
+  parseInitialAndReference(root, r, chain.dof(), sc);
+  parseDisturbances(root["disturbances"], r, chain, sc);
+  parseContacts(root["contacts"], r, chain, table, sc);
+  if (table.loaded()) sc.body_model = table.path();
+  else if (c["body_model"]) table.get(), sc.body_model = table.path();  // a named table is checked even if unused
+
+  parseDuration(root, r, chain.dof(), sc);
+  parseSettle(root["settle"], r, chain, sc);
+  parseIntegrator(root["integrator"], r, sc);
   return sc;
 }
 

@@ -12,6 +12,7 @@
 #include "integrators/integrator.h"
 #include "model/body_regions.h"
 #include "model/chain.h"
+#include "model/urdf_chain.h"
 
 namespace ecpd::simulation {
 
@@ -93,8 +94,8 @@ struct Scenario {
   std::map<std::string, Expect> expect;  // property id -> expectation; absent: pass
   // model
   std::string urdf;  // resolved path
-  std::string base = "torso_2_link";
-  std::string tip = "arm_right_7_link";
+  std::string base = model::ChainOptions().base;
+  std::string tip = model::ChainOptions().tip;
   bool joint_friction = false;  // joint_friction: urdf
   bool joint_stops = true;      // joint_stops: urdf
   double mass_scale = 1.0;
