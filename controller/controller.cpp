@@ -35,12 +35,16 @@ Eigen::VectorXd Controller::clampReference(const Eigen::VectorXd& q_ref) const {
   return q_ref.cwiseMax(config_.lower).cwiseMin(config_.upper);
 }
 
+Eigen::VectorXd wrappedError(const Eigen::VectorXd& q, const Eigen::VectorXd& q_ref, const std::vector<bool>& wraps) {
+  Eigen::VectorXd qe = q - q_ref;
+  for (std::size_t i = 0; i < wraps.size() && i < static_cast<std::size_t>(qe.size()); ++i)
+    if (wraps[i]) qe[i] = std::remainder(qe[i], 2.0 * M_PI);
+  return qe;
+}
+
 Eigen::VectorXd Controller::positionError(const Eigen::VectorXd& q,
                                           const Eigen::VectorXd& q_ref) const {
-  Eigen::VectorXd qe = q - clampReference(q_ref);
-  for (int i = 0; i < qe.size(); ++i)
-    if (config_.wraps[i]) qe[i] = std::remainder(qe[i], 2.0 * M_PI);
-  return qe;
+  return wrappedError(q, clampReference(q_ref), config_.wraps);
 }
 
 void Controller::reset(const Eigen::VectorXd& q, const Eigen::VectorXd& q_ref) {

@@ -38,6 +38,10 @@ struct ControllerConfig {
   std::vector<bool> wraps;
 };
 
+// q − q_ref, with the joints where `wraps` is true (continuous joints) taken the short way round,
+// in [−π, π]; an empty `wraps` wraps none.
+Eigen::VectorXd wrappedError(const Eigen::VectorXd& q, const Eigen::VectorXd& q_ref, const std::vector<bool>& wraps);
+
 // Everything one update decided, for the torque and for the trace.
 struct ControlUpdate {
   Eigen::VectorXd tau;      // applied: after the effort limits

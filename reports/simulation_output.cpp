@@ -71,8 +71,8 @@ std::string contactEnergyCsv(const simulation::Scenario& sc, const simulation::R
   const auto series = verification::contactEnergySeries(sc, run);
   fmt::memory_buffer b;
   for (std::size_t k = 0; k < run.trace.size(); ++k) {
-    fmt::format_to(std::back_inserter(b), "{:.10g}", run.trace[k].t);
-    for (const auto& s : series) fmt::format_to(std::back_inserter(b), ",{:.10g}", s[k].ratio);
+    put(b, run.trace[k].t, true);
+    for (const auto& s : series) put(b, s[k].ratio);
     b.push_back('\n');
   }
   return out + fmt::to_string(b);

@@ -546,6 +546,7 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source,
   chain_options.tip = sc.tip;
   model::Chain chain = model::loadUrdfChain(sc.urdf, chain_options);
   sc.armature = parseArmature(root["model"], r, chain, sc);
+  for (const auto& joint : chain.joints) sc.wraps.push_back(joint.type == model::JointType::Continuous);
 
   const YAML::Node c = root["controller"];
   if (!c) r.fail("controller", "missing (controller.type is required)");

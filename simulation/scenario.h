@@ -103,6 +103,9 @@ struct Scenario {
   // either), for the plant and the controller's model alike. srdf: the resolved file, or empty.
   Eigen::VectorXd armature;
   std::string srdf;
+  // Per joint of the chain: a continuous joint, whose error q − q_ref wraps to [−π, π] (as the
+  // controller forms it). Empty (a scenario built by hand): none wraps.
+  std::vector<bool> wraps;
   // Where controller.law.energy_limit came from: "value", or "body_region:REGION:CONTACT".
   std::string energy_limit_source = "value";
   std::string body_model;  // the body-region table read (a path), or empty when none was needed

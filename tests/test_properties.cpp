@@ -55,6 +55,49 @@ TEST(StabilityCondition, FlagsATickWhoseGainRisesFasterThanTheDampingAllows) {
   EXPECT_TRUE(stabilityCondition(sc, twoTicks(-5.0, 0.0)).pass);  // falling gains never violate
 }
 
+// The evidence says which a the ticks were held to: the robot code's finite-difference one for
+// `ros`, eq. 4.14's q̇ᵀK_d q̇ otherwise; a ros run also counts the ticks against eq. 4.14's a
+// (here q̇ = 0, so a = 0 < b: the tick that passes against a = 0.6 breaks it).
+TEST(StabilityCondition, ItsEvidenceNamesTheDampingTermItUsed) {
+  simulation::Scenario sc;
+  sc.name = "hand";
+  sc.controller.rate_hz = 1000;
+  sc.controller.stability = controller::Stability::Ros;
+  const PropertyResult ros = stabilityCondition(sc, twoTicks(0.1, 0.6));
+  EXPECT_TRUE(ros.pass) << ros.detail;
+  EXPECT_NE(ros.detail.find("finite difference"), std::string::npos) << ros.detail;
+  EXPECT_NE(ros.detail.find("against eq. 4.14's q̇ᵀK_d q̇ instead: 1 ticks"), std::string::npos) << ros.detail;
+  sc.controller.stability = controller::Stability::Thesis;
+  const PropertyResult thesis = stabilityCondition(sc, twoTicks(0.1, 0.6));
+  EXPECT_NE(thesis.detail.find("q̇ᵀK_d q̇ of eq. 4.14"), std::string::npos) << thesis.detail;
+  EXPECT_EQ(thesis.detail.find("finite difference"), std::string::npos) << thesis.detail;
+  EXPECT_EQ(thesis.detail.find("instead"), std::string::npos) << thesis.detail;
+}
+
+// A continuous joint just either side of ±π: q = π − 0.05, q_ref = −π + 0.05. The controller's
+// error is the short way round, −0.1 rad, so b = 5 ΔK W as in twoTicks; q − q_ref unwrapped
+// (2π − 0.1 rad) would make b about 3800 times that. Negative twin: the same numbers on a
+// joint that does not wrap (a revolute joint cannot be there, but the property must not care).
+TEST(StabilityCondition, AContinuousJointsErrorWrapsAsTheControllersDoes) {
+  simulation::Scenario sc;
+  sc.name = "hand";
+  sc.controller.rate_hz = 1000;
+  simulation::RunResult run = twoTicks(0.1, 0.6);  // b = 0.5 W < a = 0.6 W when wrapped
+  for (auto& row : run.trace) {
+    row.q[0] = M_PI - 0.05;
+    row.q_ref[0] = -M_PI + 0.05;
+  }
+  sc.wraps = {true};
+  EXPECT_NEAR(positionError(sc, run.trace[1])[0], -0.1, 1e-12);
+  const PropertyResult wrapped = stabilityCondition(sc, run);
+  EXPECT_TRUE(wrapped.pass) << wrapped.detail;
+  EXPECT_NEAR(appliedB(sc, run.trace[1], run.trace[0], 1e-3), 0.5, 1e-9);
+  sc.wraps = {false};
+  const PropertyResult unwrapped = stabilityCondition(sc, run);
+  EXPECT_FALSE(unwrapped.pass) << unwrapped.detail;
+  EXPECT_GT(appliedB(sc, run.trace[1], run.trace[0], 1e-3), 1000.0);
+}
+
 TEST(StabilityCondition, Algorithm1HoldsItWhereNoEnforcementDoesNot) {
   // kd0 = 1 keeps the 1 kHz loop stable (kd·dt·λmax(M⁻¹) ≈ 0.5); kd_max = 3 lets the push
   // drive the gains through their rise.

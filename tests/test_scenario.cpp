@@ -2,8 +2,12 @@
 // overrides apply before validation; the profiles of CONTRACT.md.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+
 #include "common/errors.h"
 #include "simulation/scenario.h"
+#include "tests/urdf_writer.h"
 
 namespace ecpd::simulation {
 namespace {
@@ -47,6 +51,25 @@ TEST(Scenario, TheGoodOneParsesWithItsDefaults) {
   EXPECT_FALSE(sc.joint_friction);
   EXPECT_DOUBLE_EQ(sc.lastDisturbanceEnd(), 3.0);
   EXPECT_EQ(rejection(kGood), "");
+}
+
+// Scenario::wraps marks the chain's continuous joints (their error wraps), and no other.
+TEST(Scenario, MarksTheContinuousJointsOfItsChain) {
+  const auto dir = std::filesystem::temp_directory_path() / "ecpd-test-scenario-wraps";
+  std::filesystem::create_directories(dir);
+  testing::UrdfWriter urdf;
+  urdf.link({"base"}).link({"upper", 1.0, {0, 0, 0.1}, {0, 0, 0}, Eigen::Matrix3d::Identity() * 0.01});
+  urdf.link({"lower", 1.0, {0, 0, 0.1}, {0, 0, 0}, Eigen::Matrix3d::Identity() * 0.01});
+  testing::TestJoint shoulder{"shoulder", "revolute", "base", "upper"};
+  testing::TestJoint wrist{"wrist", "continuous", "upper", "lower"};
+  wrist.xyz = {0, 0, 0.2};
+  urdf.joint(shoulder).joint(wrist);
+  std::ofstream((dir / "two.urdf").string()) << urdf.str();
+  const std::string yaml = "model: {urdf: two.urdf, base: base, tip: lower}\ncontroller: {type: pd}\nduration: 0.01\n";
+  const Scenario sc = parseScenario(yaml, (dir / "two.yaml").string());
+  EXPECT_EQ(sc.wraps, (std::vector<bool>{false, true}));
+  const Scenario talos = parseScenario(kGood, "probe.yaml");  // the bundled arm: revolute joints only
+  EXPECT_EQ(talos.wraps, std::vector<bool>(7, false));
 }
 
 TEST(Scenario, RefusesEachBadFieldNamingIt) {

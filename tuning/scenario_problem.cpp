@@ -4,6 +4,7 @@
 
 #include "common/errors.h"
 #include "model/urdf_chain.h"
+#include "verification/properties.h"
 
 #include <algorithm>
 #include <cmath>
@@ -46,7 +47,7 @@ std::vector<double> measuresOf(const simulation::Scenario& sc, const simulation:
   for (std::size_t k = 0; k < tr.size(); ++k) {
     const auto& row = tr[k];
     L.push_back(row.L);
-    const Eigen::VectorXd qe = row.q - row.q_ref;
+    const Eigen::VectorXd qe = verification::positionError(sc, row);
     const double e2 = j >= 0 ? qe[j] * qe[j] : qe.squaredNorm();
     if (row.t >= t_start && row.t <= t_end) deflection.push_back(std::sqrt(e2 + 1e-12));
     if (row.t >= t_end && k + 1 < tr.size()) settle += (row.t - t_end) * e2 * (tr[k + 1].t - row.t);

@@ -32,7 +32,7 @@ std::optional<Finding> algorithm1NegativeS(const ScenarioOutcome& o) {
   for (std::size_t k = 1; k < tr.size(); ++k) {
     if (!(tr[k].s < 0.0)) continue;
     ++negative;
-    if (appliedB(tr[k], tr[k - 1], 1.0 / sc.controller.rate_hz) > 0.0) {
+    if (appliedB(sc, tr[k], tr[k - 1], 1.0 / sc.controller.rate_hz) > 0.0) {
       ++rose;
       if (first_rise_t < 0.0) first_rise_t = tr[k].t;
     }

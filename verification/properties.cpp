@@ -25,29 +25,52 @@ PropertyResult energyBound(const simulation::Scenario& sc, const simulation::Run
   return p;
 }
 
-double appliedB(const simulation::TraceRow& now, const simulation::TraceRow& before, double dt) {
-  const Eigen::VectorXd qe = now.q - now.q_ref;
+Eigen::VectorXd positionError(const simulation::Scenario& sc, const simulation::TraceRow& row) {
+  return controller::wrappedError(row.q, row.q_ref, sc.wraps);
+}
+
+double appliedB(const simulation::Scenario& sc, const simulation::TraceRow& now, const simulation::TraceRow& before,
+                double dt) {
+  const Eigen::VectorXd qe = positionError(sc, now);
   return 0.5 * qe.dot(((now.kp - before.kp) / dt).cwiseProduct(qe));
 }
+
+namespace {
+
+// Which a (eq. 4.14) the trace holds: the controller's own, whose q̇_e depends on the rule.
+std::string dampingTermUsed(const controller::ControllerConfig& c) {
+  if (c.type == controller::ControllerType::Pd) return "the PD baseline's gains are fixed (b = 0; a is not computed)";
+  if (c.stability == controller::Stability::Ros)
+    return "a = q̇_eᵀK_d q̇_e as the robot code computes it, q̇_e the finite difference of q_e over the tick "
+           "(Appendix B.2)";
+  return "a = q̇ᵀK_d q̇ of eq. 4.14 (q̇_e = q̇ between reference steps), as the controller computed it";
+}
+
+}  // namespace
 
 PropertyResult stabilityCondition(const simulation::Scenario& sc, const simulation::RunResult& run) {
   PropertyResult p{"stability_condition", sc.name, false, 0.0, 0.0, ""};
   const double dt = sc.controller.rate_hz > 0.0 ? 1.0 / sc.controller.rate_hz : 0.0;
-  long ticks = 0, violated = 0, rose = 0;
+  const bool robot_code = sc.controller.type == controller::ControllerType::Adaptive &&
+                          sc.controller.stability == controller::Stability::Ros;
+  long ticks = 0, violated = 0, rose = 0, violated_eq414 = 0;
   double worst = 0.0, worst_t = 0.0;
   for (std::size_t k = 1; k < run.trace.size(); ++k) {
     const simulation::TraceRow& row = run.trace[k];
     const simulation::TraceRow& before = run.trace[k - 1];
     if (dt == 0.0) break;  // the continuous-time law has no tick to hold it to
     ++ticks;
-    const Eigen::VectorXd qe = row.q - row.q_ref;
-    const double b = appliedB(row, before, dt);
+    const Eigen::VectorXd qe = positionError(sc, row);
+    const double b = appliedB(sc, row, before, dt);
     const double margin = b - row.a;  // > 0: eq. 4.11 does not hold
     // Rounding: the gain difference is exact to ~1e-16 of the gains themselves, so b is known to
     // ~1e-16 · ½ q_eᵀ (|K_p,k| + |K_p,k−1|)/dt q_e; Algorithm 1 with η = 1 lands on b = a exactly.
     const double scale =
         0.5 * qe.dot(((row.kp.cwiseAbs() + before.kp.cwiseAbs()) / dt).cwiseProduct(qe));
-    if (margin > 1e-12 * scale + 1e-15) {
+    const double tolerance = 1e-12 * scale + 1e-15;
+    // The robot code's finite-difference a beside eq. 4.14's, for the evidence only.
+    if (robot_code && b - row.qd.dot(row.kd.cwiseProduct(row.qd)) > tolerance) ++violated_eq414;
+    if (margin > tolerance) {
       ++violated;
       if (margin > worst) {
         worst = margin;
@@ -61,8 +84,11 @@ PropertyResult stabilityCondition(const simulation::Scenario& sc, const simulati
   p.detail = dt == 0.0
                  ? "continuous-time law: no sampled gain change to check"
                  : fmt::format("{} of {} ticks with b > a ({:.2f} %); largest b − a {:.4g} W at t = {:.3f} s; "
-                               "V rose over the next tick in {} of them",
-                               violated, ticks, ticks ? 100.0 * violated / ticks : 0.0, worst, worst_t, rose);
+                               "V rose over the next tick in {} of them; {}{}",
+                               violated, ticks, ticks ? 100.0 * violated / ticks : 0.0, worst, worst_t, rose,
+                               dampingTermUsed(sc.controller),
+                               robot_code ? fmt::format(" (against eq. 4.14's q̇ᵀK_d q̇ instead: {} ticks)", violated_eq414)
+                                          : std::string());
   return p;
 }
 

@@ -21,9 +21,14 @@ struct PropertyResult {
   std::string detail;
 };
 
+// q_e = q − q_ref of a trace row as the controller forms it: the scenario's continuous joints
+// (Scenario::wraps) take the short way round, in [−π, π] (rad).
+Eigen::VectorXd positionError(const simulation::Scenario& sc, const simulation::TraceRow& row);
+
 // b of eq. 4.15 with the gains actually applied over a tick of dt seconds:
 // ½ q_eᵀ (K_p,k − K_p,k−1)/dt q_e, q_e at tick k (W).
-double appliedB(const simulation::TraceRow& now, const simulation::TraceRow& before, double dt);
+double appliedB(const simulation::Scenario& sc, const simulation::TraceRow& now, const simulation::TraceRow& before,
+                double dt);
 
 // max_t L(t) ≤ L_lim (J): value = peak L, limit = L_lim; detail: time over, first crossing.
 PropertyResult energyBound(const simulation::Scenario& sc, const simulation::RunResult& run);
