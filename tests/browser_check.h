@@ -11,7 +11,11 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+#include <regex>
+
 #include "reports/browser.h"
+#include "tests/cli_fixture.h"
 
 namespace ecpd::testing_support {
 
@@ -21,18 +25,33 @@ struct Box {
   double width = 0, height = 0;
 };
 
-inline std::string slurpFile(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
+using ecpd::testing::slurp;
+
+// The rows of a report's verdict table (scenario, property, status, expected, value, limit)
+// against verification.json's `properties`: each field checked, and how many rows matched.
+inline std::size_t verdictRowsMatching(const std::string& html, const nlohmann::json& verification) {
+  const std::regex row("<tr class=\"[a-z]+\"><td>([^<]*)</td><td>[^<]*</td><td>([^<]*)</td><td>([^<]*)</td>"
+                       "<td>([^<]*)</td><td>([^<]*)</td><td>([^<]*)</td>");
+  std::size_t matched = 0;
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), row); it != std::sregex_iterator(); ++it) {
+    const auto& m = *it;
+    for (const auto& p : verification["properties"])
+      if (p["scenario"] == m[1].str() && p["id"] == m[2].str()) {
+        EXPECT_EQ(p["status"], m[3].str());
+        EXPECT_EQ(p["expected"], m[4].str());
+        EXPECT_EQ(fmt::format("{:.6g}", p["value"].get<double>()), m[5].str()) << p["id"];
+        EXPECT_EQ(fmt::format("{:.6g}", p["limit"].get<double>()), m[6].str()) << p["id"];
+        ++matched;
+      }
+  }
+  return matched;
 }
 
 // The rendered box of every `.panel svg` of the page, in document order: a copy of the page
 // beside it (so that relative links resolve alike) gets a script that writes each box into
 // the DOM, which --dump-dom hands back. `window_width` px wide.
 inline std::vector<Box> renderedPanelBoxes(const fs::path& html, std::string* error = nullptr, int window_width = 1400) {
-  std::string page = slurpFile(html);
+  std::string page = slurp(html);
   const std::string script =
       "<script>(function(){var out=[];document.querySelectorAll('.panel svg').forEach(function(s){"
       "var r=s.getBoundingClientRect();out.push(r.width.toFixed(1)+'x'+r.height.toFixed(1));});"
@@ -92,7 +111,7 @@ inline double inkOnFirstPage(const fs::path& pdf, const fs::path& png_artefact =
                                         (png_artefact.parent_path() / png_artefact.stem()).string());
     if (std::system(png.c_str()) != 0) return -1;
   }
-  const std::string pgm = slurpFile(prefix.string() + ".pgm");
+  const std::string pgm = slurp(prefix.string() + ".pgm");
   fs::remove(prefix.string() + ".pgm");
   // Binary PGM: "P5\n<w> <h>\n<max>\n" then w·h bytes.
   std::istringstream head(pgm);
@@ -112,7 +131,7 @@ inline std::string textOfFirstPage(const fs::path& pdf) {
   const fs::path txt = fs::temp_directory_path() / fmt::format("ecpd_page_{}.txt", ::getpid());
   const std::string cmd = fmt::format("pdftotext -f 1 -l 1 '{}' '{}' 2>/dev/null", pdf.string(), txt.string());
   if (std::system(cmd.c_str()) != 0) return "";
-  const std::string text = slurpFile(txt);
+  const std::string text = slurp(txt);
   fs::remove(txt);
   return text;
 }

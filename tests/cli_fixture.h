@@ -11,6 +11,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 
 namespace ecpd::testing {
 
@@ -21,21 +22,23 @@ struct ProgramRun {
   std::string out, err;
 };
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
+inline std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
 }
 
-class CliFixture : public ::testing::Test {
+// A test's own temporary folder, `prefix` + the process id + the test's name, made empty before
+// the test and removed after it; the ecpd program run on files written there.
+class TestFolder : public ::testing::Test {
  protected:
+  explicit TestFolder(std::string prefix = "ecpd_cli_") : prefix_(std::move(prefix)) {}
   void SetUp() override {
     dir_ = fs::temp_directory_path() /
-           ("ecpd_cli_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+           (prefix_ + std::to_string(::getpid()) + "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
     fs::create_directories(dir_);
-    talos_ = slurp(std::string(ECPD_SOURCE_DIR) + "/model/talos/talos_right_arm.urdf");
   }
   void TearDown() override { fs::remove_all(dir_); }
 
@@ -45,6 +48,34 @@ class CliFixture : public ::testing::Test {
     return p.string();
   }
 
+  // `prefix` goes before the program (mpirun ...). `timeout`: a hang (a FIFO read, a run that
+  // never ends) fails the test with exit 124 instead of stalling the suite.
+  ProgramRun ecpd(const std::string& args, const std::string& prefix = "") const {
+    const fs::path out = dir_ / "stdout", err = dir_ / "stderr";
+    const std::string cmd =
+        "timeout 600 " + prefix + std::string(ECPD_BINARY) + " " + args + " >" + out.string() + " 2>" + err.string();
+    const int status = std::system(cmd.c_str());
+    ProgramRun r;
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    r.out = slurp(out);
+    r.err = slurp(err);
+    return r;
+  }
+
+  fs::path dir_;
+
+ private:
+  std::string prefix_;
+};
+
+// The bad-input tests' fixture: the folder, and the bundled URDF to edit.
+class CliFixture : public TestFolder {
+ protected:
+  void SetUp() override {
+    TestFolder::SetUp();
+    talos_ = slurp(std::string(ECPD_SOURCE_DIR) + "/model/talos/talos_right_arm.urdf");
+  }
+
   // The bundled URDF with one piece of text replaced (which must exist).
   std::string talosWith(const std::string& from, const std::string& to) {
     std::string text = talos_;
@@ -52,19 +83,6 @@ class CliFixture : public ::testing::Test {
     EXPECT_NE(at, std::string::npos) << from;
     if (at != std::string::npos) text.replace(at, from.size(), to);
     return write("edited.urdf", text);
-  }
-
-  ProgramRun ecpd(const std::string& args) {
-    const fs::path out = dir_ / "stdout", err = dir_ / "stderr";
-    // `timeout`: a hang (a FIFO read, a run that never ends) fails the test with exit 124
-    // instead of stalling the suite.
-    const std::string cmd = "timeout 300 " + std::string(ECPD_BINARY) + " " + args + " >" + out.string() + " 2>" + err.string();
-    const int status = std::system(cmd.c_str());
-    ProgramRun r;
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    r.out = slurp(out);
-    r.err = slurp(err);
-    return r;
   }
 
   // Exit 2, nothing on stdout, one line on stderr that starts "ecpd: " and says `expected`.
@@ -77,7 +95,6 @@ class CliFixture : public ::testing::Test {
     EXPECT_NE(r.err.find(expected), std::string::npos) << "expected '" << expected << "' in:\n" << r.err;
   }
 
-  fs::path dir_;
   std::string talos_;
 };
 

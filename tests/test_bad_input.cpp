@@ -57,26 +57,30 @@ TEST_F(BadInput, NegativeMass) {
                  "link 'arm_right_3_link' <inertial>: mass is -1.47029 kg, expected a mass ≥ 0");
 }
 
+// `ecpd model` on the bundled URDF with one text replaced: {from, to, what the message says}.
+struct UrdfEdit {
+  std::string from, to, expected;
+};
+
 TEST_F(BadInput, NanAndInfValues) {
-  expectRejected("model --urdf " + talosWith("<origin xyz=\"-0.00655 -0.02107 -0.02612\"",
-                                             "<origin xyz=\"nan -0.02107 -0.02612\""),
-                 "Could not parse inertial element for Link [arm_right_4_link]");
-  expectRejected("model --urdf " + talosWith("effort=\"22.32\"", "effort=\"inf\""),
-                 "effort value (inf) is not a valid float; Could not parse limit element for joint [arm_right_2_joint]");
-  expectRejected("model --urdf " + talosWith("ixx=\"0.002217\"", "ixx=\"nan\""),
-                 "inertia element ixx is not a valid double; Could not parse inertial element for Link [arm_right_4_link]");
-  expectRejected("model --urdf " + talosWith("<mass value=\"1.10216\"/>", "<mass value=\"1e400\"/>"),
-                 "Could not parse inertial element for Link [arm_right_4_link]");
+  for (const UrdfEdit& e : std::vector<UrdfEdit>{
+           {"<origin xyz=\"-0.00655 -0.02107 -0.02612\"", "<origin xyz=\"nan -0.02107 -0.02612\"",
+            "Could not parse inertial element for Link [arm_right_4_link]"},
+           {"effort=\"22.32\"", "effort=\"inf\"",
+            "effort value (inf) is not a valid float; Could not parse limit element for joint [arm_right_2_joint]"},
+           {"ixx=\"0.002217\"", "ixx=\"nan\"",
+            "inertia element ixx is not a valid double; Could not parse inertial element for Link [arm_right_4_link]"},
+           {"<mass value=\"1.10216\"/>", "<mass value=\"1e400\"/>",
+            "Could not parse inertial element for Link [arm_right_4_link]"}})
+    expectRejected("model --urdf " + talosWith(e.from, e.to), e.expected);
 }
 
 TEST_F(BadInput, UnsupportedJointTypes) {
-  expectRejected("model --urdf " + talosWith("\"arm_right_4_joint\" type=\"revolute\"", "\"arm_right_4_joint\" type=\"floating\""),
-                 "joint 'arm_right_4_joint' is floating");
-  expectRejected("model --urdf " + talosWith("\"arm_right_4_joint\" type=\"revolute\"", "\"arm_right_4_joint\" type=\"planar\""),
-                 "joint 'arm_right_4_joint' is planar");
-  // Off the chain too: a floating joint cannot be held rigid.
-  expectRejected("model --urdf " + talosWith("\"gripper_right_joint\" type=\"revolute\"", "\"gripper_right_joint\" type=\"floating\""),
-                 "joint 'gripper_right_joint' is floating");
+  // The last off the chain: a floating joint cannot be held rigid there either.
+  for (const auto& [joint, type] : std::vector<std::pair<std::string, std::string>>{
+           {"arm_right_4_joint", "floating"}, {"arm_right_4_joint", "planar"}, {"gripper_right_joint", "floating"}})
+    expectRejected("model --urdf " + talosWith("\"" + joint + "\" type=\"revolute\"", "\"" + joint + "\" type=\"" + type + "\""),
+                   "joint '" + joint + "' is " + type);
 }
 
 TEST_F(BadInput, LoopedStructure) {

@@ -15,6 +15,7 @@
 #include "common/errors.h"
 #include "model/body_regions.h"
 #include "simulation/scenario.h"
+#include "tests/cli_fixture.h"
 #include "tests/urdf_writer.h"
 #include "verification/properties.h"
 
@@ -29,12 +30,11 @@ using testing::UrdfWriter;
 // 0.6 kg·m² about the joint; with an armature of 0.2 kg·m², 0.8. Gravity (−z) is along the axis.
 constexpr double kJointInertia = 0.1 + 2.0 * 0.5 * 0.5, kArmature = 0.2, kReach = 0.8;
 
-class BodyRegions : public ::testing::Test {
+class BodyRegions : public testing::TestFolder {
  protected:
+  BodyRegions() : TestFolder("ecpd_body_regions_") {}
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("ecpd_body_regions_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
+    TestFolder::SetUp();
     TestJoint j{"joint1", "revolute", "world", "link1"};
     write("one_link.urdf", UrdfWriter()
                                .link({"world"})
@@ -43,13 +43,6 @@ class BodyRegions : public ::testing::Test {
                                .joint(j)
                                .str());
   }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string write(const std::string& name, const std::string& text) {
-    std::ofstream(dir_ / name) << text;
-    return (dir_ / name).string();
-  }
-
   std::string scenario(const std::string& extra) {
     return "name: one-link\nmodel: {urdf: one_link.urdf, base: world, tip: link1, armature: 0.2}\n"
            "controller: {type: pd, kp0: 10, kd0: 1, energy_limit: 0.8}\nduration: 0.01\n" + extra;
@@ -65,26 +58,8 @@ class BodyRegions : public ::testing::Test {
     }
     return "";
   }
-
-  struct Run {
-    int code;
-    std::string out, err;
-  };
-  Run ecpd(const std::string& args) {
-    const std::string cmd = std::string(ECPD_BINARY) + " " + args + " >" + (dir_ / "out").string() + " 2>" +
-                            (dir_ / "err").string();
-    const int status = std::system(cmd.c_str());
-    const auto slurp = [](const fs::path& p) {
-      std::ifstream in(p);
-      std::stringstream s;
-      s << in.rdbuf();
-      return s.str();
-    };
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(dir_ / "out"), slurp(dir_ / "err")};
-  }
-
-  fs::path dir_;
 };
+
 
 double handMu(double m_R, double m_H) { return 1.0 / (1.0 / m_R + 1.0 / m_H); }
 
@@ -221,9 +196,9 @@ TEST_F(BodyRegions, ModelContactPrintsTheHandComputedMassAndSpeeds) {
   const std::string base = bare + "--armature 0.2 ";
   // Along the tangent at q: u = (−sin q, cos q, 0) in the base (world) frame.
   const double q = 0.3;
-  const Run tangent = ecpd(base + "--contact link1:0.8,0,0 --direction " + std::to_string(-std::sin(q)) + "," +
+  const auto tangent = ecpd(base + "--contact link1:0.8,0,0 --direction " + std::to_string(-std::sin(q)) + "," +
                            std::to_string(std::cos(q)) + ",0 --json");
-  ASSERT_EQ(tangent.code, 0) << tangent.err;
+  ASSERT_EQ(tangent.exit_code, 0) << tangent.err;
   const auto j = nlohmann::json::parse(tangent.out);
   const double m_R = (kJointInertia + kArmature) / (kReach * kReach);
   EXPECT_NEAR(j["effective_mass_kg"].get<double>(), m_R, 1e-5 * m_R);
@@ -233,13 +208,13 @@ TEST_F(BodyRegions, ModelContactPrintsTheHandComputedMassAndSpeeds) {
   EXPECT_NEAR(j["permissible_speed_m_s"]["face"].get<double>(), v_face, 1e-5 * v_face);
   EXPECT_EQ(j["permissible_speed_m_s"].size(), 12u);
   // At 45° to the tangent the point moves by r ω cos 45° along u: twice the effective mass.
-  const Run oblique = ecpd(base + "--contact link1:0.8,0,0 --direction " + std::to_string(-std::sin(q) + std::cos(q)) +
+  const auto oblique = ecpd(base + "--contact link1:0.8,0,0 --direction " + std::to_string(-std::sin(q) + std::cos(q)) +
                            "," + std::to_string(std::cos(q) + std::sin(q)) + ",0 --json");
-  ASSERT_EQ(oblique.code, 0) << oblique.err;
+  ASSERT_EQ(oblique.exit_code, 0) << oblique.err;
   EXPECT_NEAR(nlohmann::json::parse(oblique.out)["effective_mass_kg"].get<double>(), 2 * m_R, 1e-5 * m_R);
   // Default direction: the point's velocity at --qd (the tangent again).
-  const Run moving = ecpd(base + "--qd 1.5 --contact link1:0.8,0,0");
-  ASSERT_EQ(moving.code, 0) << moving.err;
+  const auto moving = ecpd(base + "--qd 1.5 --contact link1:0.8,0,0");
+  ASSERT_EQ(moving.exit_code, 0) << moving.err;
   EXPECT_NE(moving.out.find("effective mass m_R"), std::string::npos) << moving.out;
   EXPECT_NE(moving.out.find("hand_finger"), std::string::npos) << moving.out;
   // Refusals: one line, exit 2.
@@ -252,8 +227,8 @@ TEST_F(BodyRegions, ModelContactPrintsTheHandComputedMassAndSpeeds) {
            {"--armature=-1 --contact link1 --direction 0,1,0", "--armature: -1 kg·m² for joint 'joint1'"},
            {"--contact link1 --direction 0,1,0 --body-model " + urdf, "one_link.urdf: "},
        }) {
-    const Run r = ecpd((args.rfind("--armature", 0) == 0 ? bare : base) + args);
-    EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
+    const auto r = ecpd((args.rfind("--armature", 0) == 0 ? bare : base) + args);
+    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.err;
     EXPECT_EQ(r.out, "") << args;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
     EXPECT_NE(r.err.find(expected), std::string::npos) << args << ": " << r.err;
@@ -280,8 +255,8 @@ TEST_F(BodyRegions, ContactEnergyInACampaignAndItsReportPanel) {
                              "    contacts: [{link: arm_right_7_link, point: [0, 0, -0.1], body_region: face, contact: quasi_static}]" +
                              common);
   const std::string out = (dir_ / "verify").string();
-  const Run run = ecpd("verify " + (dir_ / "campaign.yaml").string() + " --out " + out);
-  ASSERT_TRUE(run.code == 0 || run.code == 1) << run.out << run.err;  // the verdict is not what is tested here
+  const auto run = ecpd("verify " + (dir_ / "campaign.yaml").string() + " --out " + out);
+  ASSERT_TRUE(run.exit_code == 0 || run.exit_code == 1) << run.out << run.err;  // the verdict is not what is tested here
   std::ifstream in(out + "/verification.json");
   const auto v = nlohmann::json::parse(in);
   std::map<std::string, nlohmann::json> found;
@@ -305,8 +280,8 @@ TEST_F(BodyRegions, ContactEnergyInACampaignAndItsReportPanel) {
   std::stringstream report;
   report << report_in.rdbuf();
   EXPECT_NE(report.str().find("Contact energy"), std::string::npos);
-  const Run rebuilt = ecpd("report " + out);
-  EXPECT_EQ(rebuilt.code, 0) << rebuilt.err;
+  const auto rebuilt = ecpd("report " + out);
+  EXPECT_EQ(rebuilt.exit_code, 0) << rebuilt.err;
 }
 
 }  // namespace

@@ -125,6 +125,7 @@ TEST(Campaign, RefusesBadFilesNamingTheField) {
 #include <nlohmann/json.hpp>
 
 #include "reports/verification_output.h"
+#include "tests/browser_check.h"
 
 namespace ecpd::verification {
 namespace {
@@ -143,20 +144,8 @@ TEST(Report, HasOnePlotPerPanelAndTheVerdictTablesNumbersAreVerificationJsons) {
   EXPECT_EQ(svgs, 6u * outcome.scenarios.size());
   EXPECT_EQ(std::count(html.begin(), html.end(), '<') , std::count(html.begin(), html.end(), '>'));
   EXPECT_NE(html.find("</html>"), std::string::npos);
-  // Every row of the verdict table carries the value and limit of verification.json.
-  const std::regex row("<tr class=\"[a-z]+\"><td>([^<]*)</td><td>[^<]*</td><td>([^<]*)</td><td>([^<]*)</td><td>[^<]*</td><td>([^<]*)</td><td>([^<]*)</td>");
-  std::size_t matched = 0;
-  for (auto it = std::sregex_iterator(html.begin(), html.end(), row); it != std::sregex_iterator(); ++it) {
-    const auto& m = *it;
-    for (const auto& p : v["properties"])
-      if (p["scenario"] == m[1].str() && p["id"] == m[2].str()) {
-        EXPECT_EQ(p["status"], m[3].str());
-        EXPECT_EQ(fmt::format("{:.6g}", p["value"].get<double>()), m[4].str()) << p["id"];
-        EXPECT_EQ(fmt::format("{:.6g}", p["limit"].get<double>()), m[5].str()) << p["id"];
-        ++matched;
-      }
-  }
-  EXPECT_EQ(matched, v["properties"].size());
+  // Every row of the verdict table carries the status, value and limit of verification.json.
+  EXPECT_EQ(testing_support::verdictRowsMatching(html, v), v["properties"].size());
   ASSERT_EQ(v["provenance"]["inputs"].size(), 2u);  // the campaign file and the URDF
   EXPECT_EQ(v["provenance"]["inputs"][0]["sha256"].get<std::string>().size(), 64u);
   fs::remove_all(dir);

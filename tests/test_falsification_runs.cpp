@@ -17,22 +17,15 @@
 #include <sstream>
 #include <thread>
 
+#include "tests/cli_fixture.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-struct ProgramRun {
-  int exit_code = -1;
-  std::string out, err;
-};
+using ecpd::testing::ProgramRun;
+using ecpd::testing::slurp;
 
 // The continuous-time law (no effort limits: fast and smooth) over 1.2 s; pushes at the elbow
 // tangent to the shoulder joint.
@@ -41,20 +34,16 @@ constexpr const char* kBase =
     "             torque_limits: none}\n"
     "initial: {q: [0, -1, 0, -0.5, 0, 0, 0]}\nduration: 1.2\n";
 
-class Falsify : public ::testing::Test {
+class Falsify : public ecpd::testing::TestFolder {
  protected:
+  Falsify() : TestFolder("ecpd_falsify_") {}
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("ecpd_falsify_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    TestFolder::SetUp();
     std::ofstream(dir_ / "base.yaml") << kBase;
     std::string low_beta = kBase;  // β = 0.4: lets the failure test draw energy limits down to 0.5 J
     low_beta.replace(low_beta.find("beta: 0.6"), 9, "beta: 0.4");
     std::ofstream(dir_ / "base-low-beta.yaml") << low_beta;
   }
-  void TearDown() override { fs::remove_all(dir_); }
-
   std::string spec(const std::string& name, const std::string& magnitude, std::size_t runs, std::size_t evaluations,
                    const std::string& extra = "", const std::string& base = "base.yaml") {
     const fs::path p = dir_ / (name + ".yaml");
@@ -64,12 +53,6 @@ class Falsify : public ::testing::Test {
                      << extra << "requirements: " << requirements_ << "\nsampling: {design: sobol, runs: " << runs
                      << ", seed: 3}\nsearch: {evaluations: " << evaluations << ", starts: 2}\n";
     return p.string();
-  }
-  ProgramRun ecpd(const std::string& args, const std::string& prefix = "") const {
-    const fs::path out = dir_ / "stdout", err = dir_ / "stderr";
-    const std::string cmd = prefix + std::string(ECPD_BINARY) + " " + args + " >" + out.string() + " 2>" + err.string();
-    const int status = std::system(cmd.c_str());
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
   }
   static json result(const fs::path& out) {
     json j = json::parse(slurp(out / "falsification.json"));
@@ -89,7 +72,6 @@ class Falsify : public ::testing::Test {
     sqlite3_close(h);
     return n;
   }
-  fs::path dir_;
   std::string requirements_ = "[energy]";
 };
 

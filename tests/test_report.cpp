@@ -18,7 +18,9 @@
 #include "reports/html.h"
 #include "reports/numeric_csv.h"
 #include "reports/plots.h"
+#include "reports/simulation_output.h"
 #include "tests/browser_check.h"
+#include "tests/cli_fixture.h"
 #include "reports/verification_output.h"
 #include "reports/verification_report.h"
 #include "verification/campaign.h"
@@ -28,12 +30,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing::slurp;
 
 void spit(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
 
@@ -179,19 +176,7 @@ TEST_F(ReportFromFiles, IsWellFormedWithSixSvgPanelsPerScenario) {
 }
 
 TEST_F(ReportFromFiles, TheVerdictTableIsVerificationJsons) {
-  const std::regex row("<tr class=\"[a-z]+\"><td>([^<]*)</td><td>[^<]*</td><td>([^<]*)</td><td>([^<]*)</td><td>([^<]*)</td><td>([^<]*)</td><td>([^<]*)</td>");
-  std::size_t matched = 0;
-  for (auto it = std::sregex_iterator(html_.begin(), html_.end(), row); it != std::sregex_iterator(); ++it) {
-    const auto& m = *it;
-    for (const auto& p : json_["properties"])
-      if (p["scenario"] == m[1].str() && p["id"] == m[2].str()) {
-        EXPECT_EQ(p["status"], m[3].str());
-        EXPECT_EQ(p["expected"], m[4].str());
-        EXPECT_EQ(fmt::format("{:.6g}", p["value"].get<double>()), m[5].str()) << p["id"];
-        EXPECT_EQ(fmt::format("{:.6g}", p["limit"].get<double>()), m[6].str()) << p["id"];
-        ++matched;
-      }
-  }
+  const std::size_t matched = testing_support::verdictRowsMatching(html_, json_);
   EXPECT_EQ(matched, json_["properties"].size());
   EXPECT_GT(matched, 0u);
 }
@@ -523,6 +508,29 @@ TEST(NumericCsv, ReadsColumnsByNameAndNamesTheLineOfAMalformedRow) {
   EXPECT_EQ(why("t,x\n0,1\n", "y"), "f.csv: no column 'y' in the header (expected it there)");
   EXPECT_EQ(why("t,x\n", "x"), "");  // a header and no rows is a trace of no ticks
   EXPECT_EQ(parseNumericCsv("t,x\n", "f.csv").rows(), 0u);
+}
+
+// The law's s is NaN where a = b = 0, and its sign bit can be set (0/−0): fmt writes such a NaN
+// "-nan" (the negative twin), the CSVs "nan" whatever the sign, and read it back as NaN.
+TEST(TraceCsv, WritesEveryNaNAsNanWhateverItsSign) {
+  const double negative_nan = std::copysign(NAN, -1.0);
+  ASSERT_EQ(fmt::format("{:.10g}", negative_nan), "-nan");  // what a plain format would write
+  simulation::RunResult run;
+  run.joints = {"j"};
+  simulation::TraceRow row;
+  row.q = row.qd = row.q_ref = row.tau = row.kp = row.kd = Eigen::VectorXd::Zero(1);
+  row.q[0] = negative_nan;
+  row.s = negative_nan;
+  row.b = NAN;
+  run.trace = {row, row};
+  for (const std::string& csv : {traceCsv(run), budgetCsv(run)}) {
+    EXPECT_EQ(csv.find("-nan"), std::string::npos) << csv;
+  }
+  const std::string trace = traceCsv(run);
+  EXPECT_NE(trace.find(",nan,"), std::string::npos) << trace;
+  const NumericCsv back = parseNumericCsv(trace, "trace.csv");
+  EXPECT_TRUE(std::isnan(back.column("s")[1]));
+  EXPECT_TRUE(std::isnan(back.column("q_j")[0]));
 }
 
 }  // namespace

@@ -15,12 +15,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using ecpd::testing::slurp;
 
 int run(const std::string& args) {
   const int status = std::system((std::string(ECPD_BINARY) + " " + args + " >/dev/null 2>&1").c_str());

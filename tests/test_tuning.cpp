@@ -16,6 +16,7 @@
 #include "tuning/scenario_problem.h"
 #include "tuning/tuning_spec.h"
 #include "tests/browser_check.h"
+#include "tests/cli_fixture.h"
 
 namespace ecpd::tuning {
 namespace {
@@ -24,27 +25,11 @@ namespace fs = std::filesystem;
 
 std::string bundled(const std::string& f) { return std::string(ECPD_SOURCE_DIR) + "/" + f; }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing::slurp;
 
-class Tuning : public ::testing::Test {
+class Tuning : public testing::TestFolder {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("ecpd_tuning_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string write(const std::string& name, const std::string& text) {
-    const fs::path p = dir_ / name;
-    std::ofstream(p) << text;
-    return p.string();
-  }
+  Tuning() : TestFolder("ecpd_tuning_") {}
 
   // A shorter training problem: the 30 N elbow push of the bundled tuning example (2 s, which
   // drives the arm far enough that the energy crosses 0.8 J on the way back), 5.5 s in all;
@@ -63,15 +48,12 @@ integrator: {method: cvode-bdf, rtol: 1.0e-8, atol: 1.0e-10}
     return write("tune.yaml", "name: short\ntraining: [train.yaml]\nparameters:\n" + parameters + extra);
   }
 
+  // The exit code; the standard error in *err.
   int ecpd(const std::string& args, std::string* err = nullptr) {
-    const std::string cmd = std::string(ECPD_BINARY) + " " + args + " >" + (dir_ / "stdout").string() + " 2>" +
-                            (dir_ / "stderr").string();
-    const int status = std::system(cmd.c_str());
-    if (err) *err = slurp(dir_ / "stderr");
-    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    const testing::ProgramRun r = TestFolder::ecpd(args);
+    if (err) *err = r.err;
+    return r.exit_code;
   }
-
-  fs::path dir_;
 };
 
 TEST_F(Tuning, TheTuningFileIsValidatedFieldByField) {
