@@ -87,11 +87,13 @@ TEST_F(BodyRegions, EnergyLimitFromABodyRegionAndItsSource) {
   EXPECT_EQ(parse("").energy_limit_source, "value");
 }
 
+// A one-line message that says `part`.
+void has(const std::string& message, const std::string& part) {
+  EXPECT_NE(message.find(part), std::string::npos) << "expected '" << part << "' in: " << message;
+  EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+}
+
 TEST_F(BodyRegions, RefusesBadRegionsContactsAndTables) {
-  const auto has = [](const std::string& message, const std::string& part) {
-    EXPECT_NE(message.find(part), std::string::npos) << "expected '" << part << "' in: " << message;
-    EXPECT_EQ(message.find('\n'), std::string::npos) << message;
-  };
   has(rejection("", {"controller.energy_limit={body_region: face, contact: transient}"}),
       "controller.energy_limit.contact: body region 'face': the table does not allow transient contact");
   has(rejection("", {"controller.energy_limit={body_region: elbow, contact: transient}"}),
@@ -146,19 +148,18 @@ TEST_F(BodyRegions, ContactsAreReadAndChecked) {
   ASSERT_EQ(sc.contacts.size(), 1u);
   EXPECT_EQ(sc.contacts[0].region.name, "hand_finger");
   EXPECT_NEAR(sc.contacts[0].energy_limit_J, 78400.0 / 150000.0, 1e-15);
-  EXPECT_NE(rejection("contacts:\n  - {link: world, body_region: chest, contact: transient}\n")
-                .find("contacts[0].link: 'world' is not a moving link"),
-            std::string::npos);
-  EXPECT_NE(rejection("contacts:\n  - {link: link1, point: [0, .nan, 0], body_region: chest, contact: transient}\n")
-                .find("contacts[0].point[1]: expected a finite number"),
-            std::string::npos);
-  EXPECT_NE(rejection("contacts:\n  - {link: link1, body_region: skull_forehead, contact: transient}\n")
-                .find("contacts[0].contact: body region 'skull_forehead'"),
-            std::string::npos);
-  EXPECT_NE(rejection("contacts:\n  - {link: link1, body_region: \"../neck\", contact: transient}\n")
-                .find("contacts[0].body_region: unknown body region '../neck'"),
-            std::string::npos);
-  EXPECT_NE(rejection("contacts: {link: link1}\n").find("contacts: expected a list"), std::string::npos);
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"contacts:\n  - {link: world, body_region: chest, contact: transient}\n",
+       "contacts[0].link: 'world' is not a moving link"},
+      {"contacts:\n  - {link: link1, point: [0, .nan, 0], body_region: chest, contact: transient}\n",
+       "contacts[0].point[1]: expected a finite number"},
+      {"contacts:\n  - {link: link1, body_region: skull_forehead, contact: transient}\n",
+       "contacts[0].contact: body region 'skull_forehead'"},
+      {"contacts:\n  - {link: link1, body_region: \"../neck\", contact: transient}\n",
+       "contacts[0].body_region: unknown body region '../neck'"},
+      {"contacts: {link: link1}\n", "contacts: expected a list"},
+  };
+  for (const auto& [contacts, expected] : bad) has(rejection(contacts), expected);
 }
 
 // ½ μ v² at the tip of the one-link arm, by hand: v = r ω along the tangent, m_R = I/r² with

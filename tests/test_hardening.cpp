@@ -180,11 +180,16 @@ TEST_F(Hardening, AJointNameThatWouldBreakTheCsvIsRefused) {
 
 // --- Crashes, hangs, unbounded resources ----------------------------------------------------
 
+// A <robot> with `depth` nested elements inside (XML nesting depth + 1).
+std::string nestedRobot(int depth) {
+  std::string xml = "<robot name=\"r\">";
+  for (int i = 0; i < depth; ++i) xml += "<a>";
+  for (int i = 0; i < depth; ++i) xml += "</a>";
+  return xml + "</robot>";
+}
+
 TEST_F(Hardening, AUrdfNestedDeepIsRefusedBeforeTheXmlParserRecurses) {
-  std::string deep = "<robot name=\"r\">";
-  for (int i = 0; i < 50000; ++i) deep += "<a>";
-  for (int i = 0; i < 50000; ++i) deep += "</a>";
-  deep += "</robot>";
+  const std::string deep = nestedRobot(50000);
   expectRejected("model --urdf " + write("deep.urdf", deep), "nested 50001 deep");
   const ProgramRun twin = ecpd("model --urdf " + write("shallow.urdf", talos_));  // the bundled arm nests 4 deep
   EXPECT_EQ(twin.exit_code, 0) << twin.err;
@@ -233,10 +238,7 @@ TEST_F(Hardening, AFileLargerThanItsLimitIsRefusedUnread) {
 
 // The parsers added with armature, body regions and falsification read through the same gate.
 TEST_F(Hardening, TheSrdfTheBodyTableAndTheFalsifySpecGoThroughTheSameChecks) {
-  std::string deep = "<robot name=\"r\">";
-  for (int i = 0; i < 50000; ++i) deep += "<a>";
-  for (int i = 0; i < 50000; ++i) deep += "</a>";
-  deep += "</robot>";
+  const std::string deep = nestedRobot(50000);
   expectRejected("model --srdf " + write("deep.srdf", deep), "nested 50001 deep");
   const fs::path fifo = dir_ / "table.fifo";
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);

@@ -1,6 +1,8 @@
 // Each verified property on runs built to pass it and on runs (or inputs) built to break it.
 #include <gtest/gtest.h>
 
+#include <functional>
+
 #include "model/urdf_chain.h"
 #include "verification/properties.h"
 
@@ -210,6 +212,25 @@ TEST(LyapunovIdentity, IsNotEvaluatedWhereTheIntegratorCarriesNoBudget) {
 namespace ecpd::verification {
 namespace {
 
+// One term of a trace row (J), to sum over a run or to take out of it.
+using Term = std::function<double&(simulation::TraceRow&)>;
+
+double total(simulation::RunResult run, const Term& term) {
+  double sum = 0.0;
+  for (auto& row : run.trace) sum += term(row);
+  return sum;
+}
+
+// lyapunov_identity on the run with `term` set to 0 in every row: the negative twin of a run
+// whose identity closes only with that term.
+PropertyResult lyapunovIdentityWithout(const simulation::Scenario& sc, simulation::RunResult run, const Term& term) {
+  for (auto& row : run.trace) term(row) = 0.0;
+  return lyapunovIdentity(sc, run);
+}
+
+const Term kReferenceJump = [](simulation::TraceRow& row) -> double& { return row.dV_reference; };
+const Term kGainRate = [](simulation::TraceRow& row) -> double& { return row.budget[simulation::kGainRate]; };
+
 // A reference step moves q_e, and V with it, while q, q̇ and the held gains stay: a jump the
 // budget's powers cannot account for. On a tick boundary it belongs to the next tick (as the
 // gain change does); strictly inside a tick it is the tick's dV_reference.
@@ -220,8 +241,7 @@ TEST(LyapunovIdentity, AccountsForReferenceStepsOnAndBetweenTicks) {
     const simulation::RunResult run = simulation::runScenario(sc);
     const PropertyResult p = lyapunovIdentity(sc, run);
     EXPECT_TRUE(p.pass) << at << ": " << p.detail;
-    double jumps = 0.0;
-    for (const auto& row : run.trace) jumps += row.dV_reference;
+    const double jumps = total(run, kReferenceJump);
     if (std::string(at) == "1.0") {
       EXPECT_EQ(jumps, 0.0);
       // No crossing is invented at the step: the energy the tick ends with is against the
@@ -231,9 +251,7 @@ TEST(LyapunovIdentity, AccountsForReferenceStepsOnAndBetweenTicks) {
     } else {
       EXPECT_GT(std::abs(jumps), 1e-3);
       // Negative twin: without the jump the identity no longer closes on that tick.
-      simulation::RunResult no_jump = run;
-      for (auto& row : no_jump.trace) row.dV_reference = 0.0;
-      EXPECT_FALSE(lyapunovIdentity(sc, no_jump).pass);
+      EXPECT_FALSE(lyapunovIdentityWithout(sc, run, kReferenceJump).pass);
     }
   }
 }
@@ -254,12 +272,8 @@ TEST(LyapunovIdentity, ClosesForTheContinuousTimeLawWithTheGainsMotion) {
   ASSERT_TRUE(run.budgeted);
   const PropertyResult p = lyapunovIdentity(sc, run);
   EXPECT_TRUE(p.pass) << p.detail;
-  double gain_rate = 0.0;
-  for (const auto& row : run.trace) gain_rate += row.budget[simulation::kGainRate];
-  EXPECT_GT(std::abs(gain_rate), 1e-2) << "the gains move";
-  simulation::RunResult fixed_gains = run;
-  for (auto& row : fixed_gains.trace) row.budget[simulation::kGainRate] = 0.0;
-  EXPECT_FALSE(lyapunovIdentity(sc, fixed_gains).pass);
+  EXPECT_GT(std::abs(total(run, kGainRate)), 1e-2) << "the gains move";
+  EXPECT_FALSE(lyapunovIdentityWithout(sc, run, kGainRate).pass);
   // And a run without the budget says so instead of passing.
   const PropertyResult none = lyapunovIdentity(sc, simulation::runScenario(sc, {}, false));
   EXPECT_NE(none.detail.find("not evaluated"), std::string::npos) << none.detail;
