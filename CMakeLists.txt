@@ -30,6 +30,21 @@ if(ECPD_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link,address -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address)
 endif()
+# Sanitizer builds (scripts/sanitize.sh runs `ctest -L unit` under each): -DECPD_SANITIZE=
+# address,undefined or =thread instruments our code; Simbody, Ipopt and SUNDIALS are Debian's,
+# uninstrumented (tests/sanitizer-suppressions/ says what is suppressed in them, and why).
+set(ECPD_SANITIZE "" CACHE STRING "Sanitizers for -fsanitize= (address,undefined | thread); empty for none")
+if(ECPD_SANITIZE)
+  if(NOT ECPD_SANITIZE MATCHES "^(address,undefined|undefined,address|address|undefined|thread)$")
+    message(FATAL_ERROR "ECPD_SANITIZE='${ECPD_SANITIZE}': expected address,undefined or thread")
+  endif()
+  if(ECPD_FUZZ)
+    message(FATAL_ERROR "ECPD_SANITIZE and ECPD_FUZZ both choose sanitizers; give one")
+  endif()
+  # -fno-sanitize-recover: a finding fails the test instead of scrolling past.
+  add_compile_options(-fsanitize=${ECPD_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${ECPD_SANITIZE})
+endif()
 option(ECPD_WERROR "Treat warnings as errors" ON)
 if(ECPD_WERROR)
   add_compile_options(-Werror)

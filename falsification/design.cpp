@@ -33,9 +33,12 @@ std::vector<std::vector<double>> designPoints(const std::string& design, std::si
   if (d == 0) return points;
   boost::random::mt19937_64 rng(seed);
   if (design == "sobol") {
-    if (d > boost::random::detail::qrng_tables::sobol::max_dimension)
+    // A copy: fmt takes its arguments by reference, and Boost's in-class constant has no
+    // definition to refer to (an unoptimised or sanitizer build fails to link otherwise).
+    constexpr unsigned max_dimension = boost::random::detail::qrng_tables::sobol::max_dimension;
+    if (d > max_dimension)
       throw InputError(fmt::format("sampling.design: sobol holds at most {} dimensions, the class has {}",
-                                   boost::random::detail::qrng_tables::sobol::max_dimension, d));
+                                   max_dimension, d));
     std::vector<std::uint64_t> shift(d);
     for (auto& s : shift) s = rng();
     // Boost's engine starts at the sequence's second point (½, …, ½); the first, the origin, is

@@ -7,6 +7,9 @@ set(ECPD_END_TO_END_TESTS test_bad_input test_report test_tuning test_thesis_cam
 set(ECPD_SIMULATION_TESTS test_closed_loop test_ode_integrators test_campaign test_findings test_properties
                           test_armature)
 
+# Every unit-labelled test program, so a sanitizer build (scripts/sanitize.sh) compiles only those.
+add_custom_target(ecpd_unit_tests)
+
 function(ecpd_test name)
   add_executable(${name} ${name}.cpp ${ARGN})
   target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR})
@@ -21,6 +24,7 @@ function(ecpd_test name)
     set(label simulation)
   else()
     set(label unit)
+    add_dependencies(ecpd_unit_tests ${name})
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label})
 endfunction()

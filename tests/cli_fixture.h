@@ -29,6 +29,20 @@ inline std::string slurp(const fs::path& p) {
   return s.str();
 }
 
+// An entry of a campaign's `scenarios:` list (YAML, indented for it): a sampled adaptive run of
+// the bundled arm with one 8 N push at the elbow from 0.1 s to 0.2 s, `duration` s long;
+// `extra` (indented lines) is appended to it.
+inline std::string shortPushEntry(const std::string& name, const std::string& duration,
+                                  const std::string& extra = "") {
+  return "  - name: " + name + "\n"
+         "    controller: {type: adaptive, rate_hz: 1000}\n"
+         "    initial: {q: [0.2, -0.8, 0.3, -1.0, 0.2, 0.1, 0.0]}\n"
+         "    disturbances:\n"
+         "      - {type: force, link: arm_right_4_link, direction: {tangent_of: arm_right_2_joint}, magnitude: 8, "
+         "start: 0.1, end: 0.2}\n"
+         "    duration: " + duration + "\n" + extra;
+}
+
 // A test's own temporary folder, `prefix` + the process id + the test's name, made empty before
 // the test and removed after it; the ecpd program run on files written there.
 class TestFolder : public ::testing::Test {

@@ -166,15 +166,7 @@ TEST_F(BadInput, VerifyRefusesABadCampaignBeforeRunning) {
 // `ecpd report DIR` reads only DIR's files; each bad one is one line naming it, and report.html
 // is not written (or is left as it was).
 TEST_F(BadInput, ReportRefusesBadFilesAndWritesNothing) {
-  const std::string campaign = write("tiny.yaml", R"(name: tiny
-scenarios:
-  - name: probe
-    controller: {type: adaptive, rate_hz: 1000}
-    initial: {q: [0.2, -0.8, 0.3, -1.0, 0.2, 0.1, 0.0]}
-    disturbances:
-      - {type: force, link: arm_right_4_link, direction: {tangent_of: arm_right_2_joint}, magnitude: 8, start: 0.1, end: 0.2}
-    duration: 0.2
-)");
+  const std::string campaign = write("tiny.yaml", "name: tiny\nscenarios:\n" + testing::shortPushEntry("probe", "0.2"));
   const fs::path good = dir_ / "verified";
   const ProgramRun verify = ecpd("verify " + campaign + " --out " + good.string());
   ASSERT_TRUE(verify.exit_code == 0 || verify.exit_code == 1) << verify.err;

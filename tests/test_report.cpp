@@ -42,16 +42,10 @@ int ecpdReport(const fs::path& dir, const std::string& flags = "") {
 
 // Two short scenarios (a sampled adaptive subject with its own integrator, a PD baseline with
 // per-joint gains), each with one push.
-const char* kCampaign = R"(name: report-probe
-scenarios:
-  - name: adaptive
-    controller: {type: adaptive, rate_hz: 1000}
-    initial: {q: [0.2, -0.8, 0.3, -1.0, 0.2, 0.1, 0.0]}
-    disturbances:
-      - {type: force, link: arm_right_4_link, direction: {tangent_of: arm_right_2_joint}, magnitude: 8, start: 0.1, end: 0.2}
-    duration: 0.3
-    integrator: {method: cvode-adams, rtol: 1.0e-7, atol: 1.0e-9}
-  - name: pd-baseline
+const std::string kCampaign = "name: report-probe\nscenarios:\n" +
+                              testing::shortPushEntry("adaptive", "0.3",
+                                                      "    integrator: {method: cvode-adams, rtol: 1.0e-7, atol: 1.0e-9}\n") +
+                              R"(  - name: pd-baseline
     role: baseline
     controller: {type: pd, rate_hz: 500, kp0: [10, 11, 12, 13, 14, 15, 16], kd0: 4}
     initial: {q: [0.2, -0.8, 0.3, -1.0, 0.2, 0.1, 0.0]}
