@@ -6,6 +6,7 @@
 // Run: build/bench/closed_loop_bench [--benchmark_filter=...]
 #include <benchmark/benchmark.h>
 
+#include <cstdio>
 #include <map>
 
 #include "controller/controller.h"
@@ -79,10 +80,15 @@ void registerAll() {
 // and the continuous-time law — over their first 3 s. The chaotic as-written adaptive runs are
 // compared by their peak energies (Sampled1kHz/* above; ARCHITECTURE.md "Performance").
 void convergence(benchmark::State& st, const std::string& file, const char* method, double rtol) {
+  const auto number = [](double v) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.17g", v);  // std::to_string would print 1e-12 as 0.000000
+    return std::string(text);
+  };
   const auto load = [&](const std::string& m, double r, double a) {
     return simulation::loadScenario(bundledFile(file), {"duration=3.0", "integrator.method=" + m,
-                                                        "integrator.rtol=" + std::to_string(r),
-                                                        "integrator.atol=" + std::to_string(a)});
+                                                        "integrator.rtol=" + number(r),
+                                                        "integrator.atol=" + number(a)});
   };
   static std::map<std::string, simulation::RunResult> references;
   auto ref = references.find(file);

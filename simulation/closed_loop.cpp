@@ -294,7 +294,7 @@ void summarize(const Scenario& sc, const model::Chain& chain, RunResult& run, bo
     s.peak_kinetic_J = std::max(s.peak_kinetic_J, row.T);
     s.peak_potential_J = std::max(s.peak_potential_J, row.U);
     s.peak_stop_energy_J = std::max(s.peak_stop_energy_J, row.stop_energy);
-    s.max_abs_error_rad = s.max_abs_error_rad.cwiseMax((row.q - row.q_ref).cwiseAbs());
+    s.max_abs_error_rad = s.max_abs_error_rad.cwiseMax(controller::wrappedError(row.q, row.q_ref, sc.wraps).cwiseAbs());
     s.peak_torque_Nm = s.peak_torque_Nm.cwiseMax(row.tau.cwiseAbs());
   }
   // Time above the limit from the located crossings (alternately up and down).
@@ -313,11 +313,16 @@ void summarize(const Scenario& sc, const model::Chain& chain, RunResult& run, bo
 
   if (sc.settle && !run.trace.empty()) {
     const int j = chain.jointIndex(sc.settle->joint);
+    // The settle joint's error, the short way round for a continuous joint (as the controller's).
+    const auto jointError = [&](const auto& row) {
+      const double e = row.q[j] - row.q_ref[j];
+      return sc.wraps.size() > static_cast<std::size_t>(j) && sc.wraps[j] ? std::remainder(e, 2.0 * M_PI) : e;
+    };
     const double from = sc.lastDisturbanceEnd();
     const double onset = sc.disturbances.empty() ? 0.0 : sc.disturbances.front().start;
     double deflection = 0.0;
     for (const auto& row : run.trace)
-      if (row.t >= onset) deflection = std::max(deflection, std::abs(row.q[j] - row.q_ref[j]));
+      if (row.t >= onset) deflection = std::max(deflection, std::abs(jointError(row)));
     // The last time the joint is outside its band, after the last disturbance ended.
     std::optional<double> last_outside;
     bool any = false;
@@ -327,7 +332,7 @@ void summarize(const Scenario& sc, const model::Chain& chain, RunResult& run, bo
       const double band = sc.settle->relative_to == SettleRelativeTo::Deflection
                               ? sc.settle->band * deflection
                               : sc.settle->band * (row.q_ref[j] != 0.0 ? std::abs(row.q_ref[j]) : 1.0);
-      if (std::abs(row.q[j] - row.q_ref[j]) > band) last_outside = row.t;
+      if (std::abs(jointError(row)) > band) last_outside = row.t;
     }
     if (any) {
       if (!last_outside) s.settle_time_s = 0.0;

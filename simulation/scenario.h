@@ -12,6 +12,7 @@
 #include "integrators/integrator.h"
 #include "model/body_regions.h"
 #include "model/chain.h"
+#include "model/urdf_chain.h"
 
 namespace ecpd::simulation {
 
@@ -91,8 +92,8 @@ struct Scenario {
   std::map<std::string, Expect> expect;  // property id -> expectation; absent: pass
   // model
   std::string urdf;  // resolved path
-  std::string base = "torso_2_link";
-  std::string tip = "arm_right_7_link";
+  std::string base = model::ChainOptions().base;
+  std::string tip = model::ChainOptions().tip;
   bool joint_friction = false;  // joint_friction: urdf
   bool joint_stops = true;      // joint_stops: urdf
   double mass_scale = 1.0;
@@ -100,6 +101,9 @@ struct Scenario {
   // either), for the plant and the controller's model alike. srdf: the resolved file, or empty.
   Eigen::VectorXd armature;
   std::string srdf;
+  // Per joint of the chain: a continuous joint, whose error q − q_ref wraps to [−π, π] (as the
+  // controller forms it). Empty (a scenario built by hand): none wraps.
+  std::vector<bool> wraps;
   // Where controller.law.energy_limit came from: "value", or "body_region:REGION:CONTACT".
   std::string energy_limit_source = "value";
   std::string body_model;  // the body-region table read (a path), or empty when none was needed

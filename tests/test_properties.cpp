@@ -1,6 +1,8 @@
 // Each verified property on runs built to pass it and on runs (or inputs) built to break it.
 #include <gtest/gtest.h>
 
+#include <functional>
+
 #include "model/urdf_chain.h"
 #include "verification/properties.h"
 
@@ -53,6 +55,49 @@ TEST(StabilityCondition, FlagsATickWhoseGainRisesFasterThanTheDampingAllows) {
   EXPECT_EQ(broken.value, 1.0);
   EXPECT_NE(broken.detail.find("largest b − a 0.4"), std::string::npos) << broken.detail;
   EXPECT_TRUE(stabilityCondition(sc, twoTicks(-5.0, 0.0)).pass);  // falling gains never violate
+}
+
+// The evidence says which a the ticks were held to: the robot code's finite-difference one for
+// `ros`, eq. 4.14's q̇ᵀK_d q̇ otherwise; a ros run also counts the ticks against eq. 4.14's a
+// (here q̇ = 0, so a = 0 < b: the tick that passes against a = 0.6 breaks it).
+TEST(StabilityCondition, ItsEvidenceNamesTheDampingTermItUsed) {
+  simulation::Scenario sc;
+  sc.name = "hand";
+  sc.controller.rate_hz = 1000;
+  sc.controller.stability = controller::Stability::Ros;
+  const PropertyResult ros = stabilityCondition(sc, twoTicks(0.1, 0.6));
+  EXPECT_TRUE(ros.pass) << ros.detail;
+  EXPECT_NE(ros.detail.find("finite difference"), std::string::npos) << ros.detail;
+  EXPECT_NE(ros.detail.find("against eq. 4.14's q̇ᵀK_d q̇ instead: 1 ticks"), std::string::npos) << ros.detail;
+  sc.controller.stability = controller::Stability::Thesis;
+  const PropertyResult thesis = stabilityCondition(sc, twoTicks(0.1, 0.6));
+  EXPECT_NE(thesis.detail.find("q̇ᵀK_d q̇ of eq. 4.14"), std::string::npos) << thesis.detail;
+  EXPECT_EQ(thesis.detail.find("finite difference"), std::string::npos) << thesis.detail;
+  EXPECT_EQ(thesis.detail.find("instead"), std::string::npos) << thesis.detail;
+}
+
+// A continuous joint just either side of ±π: q = π − 0.05, q_ref = −π + 0.05. The controller's
+// error is the short way round, −0.1 rad, so b = 5 ΔK W as in twoTicks; q − q_ref unwrapped
+// (2π − 0.1 rad) would make b about 3800 times that. Negative twin: the same numbers on a
+// joint that does not wrap (a revolute joint cannot be there, but the property must not care).
+TEST(StabilityCondition, AContinuousJointsErrorWrapsAsTheControllersDoes) {
+  simulation::Scenario sc;
+  sc.name = "hand";
+  sc.controller.rate_hz = 1000;
+  simulation::RunResult run = twoTicks(0.1, 0.6);  // b = 0.5 W < a = 0.6 W when wrapped
+  for (auto row : run.trace) {
+    row.q[0] = M_PI - 0.05;
+    row.q_ref[0] = -M_PI + 0.05;
+  }
+  sc.wraps = {true};
+  EXPECT_NEAR(positionError(sc, run.trace[1])[0], -0.1, 1e-12);
+  const PropertyResult wrapped = stabilityCondition(sc, run);
+  EXPECT_TRUE(wrapped.pass) << wrapped.detail;
+  EXPECT_NEAR(appliedB(sc, run.trace[1], run.trace[0], 1e-3), 0.5, 1e-9);
+  sc.wraps = {false};
+  const PropertyResult unwrapped = stabilityCondition(sc, run);
+  EXPECT_FALSE(unwrapped.pass) << unwrapped.detail;
+  EXPECT_GT(appliedB(sc, run.trace[1], run.trace[0], 1e-3), 1000.0);
 }
 
 TEST(StabilityCondition, Algorithm1HoldsItWhereNoEnforcementDoesNot) {
@@ -167,6 +212,25 @@ TEST(LyapunovIdentity, IsNotEvaluatedWhereTheIntegratorCarriesNoBudget) {
 namespace ecpd::verification {
 namespace {
 
+// One term of a trace row (J), to sum over a run or to take out of it.
+using Term = std::function<double&(simulation::MutableTraceView&)>;
+
+double total(simulation::RunResult run, const Term& term) {
+  double sum = 0.0;
+  for (auto row : run.trace) sum += term(row);
+  return sum;
+}
+
+// lyapunov_identity on the run with `term` set to 0 in every row: the negative twin of a run
+// whose identity closes only with that term.
+PropertyResult lyapunovIdentityWithout(const simulation::Scenario& sc, simulation::RunResult run, const Term& term) {
+  for (auto row : run.trace) term(row) = 0.0;
+  return lyapunovIdentity(sc, run);
+}
+
+const Term kReferenceJump = [](simulation::MutableTraceView& row) -> double& { return row.dV_reference; };
+const Term kGainRate = [](simulation::MutableTraceView& row) -> double& { return row.budget[simulation::kGainRate]; };
+
 // A reference step moves q_e, and V with it, while q, q̇ and the held gains stay: a jump the
 // budget's powers cannot account for. On a tick boundary it belongs to the next tick (as the
 // gain change does); strictly inside a tick it is the tick's dV_reference.
@@ -177,8 +241,7 @@ TEST(LyapunovIdentity, AccountsForReferenceStepsOnAndBetweenTicks) {
     const simulation::RunResult run = simulation::runScenario(sc);
     const PropertyResult p = lyapunovIdentity(sc, run);
     EXPECT_TRUE(p.pass) << at << ": " << p.detail;
-    double jumps = 0.0;
-    for (const auto& row : run.trace) jumps += row.dV_reference;
+    const double jumps = total(run, kReferenceJump);
     if (std::string(at) == "1.0") {
       EXPECT_EQ(jumps, 0.0);
       // No crossing is invented at the step: the energy the tick ends with is against the
@@ -188,9 +251,7 @@ TEST(LyapunovIdentity, AccountsForReferenceStepsOnAndBetweenTicks) {
     } else {
       EXPECT_GT(std::abs(jumps), 1e-3);
       // Negative twin: without the jump the identity no longer closes on that tick.
-      simulation::RunResult no_jump = run;
-      for (auto row : no_jump.trace) row.dV_reference = 0.0;
-      EXPECT_FALSE(lyapunovIdentity(sc, no_jump).pass);
+      EXPECT_FALSE(lyapunovIdentityWithout(sc, run, kReferenceJump).pass);
     }
   }
 }
@@ -211,12 +272,8 @@ TEST(LyapunovIdentity, ClosesForTheContinuousTimeLawWithTheGainsMotion) {
   ASSERT_TRUE(run.budgeted);
   const PropertyResult p = lyapunovIdentity(sc, run);
   EXPECT_TRUE(p.pass) << p.detail;
-  double gain_rate = 0.0;
-  for (const auto& row : run.trace) gain_rate += row.budget[simulation::kGainRate];
-  EXPECT_GT(std::abs(gain_rate), 1e-2) << "the gains move";
-  simulation::RunResult fixed_gains = run;
-  for (auto row : fixed_gains.trace) row.budget[simulation::kGainRate] = 0.0;
-  EXPECT_FALSE(lyapunovIdentity(sc, fixed_gains).pass);
+  EXPECT_GT(std::abs(total(run, kGainRate)), 1e-2) << "the gains move";
+  EXPECT_FALSE(lyapunovIdentityWithout(sc, run, kGainRate).pass);
   // And a run without the budget says so instead of passing.
   const PropertyResult none = lyapunovIdentity(sc, simulation::runScenario(sc, {}, false));
   EXPECT_NE(none.detail.find("not evaluated"), std::string::npos) << none.detail;
