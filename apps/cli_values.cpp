@@ -25,9 +25,10 @@ Eigen::VectorXd parseCsvVector(const std::string& text, const std::string& flag)
     }
     while (used < item.size() && std::isspace(static_cast<unsigned char>(item[used]))) ++used;
     if (item.empty() || used != item.size() || !std::isfinite(v))
-      throw InputError(fmt::format("{}: entry {} ('{}') is not a finite number; expected "
-                                   "comma-separated numbers like 0,-1,0",
-                                   flag, index, item));
+      throw InputError(
+          fmt::format("{}: entry {} ('{}') is not a finite number; expected "
+                      "comma-separated numbers like 0,-1,0",
+                      flag, index, item));
     values.push_back(v);
     ++index;
   }

@@ -9,8 +9,8 @@
 #include <cstdio>
 #include <map>
 
-#include "controller/controller.h"
 #include "common/paths.h"
+#include "controller/controller.h"
 #include "model/robot_model.h"
 #include "model/urdf_chain.h"
 #include "simulation/closed_loop.h"
@@ -20,7 +20,8 @@ namespace {
 
 using namespace ecpd;
 
-const char* kMethods[] = {"cvode-bdf", "cvode-adams", "arkode-erk", "simbody-rkm", "simbody-cpodes", "rk4"};
+const char* kMethods[] = {"cvode-bdf",   "cvode-adams",    "arkode-erk",
+                          "simbody-rkm", "simbody-cpodes", "rk4"};
 
 simulation::Scenario scenario(const std::vector<std::string>& extra) {
   return simulation::loadScenario(bundledFile("scenarios/sim-adaptive-30N.yaml"), extra);
@@ -30,7 +31,8 @@ const simulation::RunResult& reference(bool continuous) {
   static std::map<bool, simulation::RunResult> cache;
   auto it = cache.find(continuous);
   if (it == cache.end()) {
-    std::vector<std::string> o{"integrator.method=arkode-erk", "integrator.rtol=1e-12", "integrator.atol=1e-14"};
+    std::vector<std::string> o{"integrator.method=arkode-erk", "integrator.rtol=1e-12",
+                               "integrator.atol=1e-14"};
     if (continuous) o.push_back("controller.rate_hz=0");
     it = cache.emplace(continuous, simulation::runScenario(scenario(o))).first;
   }
@@ -59,20 +61,27 @@ void registerAll() {
   for (const char* m : kMethods) {
     benchmark::RegisterBenchmark((std::string("Sampled1kHz/") + m).c_str(),
                                  [m](benchmark::State& st) { closedLoop(st, m, false); })
-        ->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+        ->Iterations(1)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
     if (std::string(m) != "rk4")
       benchmark::RegisterBenchmark((std::string("ContinuousLaw/") + m).c_str(),
                                    [m](benchmark::State& st) { closedLoop(st, m, true); })
-          ->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+          ->Iterations(1)
+          ->Unit(benchmark::kMillisecond)
+          ->UseRealTime();
   }
   // The motion alone (above) against the motion with the power budget's quadratures (what
   // `ecpd verify` integrates): their ratio is the budget's cost, with each kind's default method.
   for (const bool continuous : {false, true})
-    benchmark::RegisterBenchmark(continuous ? "ContinuousLawWithBudget/cvode-bdf" : "Sampled1kHzWithBudget/arkode-erk",
-                                 [continuous](benchmark::State& st) {
-                                   closedLoop(st, continuous ? "cvode-bdf" : "arkode-erk", continuous, true);
-                                 })
-        ->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+    benchmark::RegisterBenchmark(
+        continuous ? "ContinuousLawWithBudget/cvode-bdf" : "Sampled1kHzWithBudget/arkode-erk",
+        [continuous](benchmark::State& st) {
+          closedLoop(st, continuous ? "cvode-bdf" : "arkode-erk", continuous, true);
+        })
+        ->Iterations(1)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
 }
 
 // Convergence: every method at three tolerances against a tight reference (arkode-erk at rtol
@@ -86,14 +95,16 @@ void convergence(benchmark::State& st, const std::string& file, const char* meth
     return std::string(text);
   };
   const auto load = [&](const std::string& m, double r, double a) {
-    return simulation::loadScenario(bundledFile(file), {"duration=3.0", "integrator.method=" + m,
-                                                        "integrator.rtol=" + number(r),
-                                                        "integrator.atol=" + number(a)});
+    return simulation::loadScenario(
+        bundledFile(file), {"duration=3.0", "integrator.method=" + m,
+                            "integrator.rtol=" + number(r), "integrator.atol=" + number(a)});
   };
   static std::map<std::string, simulation::RunResult> references;
   auto ref = references.find(file);
   if (ref == references.end())
-    ref = references.emplace(file, simulation::runScenario(load("arkode-erk", 1e-12, 1e-14), {}, false)).first;
+    ref = references
+              .emplace(file, simulation::runScenario(load("arkode-erk", 1e-12, 1e-14), {}, false))
+              .first;
   const simulation::Scenario sc = load(method, rtol, rtol * 1e-2);
   simulation::RunResult run;
   for (auto _ : st) run = simulation::runScenario(sc, {}, false);
@@ -101,21 +112,29 @@ void convergence(benchmark::State& st, const std::string& file, const char* meth
   for (std::size_t i = 0; i < std::min(run.trace.size(), ref->second.trace.size()); ++i)
     worst = std::max(worst, (run.trace[i].q - ref->second.trace[i].q).cwiseAbs().maxCoeff());
   st.counters["max_err_rad"] = worst;
-  st.counters["rhs_per_tick"] = run.summary.integrator.rhs_evaluations / static_cast<double>(run.trace.size() - 1);
+  st.counters["rhs_per_tick"] =
+      run.summary.integrator.rhs_evaluations / static_cast<double>(run.trace.size() - 1);
   st.counters["failed"] = run.summary.failure.empty() ? 0 : 1;
 }
 
 void registerConvergence() {
-  for (const std::string file : {"scenarios/sim-pd-15N.yaml", "scenarios/ideal-elbow-adaptive-15N.yaml"}) {
+  for (const std::string file :
+       {"scenarios/sim-pd-15N.yaml", "scenarios/ideal-elbow-adaptive-15N.yaml"}) {
     const bool sampled = file.find("sim-") != std::string::npos;
     for (const char* m : kMethods) {
       if (!sampled && std::string(m) == "rk4") continue;  // rk4 steps at the control rate
       for (const double rtol : {1e-6, 1e-8, 1e-10}) {
         if (std::string(m) == "rk4" && rtol != 1e-8) continue;  // no tolerance to vary
-        const std::string name = "Convergence/" + file.substr(file.find('/') + 1) + "/" + m + "/rtol:" +
-                                 (rtol == 1e-6 ? "1e-6" : rtol == 1e-8 ? "1e-8" : "1e-10");
-        benchmark::RegisterBenchmark(name.c_str(), [file, m, rtol](benchmark::State& st) { convergence(st, file, m, rtol); })
-            ->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+        const std::string name = "Convergence/" + file.substr(file.find('/') + 1) + "/" + m +
+                                 "/rtol:" +
+                                 (rtol == 1e-6   ? "1e-6"
+                                  : rtol == 1e-8 ? "1e-8"
+                                                 : "1e-10");
+        benchmark::RegisterBenchmark(
+            name.c_str(), [file, m, rtol](benchmark::State& st) { convergence(st, file, m, rtol); })
+            ->Iterations(1)
+            ->Unit(benchmark::kMillisecond)
+            ->UseRealTime();
       }
     }
   }

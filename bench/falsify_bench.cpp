@@ -16,7 +16,8 @@ namespace {
 using namespace ecpd::falsification;
 
 const FalsifySpec& thesisSpec() {
-  static const FalsifySpec spec = loadFalsifySpec(ecpd::bundledFile("scenarios/falsify-thesis.yaml"));
+  static const FalsifySpec spec =
+      loadFalsifySpec(ecpd::bundledFile("scenarios/falsify-thesis.yaml"));
   return spec;
 }
 
@@ -37,7 +38,9 @@ void BM_BuildDrawnScenario(benchmark::State& state) {
   const FalsifySpec& spec = thesisSpec();
   const auto points = designPoints(spec.design, 64, spec.drawnDims().size(), spec.seed);
   std::size_t i = 0;
-  for (auto _ : state) benchmark::DoNotOptimize(buildScenario(spec, memberAt(spec, points[i++ % 64]), "b").yaml.size());
+  for (auto _ : state)
+    benchmark::DoNotOptimize(
+        buildScenario(spec, memberAt(spec, points[i++ % 64]), "b").yaml.size());
 }
 BENCHMARK(BM_BuildDrawnScenario)->Unit(benchmark::kMillisecond);
 

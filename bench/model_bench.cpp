@@ -55,7 +55,8 @@ BENCHMARK(BM_ForwardDynamics);
 void BM_ForwardDynamicsWithArmature(benchmark::State& st) {
   auto& f = fixture();
   static const RobotModel robot = [] {
-    ecpd::model::Chain chain = ecpd::model::loadUrdfChain(ecpd::bundledFile(ecpd::kBundledUrdf), {});
+    ecpd::model::Chain chain =
+        ecpd::model::loadUrdfChain(ecpd::bundledFile(ecpd::kBundledUrdf), {});
     for (auto& j : chain.joints) j.armature = 0.1;
     return RobotModel(std::move(chain));
   }();
@@ -180,7 +181,6 @@ void BM_Simbody_PositionKinematicsOnly(benchmark::State& st) {
   }
 }
 BENCHMARK(BM_Simbody_PositionKinematicsOnly);
-
 
 }  // namespace
 

@@ -17,10 +17,10 @@
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
 #include <mujoco/mujoco.h>
-#include <Eigen/Eigenvalues>
-#include <Eigen/Geometry>
 #include <tinyxml.h>
 #include <unistd.h>
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 
 #include <algorithm>
 #include <chrono>
@@ -66,7 +66,8 @@ Eigen::Isometry3d origin(const TiXmlElement* parent) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.linear() = (Eigen::AngleAxisd(rpy[2], Eigen::Vector3d::UnitZ()) *
                 Eigen::AngleAxisd(rpy[1], Eigen::Vector3d::UnitY()) *
-                Eigen::AngleAxisd(rpy[0], Eigen::Vector3d::UnitX())).toRotationMatrix();
+                Eigen::AngleAxisd(rpy[0], Eigen::Vector3d::UnitX()))
+                   .toRotationMatrix();
   X.translation() = xyz;
   return X;
 }
@@ -78,11 +79,18 @@ model::MassProperties inertial(const TiXmlElement* link) {
   if (!in) return mp;
   const TiXmlElement* mass = in->FirstChildElement("mass");
   const TiXmlElement* i = in->FirstChildElement("inertia");
-  if (!mass || !i) throw std::runtime_error(fmt::format("URDF link {}: <inertial> without <mass> or <inertia>", link->Attribute("name")));
+  if (!mass || !i)
+    throw std::runtime_error(fmt::format("URDF link {}: <inertial> without <mass> or <inertia>",
+                                         link->Attribute("name")));
   mass->QueryDoubleAttribute("value", &mp.mass);
-  auto get = [i](const char* a) { double v = 0; i->QueryDoubleAttribute(a, &v); return v; };
+  auto get = [i](const char* a) {
+    double v = 0;
+    i->QueryDoubleAttribute(a, &v);
+    return v;
+  };
   Eigen::Matrix3d I;
-  I << get("ixx"), get("ixy"), get("ixz"), get("ixy"), get("iyy"), get("iyz"), get("ixz"), get("iyz"), get("izz");
+  I << get("ixx"), get("ixy"), get("ixz"), get("ixy"), get("iyy"), get("iyz"), get("ixz"),
+      get("iyz"), get("izz");
   const Eigen::Isometry3d X = origin(in);
   mp.com = X.translation();
   mp.inertia_about_com = X.linear() * I * X.linear().transpose();
@@ -121,7 +129,8 @@ void setInertial(TiXmlElement* link, const model::MassProperties& mp) {
 //  - joints off the chain become fixed (ecpd holds them at 0);
 //  - MuJoCo checks each link's inertia before fusing, ecpd only the lumped body's: a link whose
 //    own inertia breaks the triangle inequality is merged, exactly, into its fixed parent link.
-std::string mujocoUrdf(const std::string& urdf, const model::Chain& chain, std::vector<std::string>& changes) {
+std::string mujocoUrdf(const std::string& urdf, const model::Chain& chain,
+                       std::vector<std::string>& changes) {
   TiXmlDocument doc;
   if (!doc.LoadFile(urdf.c_str())) throw std::runtime_error("cannot read " + urdf);
   TiXmlElement* robot = doc.RootElement();
@@ -139,9 +148,11 @@ std::string mujocoUrdf(const std::string& urdf, const model::Chain& chain, std::
   for (TiXmlElement* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
     parent_joint[j->FirstChildElement("child")->Attribute("link")] = j;
     const std::string type = j->Attribute("type");
-    if (type != "fixed" && std::find(names.begin(), names.end(), j->Attribute("name")) == names.end()) {
+    if (type != "fixed" &&
+        std::find(names.begin(), names.end(), j->Attribute("name")) == names.end()) {
       j->SetAttribute("type", "fixed");
-      changes.push_back(fmt::format("joint {} ({}) made fixed: off the chain, held at 0", j->Attribute("name"), type));
+      changes.push_back(fmt::format("joint {} ({}) made fixed: off the chain, held at 0",
+                                    j->Attribute("name"), type));
     }
   }
   for (bool merged = true; merged;) {
@@ -155,9 +166,10 @@ std::string mujocoUrdf(const std::string& urdf, const model::Chain& chain, std::
       TiXmlElement* parent = links.at(j->FirstChildElement("parent")->Attribute("link"));
       setInertial(parent, model::combine(inertial(parent), mp.expressedIn(origin(j))));
       link->RemoveChild(link->FirstChildElement("inertial"));
-      changes.push_back(fmt::format("link {}'s inertial merged into {} (its own inertia breaks the "
-                                    "triangle inequality; the lumped body's does not)",
-                                    name, parent->Attribute("name")));
+      changes.push_back(
+          fmt::format("link {}'s inertial merged into {} (its own inertia breaks the "
+                      "triangle inequality; the lumped body's does not)",
+                      name, parent->Attribute("name")));
       merged = true;
       break;
     }
@@ -165,7 +177,8 @@ std::string mujocoUrdf(const std::string& urdf, const model::Chain& chain, std::
   for (auto& [name, link] : links)
     if (link->FirstChildElement("inertial")) setInertial(link, inertial(link));
   changes.push_back("every <inertial> rewritten in its principal axes (the same inertia)");
-  const auto dir = std::filesystem::temp_directory_path() / fmt::format("ecpd-mujoco-bench-{}", ::getpid());
+  const auto dir =
+      std::filesystem::temp_directory_path() / fmt::format("ecpd-mujoco-bench-{}", ::getpid());
   std::filesystem::create_directories(dir);
   const std::string path = (dir / "arm.urdf").string();
   if (!doc.SaveFile(path.c_str())) throw std::runtime_error("cannot write " + path);
@@ -176,8 +189,12 @@ std::string mujocoUrdf(const std::string& urdf, const model::Chain& chain, std::
 // The MuJoCo model of a chain, and the Dynamics the controller sees over it
 // ------------------------------------------------------------------------------------------
 
-struct MjModelDeleter { void operator()(mjModel* m) const { mj_deleteModel(m); } };
-struct MjDataDeleter { void operator()(mjData* d) const { mj_deleteData(d); } };
+struct MjModelDeleter {
+  void operator()(mjModel* m) const { mj_deleteModel(m); }
+};
+struct MjDataDeleter {
+  void operator()(mjData* d) const { mj_deleteData(d); }
+};
 using MjModelPtr = std::unique_ptr<mjModel, MjModelDeleter>;
 using MjDataPtr = std::unique_ptr<mjData, MjDataDeleter>;
 
@@ -200,7 +217,8 @@ MjArm loadArm(const std::string& urdf, const model::Chain& chain) {
   mjModel* m = arm.m.get();
   const int n = chain.dof();
   if (m->nq != n || m->nv != n || m->njnt != n)
-    throw std::runtime_error(fmt::format("MuJoCo built {} joints ({} dof), the chain has {}", m->njnt, m->nv, n));
+    throw std::runtime_error(
+        fmt::format("MuJoCo built {} joints ({} dof), the chain has {}", m->njnt, m->nv, n));
   for (int i = 0; i < n; ++i) {
     const int j = mj_name2id(m, mjOBJ_JOINT, chain.joints[i].name.c_str());
     if (j < 0 || m->jnt_type[j] != mjJNT_HINGE)
@@ -208,14 +226,15 @@ MjArm loadArm(const std::string& urdf, const model::Chain& chain) {
     arm.qadr.push_back(m->jnt_qposadr[j]);
     arm.dadr.push_back(m->jnt_dofadr[j]);
     const int b = mj_name2id(m, mjOBJ_BODY, chain.bodies[i].name.c_str());
-    if (b < 0 || m->jnt_bodyid[j] != b) throw std::runtime_error("MuJoCo body " + chain.bodies[i].name + " differs");
+    if (b < 0 || m->jnt_bodyid[j] != b)
+      throw std::runtime_error("MuJoCo body " + chain.bodies[i].name + " differs");
     arm.body.push_back(b);
     double mass = 0.0;  // the body and every body welded to it
     for (int w = 0; w < m->nbody; ++w)
       if (m->body_weldid[w] == b) mass += m->body_mass[w];
     if (std::abs(mass - chain.bodies[i].mass.mass) > 1e-12 * chain.bodies[i].mass.mass)
-      throw std::runtime_error(fmt::format("body {}: MuJoCo mass {} kg, ecpd {} kg", chain.bodies[i].name,
-                                           mass, chain.bodies[i].mass.mass));
+      throw std::runtime_error(fmt::format("body {}: MuJoCo mass {} kg, ecpd {} kg",
+                                           chain.bodies[i].name, mass, chain.bodies[i].mass.mass));
     m->dof_damping[arm.dadr[i]] = 0;
     m->dof_frictionloss[arm.dadr[i]] = 0;
     m->dof_armature[arm.dadr[i]] = chain.joints[i].armature;
@@ -231,7 +250,8 @@ MjArm loadArm(const std::string& urdf, const model::Chain& chain) {
 // model::Dynamics on MuJoCo's functions, with a data of its own (a workspace: not shared).
 class MjDynamics : public model::Dynamics {
  public:
-  explicit MjDynamics(const MjArm& arm) : arm_(arm), m_(arm.m.get()), d_(mj_makeData(m_)), n_(static_cast<int>(arm.qadr.size())) {}
+  explicit MjDynamics(const MjArm& arm)
+      : arm_(arm), m_(arm.m.get()), d_(mj_makeData(m_)), n_(static_cast<int>(arm.qadr.size())) {}
   int dof() const override { return n_; }
 
   Eigen::MatrixXd massMatrix(const Eigen::VectorXd& q) const override {
@@ -252,15 +272,16 @@ class MjDynamics : public model::Dynamics {
     position(q);
     return energy(qd);
   }
-  void gravityAndKineticEnergy(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, Eigen::VectorXd& G,
-                               double& T) const override {
+  void gravityAndKineticEnergy(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                               Eigen::VectorXd& G, double& T) const override {
     position(q);
     T = energy(qd);
     G = bias();
   }
   // The world point of a body-fixed point and the unit direction in which it moves for a
   // positive velocity of one joint (the tangent of `tangent_of`, CONTRACT.md).
-  Eigen::Vector3d tangent(const Eigen::VectorXd& q, int body, const Eigen::Vector3d& point_in_body, int joint) const {
+  Eigen::Vector3d tangent(const Eigen::VectorXd& q, int body, const Eigen::Vector3d& point_in_body,
+                          int joint) const {
     position(q);
     const Eigen::Vector3d p = worldPoint(m_, d_.get(), body, point_in_body);
     std::vector<mjtNum> jacp(3 * m_->nv);
@@ -270,7 +291,8 @@ class MjDynamics : public model::Dynamics {
     if (col.norm() < 1e-9) throw std::runtime_error("the push acts on the joint's axis");
     return col.normalized();
   }
-  static Eigen::Vector3d worldPoint(const mjModel*, const mjData* d, int body, const Eigen::Vector3d& pb) {
+  static Eigen::Vector3d worldPoint(const mjModel*, const mjData* d, int body,
+                                    const Eigen::Vector3d& pb) {
     const Eigen::Map<const Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>> R(d->xmat + 9 * body);
     return Eigen::Map<const Eigen::Vector3d>(d->xpos + 3 * body) + R * pb;
   }
@@ -312,7 +334,8 @@ class MjDynamics : public model::Dynamics {
 // ------------------------------------------------------------------------------------------
 
 // The scenario's controller with the URDF's limits (as simulation/closed_loop.cpp configures it).
-controller::ControllerConfig controllerConfig(const simulation::Scenario& sc, const model::Chain& chain) {
+controller::ControllerConfig controllerConfig(const simulation::Scenario& sc,
+                                              const model::Chain& chain) {
   controller::ControllerConfig c = sc.controller;
   const int n = chain.dof();
   c.effort_limit.resize(n);
@@ -363,16 +386,20 @@ void passiveForces(const mjModel* m, mjData* d) {
     const double q = d->qpos[c->arm->qadr[i]], qd = d->qvel[c->arm->dadr[i]];
     double tau = 0.0;
     if (c->sc->joint_stops) {
-      const double x = q > joint.limits.upper ? q - joint.limits.upper : q < joint.limits.lower ? q - joint.limits.lower : 0.0;
+      const double x = q > joint.limits.upper   ? q - joint.limits.upper
+                       : q < joint.limits.lower ? q - joint.limits.lower
+                                                : 0.0;
       if (x != 0.0) {
         const double t = -c->stops.stiffness * x - c->stops.damping * qd;
         tau += x > 0.0 ? std::min(t, 0.0) : std::max(t, 0.0);
       }
     }
-    if (c->sc->joint_friction) tau -= joint.dynamics.damping * qd + joint.dynamics.friction * std::tanh(qd / 0.01);
+    if (c->sc->joint_friction)
+      tau -= joint.dynamics.damping * qd + joint.dynamics.friction * std::tanh(qd / 0.01);
     d->qfrc_passive[c->arm->dadr[i]] += tau;
   }
-  const double t = std::clamp(d->time, c->substep_start, std::nextafter(c->substep_end, c->substep_start));
+  const double t =
+      std::clamp(d->time, c->substep_start, std::nextafter(c->substep_end, c->substep_start));
   const mjtNum zero[3] = {0, 0, 0};
   for (const Push& p : c->pushes) {
     const double magnitude = p.spec->magnitudeAt(t);
@@ -392,9 +419,11 @@ struct MjRun {
   bool failed = false;
 };
 
-MjRun runOnMujoco(const simulation::Scenario& sc, const model::Chain& chain, MjArm& arm, int substeps) {
+MjRun runOnMujoco(const simulation::Scenario& sc, const model::Chain& chain, MjArm& arm,
+                  int substeps) {
   if (sc.mass_scale != 1.0 || sc.controller.rate_hz <= 0.0)
-    throw std::runtime_error(sc.name + ": the MuJoCo peer runs sampled scenarios with mass_scale 1");
+    throw std::runtime_error(sc.name +
+                             ": the MuJoCo peer runs sampled scenarios with mass_scale 1");
   const auto start = std::chrono::steady_clock::now();
   mjModel* m = arm.m.get();
   const double dt = sc.outputPeriod(), h = dt / substeps;
@@ -481,7 +510,9 @@ MjRun runOnMujoco(const simulation::Scenario& sc, const model::Chain& chain, MjA
 
 struct ArmFixture {
   ArmFixture()
-      : chain(model::loadUrdfChain(bundledFile(kBundledUrdf), {})), robot(chain), arm(loadArm(bundledFile(kBundledUrdf), chain)) {
+      : chain(model::loadUrdfChain(bundledFile(kBundledUrdf), {})),
+        robot(chain),
+        arm(loadArm(bundledFile(kBundledUrdf), chain)) {
     std::mt19937 rng(1);  // bench/model_bench.cpp's states
     for (int s = 0; s < kStates; ++s) {
       Eigen::VectorXd q(7), qd(7), tau(7);
@@ -516,10 +547,12 @@ struct ArmFixture {
       for (int i = 0; i < 7; ++i) qdd_mj[i] = d->qacc[arm.dadr[i]];
       err_qdd = std::max(err_qdd, (qdd_mj - qdd).norm() / qdd.norm());
     }
-    std::fprintf(stderr, "MuJoCo's TALOS arm (%d hinges, %d bodies) against ecpd's at %d random states, "
+    std::fprintf(stderr,
+                 "MuJoCo's TALOS arm (%d hinges, %d bodies) against ecpd's at %d random states, "
                  "largest relative difference: M %.2e, G %.2e, T %.2e, qdd %.2e\n",
                  arm.m->njnt, arm.m->nbody, kStates, err_M, err_G, err_T, err_qdd);
-    for (const auto& c : arm.changes) std::fprintf(stderr, "  URDF copy for MuJoCo: %s\n", c.c_str());
+    for (const auto& c : arm.changes)
+      std::fprintf(stderr, "  URDF copy for MuJoCo: %s\n", c.c_str());
     if (err_M > 1e-9 || err_G > 1e-9 || err_T > 1e-9 || err_qdd > 1e-9) {
       std::fprintf(stderr, "MuJoCo's arm is not ecpd's: stopping\n");
       std::exit(1);
@@ -576,8 +609,10 @@ BENCHMARK(BM_EcpdForwardDynamics);
 // One scenario of the comparison: the file read once by ecpd's loader for both sides.
 struct ScenarioFixture {
   ScenarioFixture(const std::string& file, std::vector<std::string> overrides_)
-      : overrides(std::move(overrides_)), sc(simulation::loadScenario(bundledFile(file), overrides)),
-        chain(simulation::modelChain(sc)), arm(loadArm(sc.urdf, chain)) {}
+      : overrides(std::move(overrides_)),
+        sc(simulation::loadScenario(bundledFile(file), overrides)),
+        chain(simulation::modelChain(sc)),
+        arm(loadArm(sc.urdf, chain)) {}
 
   // The scenario with more --set overrides (the fixture's own first).
   simulation::Scenario with(const std::vector<std::string>& more) const {
@@ -616,11 +651,13 @@ struct ScenarioFixture {
 double maxError(const std::vector<Eigen::VectorXd>& a, const std::vector<Eigen::VectorXd>& b) {
   if (a.size() != b.size()) return std::numeric_limits<double>::infinity();
   double worst = 0.0;
-  for (std::size_t i = 0; i < a.size(); ++i) worst = std::max(worst, (a[i] - b[i]).cwiseAbs().maxCoeff());
+  for (std::size_t i = 0; i < a.size(); ++i)
+    worst = std::max(worst, (a[i] - b[i]).cwiseAbs().maxCoeff());
   return worst;
 }
 
-void accuracy(benchmark::State& st, ScenarioFixture& f, const std::vector<Eigen::VectorXd>& q, double peak) {
+void accuracy(benchmark::State& st, ScenarioFixture& f, const std::vector<Eigen::VectorXd>& q,
+              double peak) {
   st.counters["max_err_rad"] = maxError(q, f.ecpdReference());
   st.counters["max_err_vs_mj64_rad"] = maxError(q, f.mujocoReference());
   st.counters["peak_energy_J"] = peak;
@@ -645,7 +682,8 @@ void ecpdLoop(benchmark::State& st, ScenarioFixture& f, const std::vector<std::s
   for (const auto& row : run.trace) q.push_back(row.q);
   st.SetLabel(integrators::toString(sc.method));
   st.counters["wall_s"] = run.summary.wall_s;
-  st.counters["rhs_per_tick"] = static_cast<double>(run.summary.integrator.rhs_evaluations) / static_cast<double>(sc.ticks());
+  st.counters["rhs_per_tick"] =
+      static_cast<double>(run.summary.integrator.rhs_evaluations) / static_cast<double>(sc.ticks());
   st.counters["failed"] = run.summary.failure.empty() ? 0 : 1;
   st.counters["peak_stop_energy_J"] = run.summary.peak_stop_energy_J;
   accuracy(st, f, q, run.summary.peak_energy_J);
@@ -678,17 +716,23 @@ void registerClosedLoops() {
     auto fixture = std::make_shared<ScenarioFixture>(c.file, c.overrides);
     const std::string name = "ClosedLoop/" + fixture->sc.name + c.suffix + "/";
     auto reg = [&](const std::string& what, auto fn) {
-      benchmark::RegisterBenchmark((name + what).c_str(), fn)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+      benchmark::RegisterBenchmark((name + what).c_str(), fn)
+          ->Iterations(1)
+          ->Unit(benchmark::kMillisecond)
+          ->UseRealTime();
     };
     reg("references", [fixture](benchmark::State& st) { references(st, *fixture); });
     reg("mujoco-rk4x4", [fixture](benchmark::State& st) { mujocoLoop(st, *fixture, 4); });
     // MuJoCo's cost for a smaller error: RK4's fourth order (16× fewer radians for 4× the work)
     reg("mujoco-rk4x16", [fixture](benchmark::State& st) { mujocoLoop(st, *fixture, 16); });
     reg("ecpd-as-written", [fixture](benchmark::State& st) { ecpdLoop(st, *fixture, {}); });
-    reg("ecpd-arkode-erk", [fixture](benchmark::State& st) { ecpdLoop(st, *fixture, {"integrator.method=arkode-erk"}); });
+    reg("ecpd-arkode-erk", [fixture](benchmark::State& st) {
+      ecpdLoop(st, *fixture, {"integrator.method=arkode-erk"});
+    });
     // one decade tighter than the bundled scenarios' rtol 1e-8 / atol 1e-10
     reg("ecpd-arkode-erk-rtol1e-9", [fixture](benchmark::State& st) {
-      ecpdLoop(st, *fixture, {"integrator.method=arkode-erk", "integrator.rtol=1e-9", "integrator.atol=1e-11"});
+      ecpdLoop(st, *fixture,
+               {"integrator.method=arkode-erk", "integrator.rtol=1e-9", "integrator.atol=1e-11"});
     });
   }
 }

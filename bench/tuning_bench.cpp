@@ -21,13 +21,15 @@ namespace {
 using namespace ecpd;
 
 const tuning::TuningSpec& spec() {
-  static const tuning::TuningSpec s = tuning::loadTuningSpec(bundledFile("scenarios/tune-thesis.yaml"));
+  static const tuning::TuningSpec s =
+      tuning::loadTuningSpec(bundledFile("scenarios/tune-thesis.yaml"));
   return s;
 }
 
 double smoothPeak(const std::vector<double>& x) {
   const auto sc = tuning::withParameters(spec().training[0], spec(), x);
-  return tuning::measuresOf(sc, simulation::runScenario(sc, {}, false), spec().smooth_max_sharpness)[tuning::kSmoothPeakEnergy];
+  return tuning::measuresOf(sc, simulation::runScenario(sc, {}, false),
+                            spec().smooth_max_sharpness)[tuning::kSmoothPeakEnergy];
 }
 
 void stepStudy() {
@@ -68,7 +70,8 @@ void GradientBatch(benchmark::State& st) {
     std::atomic<std::size_t> next{0};
     auto work = [&] {
       for (std::size_t j = next++; j < jobs.size(); j = next++) {
-        const auto sc = tuning::withParameters(spec().training[jobs[j].second], spec(), jobs[j].first);
+        const auto sc =
+            tuning::withParameters(spec().training[jobs[j].second], spec(), jobs[j].first);
         benchmark::DoNotOptimize(simulation::runScenario(sc, {}, false));
       }
     };
@@ -79,7 +82,12 @@ void GradientBatch(benchmark::State& st) {
   }
   st.counters["simulations"] = static_cast<double>(jobs.size());
 }
-BENCHMARK(GradientBatch)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(2)->UseRealTime();
+BENCHMARK(GradientBatch)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(2)
+    ->UseRealTime();
 
 }  // namespace
 

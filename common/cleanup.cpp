@@ -80,7 +80,8 @@ void removeStaleTemporaries(const std::string& folder, const std::string& prefix
     const std::string digits = name.substr(prefix.size(), dot - prefix.size());
     if (digits.find_first_not_of("0123456789") != std::string::npos || digits.size() > 9) continue;
     const pid_t pid = static_cast<pid_t>(std::stol(digits));
-    if (pid == ::getpid() || ::kill(pid, 0) == 0 || errno != ESRCH) continue;  // alive, or not ours to judge
+    if (pid == ::getpid() || ::kill(pid, 0) == 0 || errno != ESRCH)
+      continue;  // alive, or not ours to judge
     std::error_code rm;
     fs::remove_all(it->path(), rm);
   }

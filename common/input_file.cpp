@@ -45,8 +45,9 @@ std::string readInputFile(const std::string& path, const std::string& what, std:
                                  : S_ISSOCK(st.st_mode) ? "socket"
                                                         : "special file"));
   if (static_cast<std::size_t>(st.st_size) > limit)
-    throw InputError(fmt::format("{}: the {} is {}, larger than the limit of {}", printableForMessage(path),
-                                 what, megabytes(st.st_size), megabytes(limit)));
+    throw InputError(fmt::format("{}: the {} is {}, larger than the limit of {}",
+                                 printableForMessage(path), what, megabytes(st.st_size),
+                                 megabytes(limit)));
   std::string text;
   text.reserve(static_cast<std::size_t>(st.st_size));
   char buffer[1 << 16];
@@ -60,8 +61,8 @@ std::string readInputFile(const std::string& path, const std::string& what, std:
     if (got == 0) break;
     text.append(buffer, static_cast<std::size_t>(got));
     if (text.size() > limit)  // it grew while we read it
-      throw InputError(fmt::format("{}: the {} is larger than the limit of {}", printableForMessage(path),
-                                   what, megabytes(limit)));
+      throw InputError(fmt::format("{}: the {} is larger than the limit of {}",
+                                   printableForMessage(path), what, megabytes(limit)));
   }
   return text;
 }
@@ -91,8 +92,8 @@ bool isValidUtf8(const std::string& text) {
       code = (code << 6) | (s[i + k] & 0x3F);
     }
     // Overlong forms, surrogates and code points beyond U+10FFFF are not UTF-8.
-    if ((extra == 1 && code < 0x80) || (extra == 2 && code < 0x800) || (extra == 3 && code < 0x10000) ||
-        (code >= 0xD800 && code <= 0xDFFF) || code > 0x10FFFF)
+    if ((extra == 1 && code < 0x80) || (extra == 2 && code < 0x800) ||
+        (extra == 3 && code < 0x10000) || (code >= 0xD800 && code <= 0xDFFF) || code > 0x10FFFF)
       return false;
     i += extra + 1;
   }
@@ -107,15 +108,21 @@ std::string printableForMessage(const std::string& text, std::size_t max_chars) 
       break;
     }
     const unsigned char c = static_cast<unsigned char>(text[i]);
-    if (c == '\n') out += "\\n";
-    else if (c == '\r') out += "\\r";
-    else if (c == '\t') out += "\\t";
-    else if (c < 0x20 || c == 0x7f) out += fmt::format("\\x{:02x}", c);
-    else out += static_cast<char>(c);
+    if (c == '\n')
+      out += "\\n";
+    else if (c == '\r')
+      out += "\\r";
+    else if (c == '\t')
+      out += "\\t";
+    else if (c < 0x20 || c == 0x7f)
+      out += fmt::format("\\x{:02x}", c);
+    else
+      out += static_cast<char>(c);
   }
   return isValidUtf8(out) ? out : [&] {
     std::string ascii;  // a message must itself be valid text
-    for (char c : out) ascii += static_cast<unsigned char>(c) < 0x80 ? std::string(1, c) : std::string("?");
+    for (char c : out)
+      ascii += static_cast<unsigned char>(c) < 0x80 ? std::string(1, c) : std::string("?");
     return ascii;
   }();
 }

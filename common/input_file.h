@@ -8,10 +8,13 @@
 namespace ecpd {
 
 // The limits, written once (README, "Limits").
-inline constexpr std::size_t kMaxYamlBytes = 4u << 20;   // a scenario, campaign, tuning or falsification file
+inline constexpr std::size_t kMaxYamlBytes =
+    4u << 20;  // a scenario, campaign, tuning or falsification file
 inline constexpr std::size_t kMaxUrdfBytes = 16u << 20;  // a URDF or SRDF
-inline constexpr std::size_t kMaxJsonBytes = 64u << 20;  // verification.json, summary.json, tuning.json
-inline constexpr std::size_t kMaxCsvBytes = 1u << 30;    // trace.csv, budget.csv read back by ecpd report
+inline constexpr std::size_t kMaxJsonBytes = 64u
+                                             << 20;  // verification.json, summary.json, tuning.json
+inline constexpr std::size_t kMaxCsvBytes =
+    1u << 30;  // trace.csv, budget.csv read back by ecpd report
 
 // Reads `path` whole. `what` names the kind of file for messages ("scenario file"); `limit` is
 // its size limit in bytes.

@@ -49,12 +49,12 @@ std::size_t Progress::done() const {
 
 void Progress::print(const std::string& item) {
   if (quiet_) return;
-  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  const double elapsed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   const double left = elapsed / static_cast<double>(done_) * static_cast<double>(total_ - done_);
   // Names come from other people's files: no escape sequence reaches the terminal.
-  const std::string line = fmt::format("[{}] {}/{} {} — {} elapsed{}", printableForMessage(what_), done_, total_,
-                                       printableForMessage(item),
-                                       duration(elapsed),
+  const std::string line = fmt::format("[{}] {}/{} {} — {} elapsed{}", printableForMessage(what_),
+                                       done_, total_, printableForMessage(item), duration(elapsed),
                                        done_ < total_ ? ", about " + duration(left) + " left" : "");
   if (live_)
     std::fprintf(out_, "\r\033[K%s", line.c_str());  // rewrite the one line in place

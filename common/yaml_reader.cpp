@@ -7,9 +7,11 @@
 namespace ecpd {
 namespace {
 
-[[noreturn]] void failAt(const std::string& source, const YAML::Mark& mark, const std::string& what) {
+[[noreturn]] void failAt(const std::string& source, const YAML::Mark& mark,
+                         const std::string& what) {
   if (mark.line >= 0)
-    throw InputError(fmt::format("{}: line {}: {}", printableForMessage(source), mark.line + 1, what));
+    throw InputError(
+        fmt::format("{}: line {}: {}", printableForMessage(source), mark.line + 1, what));
   throw InputError(fmt::format("{}: {}", printableForMessage(source), what));
 }
 
@@ -23,7 +25,8 @@ void checkTree(const YAML::Node& root, const std::string& source) {
     stack.pop_back();
     if (++visited > kMaxYamlNodes)
       failAt(source, YAML::Mark::null_mark(),
-             fmt::format("more than {} YAML nodes (aliases expanded); expected a smaller file", kMaxYamlNodes));
+             fmt::format("more than {} YAML nodes (aliases expanded); expected a smaller file",
+                         kMaxYamlNodes));
     if (depth > kMaxYamlDepth)
       failAt(source, node.Mark(), fmt::format("nested more than {} levels deep", kMaxYamlDepth));
     if (node.IsMap()) {
@@ -52,7 +55,9 @@ YAML::Node loadYaml(const std::string& text, const std::string& source) {
   try {
     root = YAML::Load(text);
   } catch (const YAML::DeepRecursion& e) {
-    failAt(source, e.mark, fmt::format("nested too deep for the YAML parser; expected at most {} levels", kMaxYamlDepth));
+    failAt(source, e.mark,
+           fmt::format("nested too deep for the YAML parser; expected at most {} levels",
+                       kMaxYamlDepth));
   } catch (const YAML::Exception& e) {
     failAt(source, e.mark, "not valid YAML: " + printableForMessage(e.msg, 200));
   }

@@ -19,7 +19,7 @@
 
 namespace ecpd {
 
-inline constexpr int kMaxYamlDepth = 64;              // nested mappings and lists
+inline constexpr int kMaxYamlDepth = 64;               // nested mappings and lists
 inline constexpr std::size_t kMaxYamlNodes = 1000000;  // nodes after aliases are expanded
 
 // Parses `text` (from `source`, for messages) and checks the whole tree: every mapping key a
@@ -34,8 +34,8 @@ class Reader {
   explicit Reader(std::string source) : source_(std::move(source)) {}
 
   [[noreturn]] void fail(const std::string& field, const std::string& what) const {
-    throw InputError(fmt::format("{}: {}: {}", printableForMessage(source_), printableForMessage(field, 120),
-                                 printableForMessage(what, 400)));
+    throw InputError(fmt::format("{}: {}: {}", printableForMessage(source_),
+                                 printableForMessage(field, 120), printableForMessage(what, 400)));
   }
 
   // A field that must be present.
@@ -54,7 +54,8 @@ class Reader {
       if (!allowed.count(key)) {
         std::string keys;
         for (const auto& k : allowed) keys += (keys.empty() ? "" : ", ") + k;
-        fail(field.empty() ? key : field + "." + key, "unknown key (expected one of: " + keys + ")");
+        fail(field.empty() ? key : field + "." + key,
+             "unknown key (expected one of: " + keys + ")");
       }
     }
   }
@@ -95,7 +96,8 @@ class Reader {
   }
 
   // A whole number in [lo, hi] (a count, an iteration limit, a seed).
-  long long integer(const YAML::Node& node, const std::string& field, long long lo, long long hi) const {
+  long long integer(const YAML::Node& node, const std::string& field, long long lo,
+                    long long hi) const {
     const double v = number(node, field);
     if (v != std::floor(v) || v < static_cast<double>(lo) || v > static_cast<double>(hi))
       fail(field, fmt::format("{}, expected a whole number from {} to {}", node.Scalar(), lo, hi));

@@ -18,12 +18,12 @@ struct LawParameters {
   // β left out: the default below, but at most this fraction of a given L_lim (so β < L_lim).
   static constexpr double kDefaultBetaFractionOfLimit = 0.75;
 
-  Eigen::VectorXd kp0;       // K_po, nominal proportional gains, N·m/rad (eq. 3.6)
-  Eigen::VectorXd kd0;       // K_do, nominal derivative gains, N·m·s/rad (eq. 3.7)
-  Eigen::VectorXd kd_max;    // K_dmax, derivative gains at high kinetic energy (eq. 3.24)
-  double energy_limit = 0.8; // L_lim, J
-  double alpha = 10.0;       // α > 1, sharpness of the cut-off (eq. 3.8)
-  double beta = 0.6;         // β < L_lim, energy (J) near which the gains change (eq. 3.8)
+  Eigen::VectorXd kp0;        // K_po, nominal proportional gains, N·m/rad (eq. 3.6)
+  Eigen::VectorXd kd0;        // K_do, nominal derivative gains, N·m·s/rad (eq. 3.7)
+  Eigen::VectorXd kd_max;     // K_dmax, derivative gains at high kinetic energy (eq. 3.24)
+  double energy_limit = 0.8;  // L_lim, J
+  double alpha = 10.0;        // α > 1, sharpness of the cut-off (eq. 3.8)
+  double beta = 0.6;          // β < L_lim, energy (J) near which the gains change (eq. 3.8)
 };
 
 // r = 1 / (1 + (L/β)^α)                                  (eq. 3.8; r_T with T, eq. 3.23)
@@ -31,15 +31,15 @@ double dissipation(double energy, double alpha, double beta);
 
 // Every term of Appendix A.1 at one instant, for the trace and the tests.
 struct LawTerms {
-  double r = 1.0;         // eq. 3.8, from the total energy L
-  double r_T = 1.0;       // eq. 3.23, from the kinetic energy T
-  Eigen::VectorXd p1;     // r K_po + (1 − r) L_lim/n                          (eq. 3.11)
-  Eigen::VectorXd p2;     // 1 / (1 + (1 − r) q_e²)                           (eq. 3.12)
-  Eigen::VectorXd kpc;    // K_pc = p1 · p2                                     (eq. 3.9)
-  Eigen::VectorXd d1;     // r K_do                                            (eq. 3.17)
-  Eigen::VectorXd d2;     // 1 / (1 + (1 − r) q̇²), joint velocity q̇, not q̇_e (eq. 3.18)
-  Eigen::VectorXd d3;     // (1 − r_T) K_dmax                                  (eq. 3.24)
-  Eigen::VectorXd kdc;    // K_dc = d1 · d2 + d3                               (eq. 3.25)
+  double r = 1.0;       // eq. 3.8, from the total energy L
+  double r_T = 1.0;     // eq. 3.23, from the kinetic energy T
+  Eigen::VectorXd p1;   // r K_po + (1 − r) L_lim/n                          (eq. 3.11)
+  Eigen::VectorXd p2;   // 1 / (1 + (1 − r) q_e²)                           (eq. 3.12)
+  Eigen::VectorXd kpc;  // K_pc = p1 · p2                                     (eq. 3.9)
+  Eigen::VectorXd d1;   // r K_do                                            (eq. 3.17)
+  Eigen::VectorXd d2;   // 1 / (1 + (1 − r) q̇²), joint velocity q̇, not q̇_e (eq. 3.18)
+  Eigen::VectorXd d3;   // (1 − r_T) K_dmax                                  (eq. 3.24)
+  Eigen::VectorXd kdc;  // K_dc = d1 · d2 + d3                               (eq. 3.25)
 };
 
 // Appendix A.1 for total energy L (J), kinetic energy T (J), position error q_e = q − q_r
@@ -75,15 +75,16 @@ enum class Stability {
   // No enforcement: K'_pc = K_pc.
   None,
 };
-const char* toString(Stability stability);  // "thesis" | "ros" | "none", as the scenario file names it
+const char* toString(
+    Stability stability);  // "thesis" | "ros" | "none", as the scenario file names it
 
 struct StabilityInput {
-  Eigen::VectorXd kpc;    // K_pc from the law
-  Eigen::VectorXd kpp;    // K_pp, the gains applied over the previous tick
-  Eigen::VectorXd kdc;    // K_dc from the law
-  Eigen::VectorXd qe;     // q_e
-  Eigen::VectorXd qe_dot; // q̇_e as the variant defines it (see controller.h)
-  double dt = 0.0;        // controller period, s
+  Eigen::VectorXd kpc;     // K_pc from the law
+  Eigen::VectorXd kpp;     // K_pp, the gains applied over the previous tick
+  Eigen::VectorXd kdc;     // K_dc from the law
+  Eigen::VectorXd qe;      // q_e
+  Eigen::VectorXd qe_dot;  // q̇_e as the variant defines it (see controller.h)
+  double dt = 0.0;         // controller period, s
 };
 
 struct StabilityOutcome {

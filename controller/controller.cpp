@@ -13,8 +13,8 @@ Controller::Controller(ControllerConfig config, const model::Dynamics& dynamics)
   const int n = dynamics_.dof();
   const auto need = [n](const Eigen::VectorXd& v, const char* what) {
     if (v.size() != n)
-      throw InputError(fmt::format("controller.{}: {} value(s), expected {} (one per joint)",
-                                   what, v.size(), n));
+      throw InputError(fmt::format("controller.{}: {} value(s), expected {} (one per joint)", what,
+                                   v.size(), n));
   };
   need(config_.law.kp0, "kp0");
   need(config_.law.kd0, "kd0");
@@ -35,7 +35,8 @@ Eigen::VectorXd Controller::clampReference(const Eigen::VectorXd& q_ref) const {
   return q_ref.cwiseMax(config_.lower).cwiseMin(config_.upper);
 }
 
-Eigen::VectorXd wrappedError(const Eigen::VectorXd& q, const Eigen::VectorXd& q_ref, const std::vector<bool>& wraps) {
+Eigen::VectorXd wrappedError(const Eigen::VectorXd& q, const Eigen::VectorXd& q_ref,
+                             const std::vector<bool>& wraps) {
   Eigen::VectorXd qe = q - q_ref;
   for (std::size_t i = 0; i < wraps.size() && i < static_cast<std::size_t>(qe.size()); ++i)
     if (wraps[i]) qe[i] = std::remainder(qe[i], 2.0 * M_PI);
@@ -62,7 +63,7 @@ double Controller::consistentEnergy(double T, const Eigen::VectorXd& qe) const {
       config_.law.kp0.cwiseMax(Eigen::VectorXd::Constant(qe.size(), config_.law.energy_limit / n));
   double lo = T, hi = T + 0.5 * qe.dot(kp_bound.cwiseProduct(qe));
   double f_lo = f(lo), f_hi = f(hi);
-  if (f_lo <= 0.0) return lo;   // no potential energy at all (q_e = 0)
+  if (f_lo <= 0.0) return lo;  // no potential energy at all (q_e = 0)
   if (f_hi >= 0.0) return hi;
   int side = 0;
   for (int it = 0; it < 100 && hi - lo > 1e-14 * std::max(1.0, hi); ++it) {
@@ -92,7 +93,8 @@ void Controller::finish(ControlUpdate& u, const Eigen::VectorXd& qd,
   // steps), so q̇_e = q̇.
   u.tau_cmd = -u.kp.cwiseProduct(u.qe) - u.kd.cwiseProduct(qd) + G;
   u.tau = config_.torque_limits
-              ? Eigen::VectorXd(u.tau_cmd.cwiseMax(-config_.effort_limit).cwiseMin(config_.effort_limit))
+              ? Eigen::VectorXd(
+                    u.tau_cmd.cwiseMax(-config_.effort_limit).cwiseMin(config_.effort_limit))
               : u.tau_cmd;
 }
 

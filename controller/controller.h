@@ -17,7 +17,7 @@ enum class ControllerType {
 
 // The algebraic loop: U = ½ q_eᵀ K_p q_e depends on K_p, which depends on r(L = T + U).
 enum class EnergyFeedback {
-  Previous,    // L_ctrl = T + ½ q_eᵀ K_pp q_e with the previous tick's gains (the robot code)
+  Previous,  // L_ctrl = T + ½ q_eᵀ K_pp q_e with the previous tick's gains (the robot code)
   Consistent,  // L_ctrl solves L = T + ½ q_eᵀ K_pc(L) q_e (Illinois regula falsi; unique when kp0 ≥ L_lim/n)
 };
 
@@ -28,7 +28,7 @@ struct ControllerConfig {
   double eta = 1.0;              // Algorithm 1's step size, 0 < η ≤ 1
   double gain_rise_rate = 0.01;  // N·m/rad added per tick while b > 0 (Stability::Ros)
   EnergyFeedback energy_feedback = EnergyFeedback::Previous;
-  double rate_hz = 1000.0;       // > 0: sampled with zero-order hold; 0: continuous-time law
+  double rate_hz = 1000.0;  // > 0: sampled with zero-order hold; 0: continuous-time law
   // |τ_i| ≤ effort_limit_i (N·m) when enabled; +inf where the URDF has none.
   bool torque_limits = true;
   Eigen::VectorXd effort_limit;
@@ -40,18 +40,19 @@ struct ControllerConfig {
 
 // q − q_ref, with the joints where `wraps` is true (continuous joints) taken the short way round,
 // in [−π, π]; an empty `wraps` wraps none.
-Eigen::VectorXd wrappedError(const Eigen::VectorXd& q, const Eigen::VectorXd& q_ref, const std::vector<bool>& wraps);
+Eigen::VectorXd wrappedError(const Eigen::VectorXd& q, const Eigen::VectorXd& q_ref,
+                             const std::vector<bool>& wraps);
 
 // Everything one update decided, for the torque and for the trace.
 struct ControlUpdate {
-  Eigen::VectorXd tau;      // applied: after the effort limits
-  Eigen::VectorXd tau_cmd;  // commanded: −K_p q_e − K_d q̇ + G(q)
-  Eigen::VectorXd kp, kd;   // the gains applied until the next update
-  Eigen::VectorXd q_ref;    // the reference after clamping
-  Eigen::VectorXd qe;       // q − q_ref
+  Eigen::VectorXd tau;         // applied: after the effort limits
+  Eigen::VectorXd tau_cmd;     // commanded: −K_p q_e − K_d q̇ + G(q)
+  Eigen::VectorXd kp, kd;      // the gains applied until the next update
+  Eigen::VectorXd q_ref;       // the reference after clamping
+  Eigen::VectorXd qe;          // q − q_ref
   double T = 0, U = 0, L = 0;  // J: U with the applied K_p; L = T + U
-  double L_ctrl = 0;        // J: the energy the law computed r from
-  double r = 1, r_T = 1;    // eqs. 3.8, 3.23 (1 for the PD baseline)
+  double L_ctrl = 0;           // J: the energy the law computed r from
+  double r = 1, r_T = 1;       // eqs. 3.8, 3.23 (1 for the PD baseline)
   double a = 0, b = 0, s = 0;  // eqs. 4.14–4.16 (0 for the PD baseline)
   bool enforcement_modified = false;
 };

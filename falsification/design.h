@@ -17,8 +17,8 @@ namespace ecpd::falsification {
 //            strata in a seeded random order, the point uniform within its stratum;
 //  uniform — independent uniform points.
 // Throws InputError for an unknown design, or more dimensions than the Sobol table holds.
-std::vector<std::vector<double>> designPoints(const std::string& design, std::size_t runs, std::size_t d,
-                                              std::uint64_t seed);
+std::vector<std::vector<double>> designPoints(const std::string& design, std::size_t runs,
+                                              std::size_t d, std::uint64_t seed);
 
 // The exact one-sided Clopper–Pearson upper bound at `confidence` on a binomial probability after
 // `violations` of `runs` trials: the p at which P(X <= violations | p) = 1 − confidence, i.e. the

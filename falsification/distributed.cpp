@@ -15,7 +15,8 @@ namespace ecpd::falsification {
 
 Distributed::Distributed() {
 #ifdef ECPD_HAVE_MPI
-  const bool launched = std::getenv("OMPI_COMM_WORLD_SIZE") || std::getenv("PMIX_RANK") || std::getenv("PMI_SIZE");
+  const bool launched =
+      std::getenv("OMPI_COMM_WORLD_SIZE") || std::getenv("PMIX_RANK") || std::getenv("PMI_SIZE");
   if (!launched) return;
   int already = 0;
   PMPI_Initialized(&already);

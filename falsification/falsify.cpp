@@ -10,11 +10,11 @@
 #include <thread>
 
 #include "common/errors.h"
-#include "verification/properties.h"
 #include "common/parallel.h"
 #include "common/progress.h"
 #include "falsification/design.h"
 #include "simulation/closed_loop.h"
+#include "verification/properties.h"
 
 namespace ecpd::falsification {
 namespace {
@@ -70,8 +70,10 @@ double objective(unsigned n, const double* x, double* /*grad*/, void* data) {
   if (const auto it = c.cache->find(id); it != c.cache->end()) {
     rec = it->second;
     if (rec.u != c.u)
-      throw NumericalError(fmt::format("runs.sqlite: search run {} was drawn at another point than this search "
-                                       "reaches now; run without --resume", id));
+      throw NumericalError(
+          fmt::format("runs.sqlite: search run {} was drawn at another point than this search "
+                      "reaches now; run without --resume",
+                      id));
   } else if (c.u == c.start_record->u) {  // NLopt's first point is the start: its run is known
     rec = *c.start_record;
     rec.id = id;
@@ -80,7 +82,9 @@ double objective(unsigned n, const double* x, double* /*grad*/, void* data) {
   } else {
     rec = evaluateMember(*c.spec, c.u, id, "search");
     c.store->insert(rec, memberAt(*c.spec, rec.u));
-    c.progress->finished(fmt::format("search run {}: {}", id, rec.status == "ok" ? fmt::format("rho {:.4f} J", rec.robustness) : "failed"));
+    c.progress->finished(
+        fmt::format("search run {}: {}", id,
+                    rec.status == "ok" ? fmt::format("rho {:.4f} J", rec.robustness) : "failed"));
   }
   if (rec.status != "ok") return kFailedPenalty;
   if (rec.robustness < s.best_robustness) {
@@ -92,10 +96,12 @@ double objective(unsigned n, const double* x, double* /*grad*/, void* data) {
 
 }  // namespace
 
-double robustness(const FalsifySpec& spec, const simulation::Scenario& scenario, const simulation::RunResult& run) {
+double robustness(const FalsifySpec& spec, const simulation::Scenario& scenario,
+                  const simulation::RunResult& run) {
   double rho = INFINITY;
   for (const auto& r : spec.requirements)
-    if (r == "energy") rho = std::min(rho, scenario.controller.law.energy_limit - run.summary.peak_energy_J);
+    if (r == "energy")
+      rho = std::min(rho, scenario.controller.law.energy_limit - run.summary.peak_energy_J);
     else if (r == "contact_energy")  // 1 − the largest ½ μ v² / L_max over ticks and contacts
       rho = std::min(rho, 1.0 - verification::contactEnergy(scenario, run).value);
   return rho;
@@ -103,13 +109,17 @@ double robustness(const FalsifySpec& spec, const simulation::Scenario& scenario,
 
 std::string safeName(const FalsifySpec& spec) {
   std::string name;
-  for (char c : spec.name.substr(0, 64)) name += std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' ? c : '_';
+  for (char c : spec.name.substr(0, 64))
+    name += std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' ? c : '_';
   return name.empty() ? "falsify" : name;
 }
 
-std::string runName(const FalsifySpec& spec, std::size_t id) { return fmt::format("{}-run-{:04d}", safeName(spec), id); }
+std::string runName(const FalsifySpec& spec, std::size_t id) {
+  return fmt::format("{}-run-{:04d}", safeName(spec), id);
+}
 
-RunRecord evaluateMember(const FalsifySpec& spec, const std::vector<double>& u, std::size_t id, const std::string& phase) {
+RunRecord evaluateMember(const FalsifySpec& spec, const std::vector<double>& u, std::size_t id,
+                         const std::string& phase) {
   RunRecord rec;
   rec.id = id;
   rec.phase = phase;
@@ -134,11 +144,13 @@ RunRecord evaluateMember(const FalsifySpec& spec, const std::vector<double>& u, 
   return rec;
 }
 
-FalsifyOutcome runFalsification(const FalsifySpec& spec, const FalsifyOptions& options, const Distributed& world) {
+FalsifyOutcome runFalsification(const FalsifySpec& spec, const FalsifyOptions& options,
+                                const Distributed& world) {
   const auto t0 = std::chrono::steady_clock::now();
   FalsifyOutcome out;
   out.ranks = static_cast<std::size_t>(world.size());
-  out.threads = options.threads ? options.threads : std::max(1u, std::thread::hardware_concurrency());
+  out.threads =
+      options.threads ? options.threads : std::max(1u, std::thread::hardware_concurrency());
   const std::string db = options.out + "/runs.sqlite";
   const std::size_t rank = static_cast<std::size_t>(world.rank()), ranks = out.ranks;
 
@@ -158,17 +170,21 @@ FalsifyOutcome runFalsification(const FalsifySpec& spec, const FalsifyOptions& o
   std::vector<std::size_t> todo;
   for (std::size_t i = rank; i < spec.runs; i += ranks)
     if (!before.count(i)) todo.push_back(i);
-  Progress progress("falsify " + spec.name, todo.size() + (spec.evaluations + ranks - 1) / ranks, options.quiet || rank != 0);
+  Progress progress("falsify " + spec.name, todo.size() + (spec.evaluations + ranks - 1) / ranks,
+                    options.quiet || rank != 0);
   together(world, [&] {
     parallelFor(todo.size(), options.threads, [&](std::size_t k) {
       const RunRecord rec = evaluateMember(spec, points[todo[k]], todo[k], "sampling");
       store->insert(rec, memberAt(spec, rec.u));
-      progress.finished(fmt::format("run {}: {}", rec.id, rec.status == "ok" ? fmt::format("rho {:.4f} J", rec.robustness) : "failed: " + rec.failure));
+      progress.finished(fmt::format("run {}: {}", rec.id,
+                                    rec.status == "ok" ? fmt::format("rho {:.4f} J", rec.robustness)
+                                                       : "failed: " + rec.failure));
     });
   });
   std::map<std::size_t, RunRecord> rows = store->finished();
   for (std::size_t i = 0; i < spec.runs; ++i) {
-    if (!rows.count(i)) throw NumericalError(fmt::format("{}: sampled run {} is missing after the sampling", db, i));
+    if (!rows.count(i))
+      throw NumericalError(fmt::format("{}: sampled run {} is missing after the sampling", db, i));
     out.samples.push_back(rows.at(i));
   }
 
@@ -180,8 +196,11 @@ FalsifyOutcome runFalsification(const FalsifySpec& spec, const FalsifyOptions& o
   std::vector<const RunRecord*> ok;
   for (const auto& r : out.samples)
     if (r.status == "ok") ok.push_back(&r);
-  std::sort(ok.begin(), ok.end(), [](const RunRecord* a, const RunRecord* b) { return better(*a, *b); });
-  const std::size_t n_starts = free.empty() || spec.evaluations == 0 ? 0 : std::min({spec.starts, ok.size(), spec.evaluations});
+  std::sort(ok.begin(), ok.end(),
+            [](const RunRecord* a, const RunRecord* b) { return better(*a, *b); });
+  const std::size_t n_starts = free.empty() || spec.evaluations == 0
+                                   ? 0
+                                   : std::min({spec.starts, ok.size(), spec.evaluations});
   std::size_t next_id = spec.runs;
   for (std::size_t s = 0; s < n_starts; ++s) {
     SearchStart st;
@@ -199,7 +218,8 @@ FalsifyOutcome runFalsification(const FalsifySpec& spec, const FalsifyOptions& o
   together(world, [&] {
     parallelFor(mine.size(), options.threads, [&](std::size_t k) {
       SearchStart& st = out.starts[mine[k]];
-      StartContext ctx{&spec, &before, store.get(), &progress, rows.at(st.from_id).u, free, &st, &rows.at(st.from_id)};
+      StartContext ctx{&spec, &before, store.get(),         &progress, rows.at(st.from_id).u,
+                       free,  &st,     &rows.at(st.from_id)};
       nlopt::opt opt(algorithmOf(spec.algorithm), static_cast<unsigned>(free.size()));
       opt.set_lower_bounds(std::vector<double>(free.size(), 0.0));
       opt.set_upper_bounds(std::vector<double>(free.size(), 1.0));
@@ -209,7 +229,8 @@ FalsifyOutcome runFalsification(const FalsifySpec& spec, const FalsifyOptions& o
       std::vector<double> x(free.size()), step(free.size());
       for (std::size_t j = 0; j < free.size(); ++j) {
         x[j] = ctx.u[free[j]];
-        step[j] = std::max(0.05, std::min(0.25, std::min(x[j], 1.0 - x[j])));  // a quarter of the range at most
+        step[j] = std::max(
+            0.05, std::min(0.25, std::min(x[j], 1.0 - x[j])));  // a quarter of the range at most
       }
       opt.set_initial_step(step);
       double f = 0.0;
@@ -241,11 +262,14 @@ FalsifyOutcome runFalsification(const FalsifySpec& spec, const FalsifyOptions& o
 
   // --- the statement ---
   for (const auto& r : out.samples) {
-    if (r.status != "ok") ++out.failed;
-    else if (r.robustness < 0.0) ++out.violations;
+    if (r.status != "ok")
+      ++out.failed;
+    else if (r.robustness < 0.0)
+      ++out.violations;
   }
   const std::size_t valid = spec.runs - out.failed;
-  if (valid > 0) out.violation_probability_upper = clopperPearsonUpper(out.violations, valid, spec.confidence);
+  if (valid > 0)
+    out.violation_probability_upper = clopperPearsonUpper(out.violations, valid, spec.confidence);
   for (const auto& group : {&out.samples, &out.search})
     for (const auto& r : *group)
       if (r.status == "ok" && (!out.worst || better(r, *out.worst))) out.worst = r;

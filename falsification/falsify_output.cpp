@@ -34,7 +34,9 @@ json parametersJson(const FalsifySpec& spec, const std::vector<double>& u) {
   return p;
 }
 
-std::string counterexampleFile(std::size_t id) { return fmt::format("counterexamples/{:04d}.yaml", id); }
+std::string counterexampleFile(std::size_t id) {
+  return fmt::format("counterexamples/{:04d}.yaml", id);
+}
 
 std::vector<double> okRobustness(const FalsifyOutcome& o) {
   std::vector<double> rho;
@@ -62,10 +64,12 @@ Histogram histogram(const std::vector<double>& sorted, std::size_t bins = 20) {
     lo -= 0.5e-3;
     hi += 0.5e-3;
   }
-  for (std::size_t b = 0; b <= bins; ++b) h.edges.push_back(lo + (hi - lo) * static_cast<double>(b) / static_cast<double>(bins));
+  for (std::size_t b = 0; b <= bins; ++b)
+    h.edges.push_back(lo + (hi - lo) * static_cast<double>(b) / static_cast<double>(bins));
   h.counts.assign(bins, 0);
   for (double v : sorted)
-    ++h.counts[std::min(bins - 1, static_cast<std::size_t>((v - lo) / (hi - lo) * static_cast<double>(bins)))];
+    ++h.counts[std::min(
+        bins - 1, static_cast<std::size_t>((v - lo) / (hi - lo) * static_cast<double>(bins)))];
   return h;
 }
 
@@ -75,7 +79,8 @@ std::string describeMember(const FalsifySpec& spec, const std::vector<double>& u
   for (std::size_t i = 0; i < spec.dims.size(); ++i) {
     const Dimension& d = spec.dims[i];
     if (!d.drawn()) continue;
-    text += (text.empty() ? "" : ", ") + d.name + " = " + valueText(d, m.values[i]) + (d.unit.empty() ? "" : " " + d.unit);
+    text += (text.empty() ? "" : ", ") + d.name + " = " + valueText(d, m.values[i]) +
+            (d.unit.empty() ? "" : " " + d.unit);
   }
   return text.empty() ? "the base scenario" : text;
 }
@@ -94,15 +99,17 @@ std::string figureJoint(const simulation::Scenario& sc, const simulation::RunRes
   return run.joints.at(static_cast<std::size_t>(best));
 }
 
-std::vector<reports::Panel> worstPanels(const simulation::Scenario& sc, const simulation::RunResult& run) {
+std::vector<reports::Panel> worstPanels(const simulation::Scenario& sc,
+                                        const simulation::RunResult& run) {
   const std::size_t n = run.trace.size(), stride = std::max<std::size_t>(1, n / 800);
   const std::string joint = figureJoint(sc, run);
   const auto at = std::find(run.joints.begin(), run.joints.end(), joint);
   const Eigen::Index j = at - run.joints.begin();
   std::vector<double> t;
   auto series = [](const char* title) { return reports::Series{title, {}, "lines"}; };
-  reports::Series T = series("T (kinetic)"), U = series("U (controller potential)"), L = series("L = T + U"),
-                  lim = series("L_lim"), q = series("q"), qref = series("q_ref"), kp = series("K_p"), kd = series("K_d"),
+  reports::Series T = series("T (kinetic)"), U = series("U (controller potential)"),
+                  L = series("L = T + U"), lim = series("L_lim"), q = series("q"),
+                  qref = series("q_ref"), kp = series("K_p"), kd = series("K_d"),
                   tau = series("τ applied");
   for (std::size_t i = 0; i < n; i += stride) {
     const auto& row = run.trace[i];
@@ -130,7 +137,8 @@ std::vector<reports::Panel> distributionPanels(const FalsifySpec& spec, const Fa
   const std::vector<double> rho = okRobustness(o);
   if (rho.empty()) return panels;
   const Histogram h = histogram(rho);
-  reports::Panel hist{"Robustness of the sampled runs (ρ < 0: violation)", "ρ (J)", "runs", {}, {}, {}};
+  reports::Panel hist{
+      "Robustness of the sampled runs (ρ < 0: violation)", "ρ (J)", "runs", {}, {}, {}};
   reports::Series counts{"runs per bin", {}, "boxes"};
   for (std::size_t b = 0; b < h.counts.size(); ++b) {
     hist.x.push_back(0.5 * (h.edges[b] + h.edges[b + 1]));
@@ -144,7 +152,8 @@ std::vector<reports::Panel> distributionPanels(const FalsifySpec& spec, const Fa
     std::string xlabel = d.name + (d.unit.empty() ? "" : " (" + d.unit + ")");
     if (d.categorical()) {
       xlabel += ":";
-      for (std::size_t c = 0; c < d.choices.size(); ++c) xlabel += fmt::format(" {} = {}", c, d.choices[c]);
+      for (std::size_t c = 0; c < d.choices.size(); ++c)
+        xlabel += fmt::format(" {} = {}", c, d.choices[c]);
     }
     reports::Panel p{"Robustness against " + d.name, xlabel, "ρ (J)", {}, {}, {}};
     reports::Series points{"sampled run", {}, "points pt 7 ps 0.5"}, zero{"ρ = 0", {}, "lines"};
@@ -172,22 +181,29 @@ std::string coverageStatement(const FalsifySpec& spec, const FalsifyOutcome& o) 
   const std::size_t valid = spec.runs - o.failed;
   const std::string conf = fmt::format("{:g} %", 100.0 * spec.confidence);
   std::string bound = o.violation_probability_upper
-                          ? fmt::format("P(violation) ≤ {:.3g} at {} (one-sided Clopper–Pearson over the sampling distribution)",
-                                        *o.violation_probability_upper, conf)
+                          ? fmt::format(
+                                "P(violation) ≤ {:.3g} at {} (one-sided Clopper–Pearson over the "
+                                "sampling distribution)",
+                                *o.violation_probability_upper, conf)
                           : std::string("no bound (every sampled run failed)");
   std::string text;
   if (o.worst && o.worst->robustness < 0.0) {
-    text = fmt::format("Violation: ρ = {:.4f} J (peak L = {:.4f} J) at {} ({} run {}). ", o.worst->robustness,
-                       o.worst->peak_energy_J, describeMember(spec, o.worst->u), o.worst->phase, o.worst->id);
-    text += fmt::format("{} sampled runs, {} violation{}: {}.", valid, o.violations, o.violations == 1 ? "" : "s", bound);
+    text = fmt::format("Violation: ρ = {:.4f} J (peak L = {:.4f} J) at {} ({} run {}). ",
+                       o.worst->robustness, o.worst->peak_energy_J,
+                       describeMember(spec, o.worst->u), o.worst->phase, o.worst->id);
+    text += fmt::format("{} sampled runs, {} violation{}: {}.", valid, o.violations,
+                        o.violations == 1 ? "" : "s", bound);
   } else if (o.worst) {
-    text = fmt::format("{} runs, no violation: {}. Smallest robustness found (sampling and search): ρ = {:.4f} J at {}.",
-                       valid, bound, o.worst->robustness, describeMember(spec, o.worst->u));
+    text = fmt::format(
+        "{} runs, no violation: {}. Smallest robustness found (sampling and search): ρ = {:.4f} J "
+        "at {}.",
+        valid, bound, o.worst->robustness, describeMember(spec, o.worst->u));
   } else {
     text = "Every run failed: no statement.";
   }
-  if (o.failed) text += fmt::format(" {} sampled run{} failed (integrator or model) and {} not counted.", o.failed,
-                                    o.failed == 1 ? "" : "s", o.failed == 1 ? "is" : "are");
+  if (o.failed)
+    text += fmt::format(" {} sampled run{} failed (integrator or model) and {} not counted.",
+                        o.failed, o.failed == 1 ? "" : "s", o.failed == 1 ? "is" : "are");
   return text;
 }
 
@@ -201,21 +217,28 @@ json falsificationJson(const FalsifySpec& spec, const FalsifyOutcome& o) {
   j["violations"] = o.violations;
   j["failed_runs"] = o.failed;
   j["confidence"] = spec.confidence;
-  j["violation_probability_upper"] = o.violation_probability_upper ? json(*o.violation_probability_upper) : json(nullptr);
+  j["violation_probability_upper"] =
+      o.violation_probability_upper ? json(*o.violation_probability_upper) : json(nullptr);
   j["statement"] = coverageStatement(spec, o);
-  j["design"] = {{"design", spec.design}, {"seed", spec.seed}, {"dimensions", spec.drawnDims().size()}};
+  j["design"] = {
+      {"design", spec.design}, {"seed", spec.seed}, {"dimensions", spec.drawnDims().size()}};
   json cls = json::array();
   for (const auto& d : spec.dims) {
     if (!d.drawn()) continue;
     json e = {{"name", d.name}, {"unit", d.unit}};
-    if (d.categorical()) e["choices"] = d.choices;
-    else e["range"] = {d.lo, d.hi};
+    if (d.categorical())
+      e["choices"] = d.choices;
+    else
+      e["range"] = {d.lo, d.hi};
     cls.push_back(e);
   }
   j["class"] = cls;
   if (o.worst) {
-    j["worst"] = {{"robustness", o.worst->robustness}, {"peak_energy_J", o.worst->peak_energy_J},
-                  {"scenario_file", "worst/scenario.yaml"}, {"phase", o.worst->phase}, {"id", o.worst->id},
+    j["worst"] = {{"robustness", o.worst->robustness},
+                  {"peak_energy_J", o.worst->peak_energy_J},
+                  {"scenario_file", "worst/scenario.yaml"},
+                  {"phase", o.worst->phase},
+                  {"id", o.worst->id},
                   {"parameters", parametersJson(spec, o.worst->u)}};
   } else {
     j["worst"] = nullptr;
@@ -226,19 +249,29 @@ json falsificationJson(const FalsifySpec& spec, const FalsifyOutcome& o) {
   for (const auto& s : o.starts) {
     evaluations += s.evaluations;
     best = std::min(best, s.best_robustness);
-    starts.push_back({{"from_run", s.from_id}, {"evaluations", s.evaluations}, {"best_robustness", s.best_robustness},
+    starts.push_back({{"from_run", s.from_id},
+                      {"evaluations", s.evaluations},
+                      {"best_robustness", s.best_robustness},
                       {"best_run", s.best_id}});
   }
-  j["search"] = {{"evaluations", evaluations}, {"budget", spec.evaluations}, {"algorithm", "nlopt LN_" + spec.algorithm},
-                 {"best_robustness", o.starts.empty() ? json(nullptr) : json(best)}, {"starts", starts}};
+  j["search"] = {{"evaluations", evaluations},
+                 {"budget", spec.evaluations},
+                 {"algorithm", "nlopt LN_" + spec.algorithm},
+                 {"best_robustness", o.starts.empty() ? json(nullptr) : json(best)},
+                 {"starts", starts}};
   const std::vector<double> rho = okRobustness(o);
   if (!rho.empty()) {
     double sum = 0.0;
     for (double v : rho) sum += v;
     const Histogram h = histogram(rho);
-    j["robustness_distribution"] = {{"unit", "J"}, {"min", rho.front()}, {"p05", quantile(rho, 0.05)},
-                                    {"p25", quantile(rho, 0.25)}, {"median", quantile(rho, 0.5)},
-                                    {"p75", quantile(rho, 0.75)}, {"p95", quantile(rho, 0.95)}, {"max", rho.back()},
+    j["robustness_distribution"] = {{"unit", "J"},
+                                    {"min", rho.front()},
+                                    {"p05", quantile(rho, 0.05)},
+                                    {"p25", quantile(rho, 0.25)},
+                                    {"median", quantile(rho, 0.5)},
+                                    {"p75", quantile(rho, 0.75)},
+                                    {"p95", quantile(rho, 0.95)},
+                                    {"max", rho.back()},
                                     {"mean", sum / static_cast<double>(rho.size())},
                                     {"histogram", {{"edges", h.edges}, {"counts", h.counts}}}};
   } else {
@@ -248,9 +281,15 @@ json falsificationJson(const FalsifySpec& spec, const FalsifyOutcome& o) {
   for (const auto& r : o.samples)
     if (r.status == "ok" && r.robustness < 0.0) files.push_back(counterexampleFile(r.id));
   j["counterexamples"] = files;
-  j["provenance"] = {{"ecpd_version", kVersion}, {"git_revision", kGitRevision}, {"spec", spec.source},
-                     {"base", spec.base_source}, {"date", reports::utcTimestamp()}, {"host", hostName()},
-                     {"wall_s", o.wall_s}, {"threads", o.threads}, {"ranks", o.ranks},
+  j["provenance"] = {{"ecpd_version", kVersion},
+                     {"git_revision", kGitRevision},
+                     {"spec", spec.source},
+                     {"base", spec.base_source},
+                     {"date", reports::utcTimestamp()},
+                     {"host", hostName()},
+                     {"wall_s", o.wall_s},
+                     {"threads", o.threads},
+                     {"ranks", o.ranks},
                      {"resumed_runs", o.resumed}};
   return j;
 }
@@ -274,20 +313,24 @@ void writeFalsification(const std::string& dir, const FalsifySpec& spec, const F
   std::string worst_html;
   if (o.worst) {
     fs::create_directories(fs::path(dir) / "worst");
-    const DrawnScenario d = buildScenario(spec, memberAt(spec, o.worst->u), runName(spec, o.worst->id));
+    const DrawnScenario d =
+        buildScenario(spec, memberAt(spec, o.worst->u), runName(spec, o.worst->id));
     reports::writeFileAtomically(dir + "/worst/scenario.yaml", d.yaml);
     const simulation::RunResult run = simulation::runScenario(d.scenario);
     if (run.summary.peak_energy_J != o.worst->peak_energy_J)
-      throw NumericalError(fmt::format("the worst case (run {}) does not reproduce: peak L {:.17g} J, recorded {:.17g} J",
-                                       o.worst->id, run.summary.peak_energy_J, o.worst->peak_energy_J));
+      throw NumericalError(fmt::format(
+          "the worst case (run {}) does not reproduce: peak L {:.17g} J, recorded {:.17g} J",
+          o.worst->id, run.summary.peak_energy_J, o.worst->peak_energy_J));
     reports::writeSimulation(dir + "/worst", d.scenario, run);
     if (o.worst->robustness < 0.0) listed.push_back("../worst/scenario.yaml");
     worst_html = svgBlock(reports::plotSvgs(worstPanels(d.scenario, run)));
   }
   if (!listed.empty()) {
     fs::create_directories(fs::path(dir) / "counterexamples");
-    std::string campaign = "# The counterexamples of an ecpd falsify run: `ecpd verify` on this file re-runs each.\n"
-                           "name: " + safeName(spec) + "-counterexamples\nscenarios:\n";
+    std::string campaign =
+        "# The counterexamples of an ecpd falsify run: `ecpd verify` on this file re-runs each.\n"
+        "name: " +
+        safeName(spec) + "-counterexamples\nscenarios:\n";
     for (const auto& f : listed) campaign += "  - " + f + "\n";
     reports::writeFileAtomically(dir + "/counterexamples/campaign.yaml", campaign);
   }
@@ -303,14 +346,16 @@ void writeFalsification(const std::string& dir, const FalsifySpec& spec, const F
       for (const auto& c : d.choices) range += (range.empty() ? "" : ", ") + c;
     else
       range = fmt::format("[{:g}, {:g}]", d.lo, d.hi);
-    rows += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td></tr>\n", escapeHtml(d.name), escapeHtml(range), escapeHtml(d.unit));
+    rows += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td></tr>\n", escapeHtml(d.name),
+                        escapeHtml(range), escapeHtml(d.unit));
   }
   std::string ce;
-  for (const auto& f : j["counterexamples"]) ce += "<li>" + escapeHtml(f.get<std::string>()) + "</li>";
+  for (const auto& f : j["counterexamples"])
+    ce += "<li>" + escapeHtml(f.get<std::string>()) + "</li>";
   std::string starts;
   for (const auto& s : o.starts)
-    starts += fmt::format("<tr><td>{}</td><td>{}</td><td>{:.4f}</td><td>{}</td></tr>\n", s.from_id, s.evaluations,
-                          s.best_robustness, s.best_id);
+    starts += fmt::format("<tr><td>{}</td><td>{}</td><td>{:.4f}</td><td>{}</td></tr>\n", s.from_id,
+                          s.evaluations, s.best_robustness, s.best_id);
   const std::string html = fmt::format(
       R"(<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>ecpd falsification: {name}</title>
@@ -339,16 +384,22 @@ Base scenario: {base}.</p>
 <pre>{provenance}</pre>
 </body></html>
 )",
-      fmt::arg("name", escapeHtml(spec.name)), fmt::arg("statement", escapeHtml(coverageStatement(spec, o))),
+      fmt::arg("name", escapeHtml(spec.name)),
+      fmt::arg("statement", escapeHtml(coverageStatement(spec, o))),
       fmt::arg("color", o.worst && o.worst->robustness < 0 ? "#c00" : "#080"),
       fmt::arg("bg", o.worst && o.worst->robustness < 0 ? "#fdd" : "#efe"),
-      fmt::arg("requirement", escapeHtml(j["requirement"].get<std::string>())), fmt::arg("design", escapeHtml(spec.design)),
-      fmt::arg("runs", spec.runs), fmt::arg("seed", spec.seed), fmt::arg("algorithm", escapeHtml(spec.algorithm)),
-      fmt::arg("nstarts", o.starts.size()), fmt::arg("evals", j["search"]["evaluations"].get<std::size_t>()),
-      fmt::arg("base", escapeHtml(spec.base_source)), fmt::arg("rows", rows), fmt::arg("distribution", distribution),
-      fmt::arg("worst", o.worst ? escapeHtml(fmt::format("ρ = {:.4f} J, peak L = {:.4f} J, {} run {}: {}; scenario file worst/scenario.yaml",
-                                                         o.worst->robustness, o.worst->peak_energy_J, o.worst->phase,
-                                                         o.worst->id, describeMember(spec, o.worst->u)))
+      fmt::arg("requirement", escapeHtml(j["requirement"].get<std::string>())),
+      fmt::arg("design", escapeHtml(spec.design)), fmt::arg("runs", spec.runs),
+      fmt::arg("seed", spec.seed), fmt::arg("algorithm", escapeHtml(spec.algorithm)),
+      fmt::arg("nstarts", o.starts.size()),
+      fmt::arg("evals", j["search"]["evaluations"].get<std::size_t>()),
+      fmt::arg("base", escapeHtml(spec.base_source)), fmt::arg("rows", rows),
+      fmt::arg("distribution", distribution),
+      fmt::arg("worst", o.worst ? escapeHtml(fmt::format(
+                                      "ρ = {:.4f} J, peak L = {:.4f} J, {} run {}: {}; scenario "
+                                      "file worst/scenario.yaml",
+                                      o.worst->robustness, o.worst->peak_energy_J, o.worst->phase,
+                                      o.worst->id, describeMember(spec, o.worst->u)))
                                 : std::string("none (every run failed)")),
       fmt::arg("worst_html", worst_html), fmt::arg("starts", starts), fmt::arg("ce", ce),
       fmt::arg("provenance", escapeHtml(j["provenance"].dump(2))));

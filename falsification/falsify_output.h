@@ -19,6 +19,7 @@ std::string coverageStatement(const FalsifySpec& spec, const FalsifyOutcome& out
 // Writes every output (the old worst/ and counterexamples/ are replaced whole). Re-runs the
 // worst case for its panels and checks that it reproduces its recorded peak energy bit for bit
 // (NumericalError otherwise).
-void writeFalsification(const std::string& dir, const FalsifySpec& spec, const FalsifyOutcome& outcome);
+void writeFalsification(const std::string& dir, const FalsifySpec& spec,
+                        const FalsifyOutcome& outcome);
 
 }  // namespace ecpd::falsification

@@ -50,7 +50,7 @@ enum class DirectionMode { Tangent, Cone };
 struct FalsifySpec {
   std::string source;  // the spec file
   std::string name;
-  YAML::Node base;     // the base scenario's tree (model.urdf made absolute, expect removed)
+  YAML::Node base;  // the base scenario's tree (model.urdf made absolute, expect removed)
   std::string base_source;
   simulation::Scenario base_scenario;  // the base as parsed (its chain's names, its limits)
   std::vector<std::string> joint_names;
@@ -61,14 +61,14 @@ struct FalsifySpec {
   DirectionMode direction = DirectionMode::Tangent;
   Eigen::Vector3d cone_axis = Eigen::Vector3d::UnitZ();  // world frame, unit
   bool draw_initial_q = false;  // initial_q given: the q0.<joint> dimensions replace the base pose
-  std::size_t first_parameter = 0;  // index in dims of the first `parameters` entry
+  std::size_t first_parameter = 0;        // index in dims of the first `parameters` entry
   std::vector<std::string> requirements;  // "energy"
   std::string design = "sobol";           // sobol | lhs | uniform
   std::size_t runs = 256;
   std::uint64_t seed = 1;
-  std::size_t evaluations = 200;          // search budget (0 = no search)
-  std::size_t starts = 4;                 // local searches from the best samples
-  std::string algorithm = "cobyla";       // cobyla | bobyqa | neldermead (NLopt LN_*)
+  std::size_t evaluations = 200;     // search budget (0 = no search)
+  std::size_t starts = 4;            // local searches from the best samples
+  std::string algorithm = "cobyla";  // cobyla | bobyqa | neldermead (NLopt LN_*)
   double confidence = 0.95;
 
   // The indices in dims of the drawn dimensions, in order: coordinate k of u is dims[drawn()[k]].
@@ -84,7 +84,8 @@ const std::vector<std::string>& knownRequirements();
 FalsifySpec loadFalsifySpec(const std::string& path, std::optional<std::size_t> runs = {},
                             std::optional<std::uint64_t> seed = {});
 FalsifySpec parseFalsifySpec(const std::string& yaml_text, const std::string& source,
-                             std::optional<std::size_t> runs = {}, std::optional<std::uint64_t> seed = {});
+                             std::optional<std::size_t> runs = {},
+                             std::optional<std::uint64_t> seed = {});
 
 // One member of the class: the value of every dimension (categorical: the choice's index).
 struct Member {

@@ -34,18 +34,21 @@ std::vector<double> splitU(const std::string& text) {
 }  // namespace
 
 std::string specFingerprint(const FalsifySpec& spec) {
-  std::string f = fmt::format("design={} runs={} seed={} evaluations={} starts={} algorithm={} requirements=",
-                              spec.design, spec.runs, spec.seed, spec.evaluations, spec.starts, spec.algorithm);
+  std::string f = fmt::format(
+      "design={} runs={} seed={} evaluations={} starts={} algorithm={} requirements=", spec.design,
+      spec.runs, spec.seed, spec.evaluations, spec.starts, spec.algorithm);
   for (const auto& r : spec.requirements) f += r + ",";
   for (const auto& d : spec.dims) {
     f += fmt::format("\n{} [{:.17g}, {:.17g}] map={}", d.name, d.lo, d.hi, static_cast<int>(d.map));
     for (const auto& c : d.choices) f += " " + c;
   }
-  f += fmt::format("\ncone [{:.17g}, {:.17g}, {:.17g}]\nbase:\n", spec.cone_axis.x(), spec.cone_axis.y(), spec.cone_axis.z());
+  f += fmt::format("\ncone [{:.17g}, {:.17g}, {:.17g}]\nbase:\n", spec.cone_axis.x(),
+                   spec.cone_axis.y(), spec.cone_axis.z());
   return f + YAML::Dump(spec.base);
 }
 
-RunStore::RunStore(const std::string& path, const FalsifySpec& spec, bool fresh) : path_(path), spec_(spec) {
+RunStore::RunStore(const std::string& path, const FalsifySpec& spec, bool fresh)
+    : path_(path), spec_(spec) {
   if (fresh) {
     std::error_code ec;
     std::filesystem::remove(path, ec);
@@ -53,8 +56,10 @@ RunStore::RunStore(const std::string& path, const FalsifySpec& spec, bool fresh)
   } else if (!std::filesystem::exists(path)) {
     throw InputError(fmt::format("{}: no such file to resume (run once without --resume)", path));
   }
-  if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE | (fresh ? SQLITE_OPEN_CREATE : 0) | SQLITE_OPEN_FULLMUTEX,
-                      nullptr) != SQLITE_OK) {
+  if (sqlite3_open_v2(
+          path.c_str(), &db_,
+          SQLITE_OPEN_READWRITE | (fresh ? SQLITE_OPEN_CREATE : 0) | SQLITE_OPEN_FULLMUTEX,
+          nullptr) != SQLITE_OK) {
     const std::string why = db_ ? sqlite3_errmsg(db_) : "out of memory";
     sqlite3_close(db_);
     throw InputError(fmt::format("{}: cannot open the run database: {}", path, why));
@@ -67,22 +72,27 @@ RunStore::RunStore(const std::string& path, const FalsifySpec& spec, bool fresh)
       if (d.drawn()) columns += ", " + identifier(d.name) + (d.categorical() ? " TEXT" : " REAL");
     exec("CREATE TABLE IF NOT EXISTS spec (fingerprint TEXT NOT NULL)");
     exec("CREATE TABLE IF NOT EXISTS runs (id INTEGER PRIMARY KEY, phase TEXT NOT NULL" + columns +
-         ", robustness REAL, peak_energy_J REAL, status TEXT NOT NULL, failure TEXT, u TEXT NOT NULL)");
+         ", robustness REAL, peak_energy_J REAL, status TEXT NOT NULL, failure TEXT, u TEXT NOT "
+         "NULL)");
     sqlite3_stmt* st = nullptr;
     sqlite3_prepare_v2(db_, "INSERT INTO spec (fingerprint) VALUES (?)", -1, &st, nullptr);
     sqlite3_bind_text(st, 1, fingerprint.c_str(), -1, SQLITE_TRANSIENT);
     const int rc = sqlite3_step(st);
     sqlite3_finalize(st);
-    if (rc != SQLITE_DONE) throw InputError(fmt::format("{}: cannot write: {}", path, sqlite3_errmsg(db_)));
+    if (rc != SQLITE_DONE)
+      throw InputError(fmt::format("{}: cannot write: {}", path, sqlite3_errmsg(db_)));
   } else {
     sqlite3_stmt* st = nullptr;
     std::string stored;
-    if (sqlite3_prepare_v2(db_, "SELECT fingerprint FROM spec", -1, &st, nullptr) == SQLITE_OK && sqlite3_step(st) == SQLITE_ROW)
+    if (sqlite3_prepare_v2(db_, "SELECT fingerprint FROM spec", -1, &st, nullptr) == SQLITE_OK &&
+        sqlite3_step(st) == SQLITE_ROW)
       stored = reinterpret_cast<const char*>(sqlite3_column_text(st, 0));
     sqlite3_finalize(st);
     if (stored != fingerprint)
-      throw InputError(fmt::format("{}: holds the runs of another spec, seed or run count; run without --resume "
-                                   "to start over", path));
+      throw InputError(
+          fmt::format("{}: holds the runs of another spec, seed or run count; run without --resume "
+                      "to start over",
+                      path));
   }
   std::string names = "id, phase", marks = "?, ?";
   for (const auto& d : spec.dims)
@@ -92,9 +102,10 @@ RunStore::RunStore(const std::string& path, const FalsifySpec& spec, bool fresh)
     }
   names += ", robustness, peak_energy_J, status, failure, u";
   marks += ", ?, ?, ?, ?, ?";
-  if (sqlite3_prepare_v2(db_, ("INSERT INTO runs (" + names + ") VALUES (" + marks + ")").c_str(), -1, &insert_, nullptr) !=
-      SQLITE_OK)
-    throw InputError(fmt::format("{}: not a run database of this spec: {}", path, sqlite3_errmsg(db_)));
+  if (sqlite3_prepare_v2(db_, ("INSERT INTO runs (" + names + ") VALUES (" + marks + ")").c_str(),
+                         -1, &insert_, nullptr) != SQLITE_OK)
+    throw InputError(
+        fmt::format("{}: not a run database of this spec: {}", path, sqlite3_errmsg(db_)));
 }
 
 RunStore::~RunStore() {
@@ -138,14 +149,17 @@ void RunStore::insert(const RunRecord& rec, const Member& member) {
   sqlite3_bind_text(insert_, k++, rec.failure.c_str(), -1, SQLITE_TRANSIENT);
   sqlite3_bind_text(insert_, k++, joinU(rec.u).c_str(), -1, SQLITE_TRANSIENT);
   if (sqlite3_step(insert_) != SQLITE_DONE)
-    throw NumericalError(fmt::format("{}: cannot record run {}: {}", path_, rec.id, sqlite3_errmsg(db_)));
+    throw NumericalError(
+        fmt::format("{}: cannot record run {}: {}", path_, rec.id, sqlite3_errmsg(db_)));
 }
 
 std::map<std::size_t, RunRecord> RunStore::finished() const {
   std::lock_guard<std::mutex> lock(mutex_);
   std::map<std::size_t, RunRecord> out;
   sqlite3_stmt* st = nullptr;
-  sqlite3_prepare_v2(db_, "SELECT id, phase, robustness, peak_energy_J, status, failure, u FROM runs", -1, &st, nullptr);
+  sqlite3_prepare_v2(db_,
+                     "SELECT id, phase, robustness, peak_energy_J, status, failure, u FROM runs",
+                     -1, &st, nullptr);
   while (sqlite3_step(st) == SQLITE_ROW) {
     RunRecord r;
     r.id = static_cast<std::size_t>(sqlite3_column_int64(st, 0));

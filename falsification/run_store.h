@@ -21,8 +21,8 @@ struct RunRecord {
   std::vector<double> u;    // the drawn coordinates in [0, 1)
   double robustness = 0.0;  // J (smallest over the requirements); meaningless unless status == ok
   double peak_energy_J = 0.0;
-  std::string status;       // ok | failed
-  std::string failure;      // why, when failed
+  std::string status;   // ok | failed
+  std::string failure;  // why, when failed
 };
 
 // A text that changes whenever the runs of the spec would: the class, the base scenario, the

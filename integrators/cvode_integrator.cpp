@@ -25,7 +25,8 @@ class CvodeIntegrator final : public detail::SundialsIntegrator {
     if (!mem) throw IntegrationFailure(name() + ": CVodeCreate failed");
     setMem(mem);
     // The error handler first, so that nothing below can print to stderr.
-    detail::check(CVodeSetErrHandlerFn(mem, detail::errorHandler, callbacks()), "CVodeSetErrHandlerFn", name());
+    detail::check(CVodeSetErrHandlerFn(mem, detail::errorHandler, callbacks()),
+                  "CVodeSetErrHandlerFn", name());
     // Initialised once at a placeholder state; reset() re-initialises with the real one.
     detail::check(CVodeInit(mem, detail::rhsCallback, 0.0, y()), "CVodeInit", name());
     detail::check(CVodeSetUserData(mem, callbacks()), "CVodeSetUserData", name());
@@ -38,17 +39,20 @@ class CvodeIntegrator final : public detail::SundialsIntegrator {
       if (!matrix_) throw IntegrationFailure(name() + ": SUNDenseMatrix failed");
       linear_solver_ = SUNLinSol_Dense(y(), matrix_, context());
       if (!linear_solver_) throw IntegrationFailure(name() + ": SUNLinSol_Dense failed");
-      detail::check(CVodeSetLinearSolver(mem, linear_solver_, matrix_), "CVodeSetLinearSolver", name());
+      detail::check(CVodeSetLinearSolver(mem, linear_solver_, matrix_), "CVodeSetLinearSolver",
+                    name());
     } else {
       // Adams for non-stiff systems: functional iteration, no Jacobian (m = 0: no Anderson
       // acceleration).
       nonlinear_solver_ = SUNNonlinSol_FixedPoint(y(), 0, context());
       if (!nonlinear_solver_) throw IntegrationFailure(name() + ": SUNNonlinSol_FixedPoint failed");
-      detail::check(CVodeSetNonlinearSolver(mem, nonlinear_solver_), "CVodeSetNonlinearSolver", name());
+      detail::check(CVodeSetNonlinearSolver(mem, nonlinear_solver_), "CVodeSetNonlinearSolver",
+                    name());
     }
     if (eventCount() > 0) {
       // Root functions persist across CVodeReInit.
-      detail::check(CVodeRootInit(mem, eventCount(), detail::rootCallback), "CVodeRootInit", name());
+      detail::check(CVodeRootInit(mem, eventCount(), detail::rootCallback), "CVodeRootInit",
+                    name());
       // An event function that is exactly 0 at a restart point is expected (a contact that
       // just closed), not worth a warning.
       detail::check(CVodeSetNoInactiveRootWarn(mem), "CVodeSetNoInactiveRootWarn", name());
@@ -106,8 +110,8 @@ class CvodeIntegrator final : public detail::SundialsIntegrator {
 std::unique_ptr<Integrator> makeCvodeIntegrator(Method method, OdeSystem& system,
                                                 const Tolerances& tolerances) {
   if (method != Method::CvodeBdf && method != Method::CvodeAdams)
-    throw std::invalid_argument("makeCvodeIntegrator: method must be cvode-bdf or cvode-adams, not " +
-                                toString(method));
+    throw std::invalid_argument(
+        "makeCvodeIntegrator: method must be cvode-bdf or cvode-adams, not " + toString(method));
   return std::make_unique<CvodeIntegrator>(method, system, tolerances);
 }
 

@@ -4,9 +4,9 @@
 #include <cmath>
 #include <utility>
 
+#include "common/errors.h"
 #include "integrators/rk4_integrator.h"
 #include "integrators/sundials_integrators.h"
-#include "common/errors.h"
 
 namespace ecpd::integrators {
 
@@ -62,8 +62,7 @@ std::unique_ptr<Integrator> makeOdeIntegrator(Method method, OdeSystem& system,
     case Method::ArkodeErk:
       checkTolerances(method, tolerances);
       return makeArkodeIntegrator(system, tolerances);
-    case Method::Rk4:
-      return std::make_unique<Rk4Integrator>(system, fixed_step);
+    case Method::Rk4: return std::make_unique<Rk4Integrator>(system, fixed_step);
     case Method::SimbodyRkm:
     case Method::SimbodyCpodes:
       throw std::invalid_argument(toString(method) +

@@ -12,24 +12,24 @@
 #include <string>
 #include <vector>
 
-#include "integrators/ode.h"
 #include "common/errors.h"
+#include "integrators/ode.h"
 
 namespace ecpd::integrators {
 
 enum class Method {
-  CvodeBdf,     // SUNDIALS CVODE, variable-order BDF with Newton iteration, dense linear solver
-  CvodeAdams,   // SUNDIALS CVODE, variable-order Adams–Moulton with fixed-point iteration
-  ArkodeErk,    // SUNDIALS ARKODE ERKStep, adaptive explicit Runge–Kutta (Dormand–Prince 5(4))
-  SimbodyRkm,   // Simbody's RungeKuttaMersonIntegrator (drives a SimTK::System, see plant)
-  SimbodyCpodes,// Simbody's CPodesIntegrator (BDF)
-  Rk4,          // classic fixed-step 4th-order Runge–Kutta, step h (a reference)
+  CvodeBdf,    // SUNDIALS CVODE, variable-order BDF with Newton iteration, dense linear solver
+  CvodeAdams,  // SUNDIALS CVODE, variable-order Adams–Moulton with fixed-point iteration
+  ArkodeErk,   // SUNDIALS ARKODE ERKStep, adaptive explicit Runge–Kutta (Dormand–Prince 5(4))
+  SimbodyRkm,  // Simbody's RungeKuttaMersonIntegrator (drives a SimTK::System, see plant)
+  SimbodyCpodes,  // Simbody's CPodesIntegrator (BDF)
+  Rk4,            // classic fixed-step 4th-order Runge–Kutta, step h (a reference)
 };
 
 // "cvode-bdf" | "cvode-adams" | "arkode-erk" | "simbody-rkm" | "simbody-cpodes" | "rk4".
 std::string toString(Method method);
 Method methodFromString(const std::string& name);  // throws InputError listing the names
-bool isErrorControlled(Method method);              // every method but rk4
+bool isErrorControlled(Method method);             // every method but rk4
 
 // The integrator gave up (step size underflow, too many failures...): exit code 3 material.
 class IntegrationFailure : public NumericalError {
@@ -66,7 +66,8 @@ class Integrator {
   // y0 has size() values; t0 is finite.
   virtual void doReset(double t0, const std::vector<double>& y0, Start start) = 0;
   // From the current time t to t_end > t (both finite); returns y(t_end) (size() values).
-  virtual std::vector<double> doAdvance(double t, double t_end, std::vector<EventCrossing>* crossings) = 0;
+  virtual std::vector<double> doAdvance(double t, double t_end,
+                                        std::vector<EventCrossing>* crossings) = 0;
   // Steps, evaluations and failures; restarts are counted here, by the interface.
   virtual Statistics doStatistics() const = 0;
 

@@ -26,11 +26,11 @@ struct Tolerances {
 
 // Work done since the integrator was created (summed over restarts).
 struct Statistics {
-  long steps = 0;               // accepted internal steps
-  long rhs_evaluations = 0;     // calls of OdeSystem::derivative
-  long error_test_failures = 0; // rejected steps
-  long solver_failures = 0;     // nonlinear-solver convergence failures (implicit methods)
-  long restarts = 0;            // calls of reset()
+  long steps = 0;                // accepted internal steps
+  long rhs_evaluations = 0;      // calls of OdeSystem::derivative
+  long error_test_failures = 0;  // rejected steps
+  long solver_failures = 0;      // nonlinear-solver convergence failures (implicit methods)
+  long restarts = 0;             // calls of reset()
 };
 
 // A located zero crossing of event function `index`: direction +1 rising, −1 falling.

@@ -12,7 +12,6 @@ class Rk4Integrator final : public Integrator {
   // step > 0 and finite. Keeps a reference to `system`, which must outlive it.
   Rk4Integrator(OdeSystem& system, double step);
 
-
  private:
   // A restart, after a jump or not, only sets the state: fixed steps have nothing to keep.
   void doReset(double t0, const std::vector<double>& y0, Start start) override;
@@ -20,7 +19,8 @@ class Rk4Integrator final : public Integrator {
   // t_end (skipped if what remains is below 1e-12·h). Events: a sign change of g_i between two
   // step ends is located by linear interpolation of g_i between them (error O(h²), a
   // reference method needs no better). A non-finite state throws IntegrationFailure.
-  std::vector<double> doAdvance(double t, double t_end, std::vector<EventCrossing>* crossings) override;
+  std::vector<double> doAdvance(double t, double t_end,
+                                std::vector<EventCrossing>* crossings) override;
   Statistics doStatistics() const override { return stats_; }
   void step(double t, double h);  // y_ ← RK4 step from (t, y_) of size h
 
@@ -28,7 +28,7 @@ class Rk4Integrator final : public Integrator {
   double h_;
   double t_ = 0.0;
   std::vector<double> y_;
-  std::vector<double> g_prev_, g_;          // event values at the last step end, scratch
+  std::vector<double> g_prev_, g_;  // event values at the last step end, scratch
   std::vector<double> k1_, k2_, k3_, k4_, tmp_;
   Statistics stats_;
 };

@@ -22,8 +22,9 @@ class SimbodyIntegrator : public Integrator {
                                                          SimTK::CPodes::Newton);
     // Simbody integrates its own (q, u): an ODE with more states (quadratures) cannot ride along.
     if (events.size() != 2 * n_)
-      throw std::invalid_argument(fmt::format("{}: the system has {} states; Simbody's integrators carry only (q, u), {}",
-                                              toString(method), events.size(), 2 * n_));
+      throw std::invalid_argument(
+          fmt::format("{}: the system has {} states; Simbody's integrators carry only (q, u), {}",
+                      toString(method), events.size(), 2 * n_));
     integ_->setAccuracy(tol.rtol);
     integ_->setReturnEveryInternalStep(true);  // to watch the event functions step by step
   }
@@ -51,18 +52,21 @@ class SimbodyIntegrator : public Integrator {
     if (!g_.empty()) events_.events(t_, y_.data(), g_.data());
   }
 
-  std::vector<double> doAdvance(double, double t_end, std::vector<EventCrossing>* crossings) override {
+  std::vector<double> doAdvance(double, double t_end,
+                                std::vector<EventCrossing>* crossings) override {
     std::vector<double> g_new(g_.size());
     while (t_ < t_end) {
       SimTK::Integrator::SuccessfulStepStatus status;
       try {
         status = integ_->stepTo(t_end, t_end);
       } catch (const std::exception& e) {
-        throw IntegrationFailure(fmt::format("{}: integration failed at t = {}: {}", toString(method()), t_, e.what()));
+        throw IntegrationFailure(
+            fmt::format("{}: integration failed at t = {}: {}", toString(method()), t_, e.what()));
       }
       if (status == SimTK::Integrator::EndOfSimulation)
-        throw IntegrationFailure(fmt::format("{}: integration ended at t = {}: {}", toString(method()), t_,
-                                             SimTK::Integrator::getTerminationReasonString(integ_->getTerminationReason())));
+        throw IntegrationFailure(fmt::format(
+            "{}: integration ended at t = {}: {}", toString(method()), t_,
+            SimTK::Integrator::getTerminationReasonString(integ_->getTerminationReason())));
       const SimTK::State& s = integ_->getState();
       std::vector<double> y(2 * n_);
       for (int i = 0; i < n_; ++i) {
@@ -75,7 +79,8 @@ class SimbodyIntegrator : public Integrator {
         for (std::size_t k = 0; k < g_.size(); ++k)
           if ((g_[k] < 0.0) != (g_new[k] < 0.0) && crossings) {
             const double w = g_[k] / (g_[k] - g_new[k]);  // linear interpolation of g
-            crossings->push_back({t_ + w * (t - t_), static_cast<int>(k), g_new[k] > g_[k] ? 1 : -1});
+            crossings->push_back(
+                {t_ + w * (t - t_), static_cast<int>(k), g_new[k] > g_[k] ? 1 : -1});
           }
         g_ = g_new;
       }
@@ -113,10 +118,11 @@ std::unique_ptr<Integrator> makeSimbodyIntegrator(Method method, const model::Ro
                                                   OdeSystem& events, const Tolerances& tolerances) {
   // Simbody's MultibodySystem has no armature: its integrators would drop it silently.
   if (plant.hasArmature())
-    throw InputError(fmt::format("integrator.method: {} integrates Simbody's own system, which carries no "
-                                 "armature; with model.armature or model.srdf use cvode-bdf, cvode-adams, "
-                                 "arkode-erk or rk4",
-                                 toString(method)));
+    throw InputError(
+        fmt::format("integrator.method: {} integrates Simbody's own system, which carries no "
+                    "armature; with model.armature or model.srdf use cvode-bdf, cvode-adams, "
+                    "arkode-erk or rk4",
+                    toString(method)));
   return std::make_unique<SimbodyIntegrator>(method, plant, events, tolerances);
 }
 

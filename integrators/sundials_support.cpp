@@ -58,8 +58,8 @@ void errorHandler(int error_code, const char* module, const char* function, char
   // they matter, so only errors are kept for its message.
   if (error_code >= 0) return;
   auto* state = static_cast<CallbackState*>(user_data);
-  state->last_error = std::string(module ? module : "") + "/" + (function ? function : "") +
-                      ": " + (msg ? msg : "");
+  state->last_error = std::string(module ? module : "") + "/" + (function ? function : "") + ": " +
+                      (msg ? msg : "");
 }
 
 void check(int flag, const char* call, const std::string& method_name) {
@@ -86,8 +86,10 @@ std::vector<double> copyOut(N_Vector v) {
 }  // namespace
 
 SundialsIntegrator::SundialsIntegrator(Method method, OdeSystem& system)
-    : Integrator(method, system.size()), name_(toString(method)),
-      n_events_(system.eventCount()), ctx_(name_) {
+    : Integrator(method, system.size()),
+      name_(toString(method)),
+      n_events_(system.eventCount()),
+      ctx_(name_) {
   y_ = makeSerialVector(system.size(), ctx_.get(), name_);
   callbacks_.system = &system;
   roots_found_.assign(static_cast<std::size_t>(std::max(0, n_events_)), 0);
@@ -142,7 +144,8 @@ void SundialsIntegrator::fail(const char* call, double t, int flag) {
 std::vector<double> SundialsIntegrator::doAdvance(double t, double t_end,
                                                   std::vector<EventCrossing>* crossings) {
   if (fresh_ && belowTimeResolution(t, t_end)) {
-    reinit(t_end, Start::Cold);  // the solver would refuse this first step; y does not change measurably
+    reinit(t_end,
+           Start::Cold);  // the solver would refuse this first step; y does not change measurably
     return copyOut(y_.get());
   }
   check(setStopTime(t_end), "set the stop time", name_);

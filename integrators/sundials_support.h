@@ -83,7 +83,8 @@ class SundialsIntegrator : public Integrator {
 
  private:
   void doReset(double t0, const std::vector<double>& y0, Start start) final;
-  std::vector<double> doAdvance(double t, double t_end, std::vector<EventCrossing>* crossings) final;
+  std::vector<double> doAdvance(double t, double t_end,
+                                std::vector<EventCrossing>* crossings) final;
   Statistics doStatistics() const final;
   [[noreturn]] void fail(const char* call, double t, int flag);
 

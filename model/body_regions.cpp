@@ -45,9 +45,10 @@ ContactType contactTypeFrom(const std::string& text, const std::string& field) {
 double BodyRegion::permissibleForce(ContactType type) const {
   if (type == ContactType::QuasiStatic) return quasi_static_force_N;
   if (!transient_allowed)
-    throw InputError(fmt::format("body region '{}': the table does not allow transient contact there "
-                                 "(transient_allowed: false); use contact: quasi_static",
-                                 name));
+    throw InputError(
+        fmt::format("body region '{}': the table does not allow transient contact there "
+                    "(transient_allowed: false); use contact: quasi_static",
+                    name));
   return 2.0 * quasi_static_force_N;
 }
 
@@ -61,7 +62,8 @@ double BodyRegion::reducedMass(double robot_mass_kg) const {
 }
 
 double BodyRegion::permissibleSpeed(ContactType type, double robot_mass_kg) const {
-  return permissibleForce(type) / std::sqrt(reducedMass(robot_mass_kg) * spring_constant_N_per_mm * 1000.0);
+  return permissibleForce(type) /
+         std::sqrt(reducedMass(robot_mass_kg) * spring_constant_N_per_mm * 1000.0);
 }
 
 const BodyRegion& BodyModel::region(const std::string& name, const std::string& field) const {
@@ -80,8 +82,9 @@ BodyModel parseBodyModel(const std::string& yaml_text, const std::string& source
   r.onlyKeys(root, "", {"name", "sources", "caveat", "regions"});
   const YAML::Node regions = root["regions"];
   if (!regions || !regions.IsMap() || regions.size() == 0)
-    r.fail("regions", "expected a mapping of region name: {quasi_static_force_N, transient_allowed, "
-                      "spring_constant_N_per_mm, effective_mass_kg}");
+    r.fail("regions",
+           "expected a mapping of region name: {quasi_static_force_N, transient_allowed, "
+           "spring_constant_N_per_mm, effective_mass_kg}");
   BodyModel out;
   out.source = source;
   for (const auto& kv : regions) {
@@ -90,14 +93,18 @@ BodyModel parseBodyModel(const std::string& yaml_text, const std::string& source
       r.fail("regions", fmt::format("region name '{}' is not 1 to 64 of a-z, 0-9, _",
                                     name.size() > 64 ? name.substr(0, 64) + "..." : name));
     const std::string f = "regions." + name;
-    r.onlyKeys(kv.second, f, {"quasi_static_force_N", "transient_allowed", "spring_constant_N_per_mm",
-                              "effective_mass_kg"});
+    r.onlyKeys(kv.second, f,
+               {"quasi_static_force_N", "transient_allowed", "spring_constant_N_per_mm",
+                "effective_mass_kg"});
     BodyRegion b;
     b.name = name;
-    b.quasi_static_force_N = positive(r, kv.second, "quasi_static_force_N", f + ".quasi_static_force_N");
-    if (!kv.second["transient_allowed"]) r.fail(f + ".transient_allowed", "missing (true or false)");
+    b.quasi_static_force_N =
+        positive(r, kv.second, "quasi_static_force_N", f + ".quasi_static_force_N");
+    if (!kv.second["transient_allowed"])
+      r.fail(f + ".transient_allowed", "missing (true or false)");
     b.transient_allowed = r.boolean(kv.second["transient_allowed"], f + ".transient_allowed");
-    b.spring_constant_N_per_mm = positive(r, kv.second, "spring_constant_N_per_mm", f + ".spring_constant_N_per_mm");
+    b.spring_constant_N_per_mm =
+        positive(r, kv.second, "spring_constant_N_per_mm", f + ".spring_constant_N_per_mm");
     b.effective_mass_kg = positive(r, kv.second, "effective_mass_kg", f + ".effective_mass_kg");
     for (const BodyRegion& other : out.regions)
       if (other.name == name) r.fail(f, "listed twice");

@@ -15,10 +15,10 @@ const char* toString(ContactType type);  // "quasi_static" | "transient"
 
 struct BodyRegion {
   std::string name;
-  double quasi_static_force_N = 0.0;   // permissible quasi-static force F_qs
-  bool transient_allowed = false;      // transient contact allowed, at 2 F_qs
+  double quasi_static_force_N = 0.0;      // permissible quasi-static force F_qs
+  bool transient_allowed = false;         // transient contact allowed, at 2 F_qs
   double spring_constant_N_per_mm = 0.0;  // effective spring constant k
-  double effective_mass_kg = 0.0;      // effective body mass m_H
+  double effective_mass_kg = 0.0;         // effective body mass m_H
 
   // The permissible force for a contact type (N): F_qs, or 2 F_qs for transient contact.
   // Throws InputError when the table forbids transient contact for this region.
@@ -32,9 +32,10 @@ struct BodyRegion {
 };
 
 struct BodyModel {
-  std::string source;                   // the table file
-  std::vector<BodyRegion> regions;      // in the file's order
-  const BodyRegion& region(const std::string& name, const std::string& field) const;  // InputError naming field
+  std::string source;               // the table file
+  std::vector<BodyRegion> regions;  // in the file's order
+  const BodyRegion& region(const std::string& name,
+                           const std::string& field) const;  // InputError naming field
 };
 
 // Reads and validates a table (InputError naming the file and the field: region names are

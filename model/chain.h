@@ -53,8 +53,8 @@ struct ChainJoint {
 // A moving body: the joint's child link and every link rigidly attached to it (fixed joints,
 // and joints off the chain held at 0). Mass properties are expressed in the body frame.
 struct ChainBody {
-  std::string name;                 // = the joint's child link
-  std::vector<std::string> links;   // every URDF link lumped into it, itself first
+  std::string name;                // = the joint's child link
+  std::vector<std::string> links;  // every URDF link lumped into it, itself first
   MassProperties mass;
 };
 

@@ -9,7 +9,8 @@ namespace ecpd::model {
 namespace {
 // A rotation taking ẑ to the unit vector a (the shortest one; a half turn about x for −ẑ).
 Eigen::Matrix3d rotationTakingZTo(const Eigen::Vector3d& a) {
-  if (a.z() < -1.0 + 1e-12) return Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  if (a.z() < -1.0 + 1e-12)
+    return Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
   return Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), a).toRotationMatrix();
 }
 
@@ -41,7 +42,8 @@ KinematicTree::KinematicTree(const Chain& chain) {
     const Eigen::Vector3d axis = cj.axis.normalized();
     j.Q = j.prismatic ? Eigen::Matrix3d::Identity() : rotationTakingZTo(axis);
     j.axis_M = j.prismatic ? axis : Eigen::Vector3d::UnitZ();
-    const Eigen::Matrix3d Q_parent = j.parent < 0 ? Eigen::Matrix3d::Identity() : joints_[j.parent].Q;
+    const Eigen::Matrix3d Q_parent =
+        j.parent < 0 ? Eigen::Matrix3d::Identity() : joints_[j.parent].Q;
     j.A = Q_parent.transpose() * cj.X_parentbody_joint.linear() * j.Q;
     j.b = Q_parent.transpose() * cj.X_parentbody_joint.translation();
     const MassProperties& mp = chain.bodies[k].mass;
@@ -54,8 +56,20 @@ KinematicTree::KinematicTree(const Chain& chain) {
 }
 
 TreeWorkspace::TreeWorkspace(int n)
-    : q(Eigen::VectorXd::Zero(n)), R(n), p(n), S(n), I(n), v(n), c(n), pA(n), U(n), a(n), f(n),
-      IA(n), D(n), u(n) {}
+    : q(Eigen::VectorXd::Zero(n)),
+      R(n),
+      p(n),
+      S(n),
+      I(n),
+      v(n),
+      c(n),
+      pA(n),
+      U(n),
+      a(n),
+      f(n),
+      IA(n),
+      D(n),
+      u(n) {}
 
 bool KinematicTree::moves(int k, int b) const {
   for (; b >= 0; b = joints_[b].parent)
@@ -97,8 +111,7 @@ void KinematicTree::kinematics(const double* q, TreeWorkspace& ws) const {
 }
 
 void KinematicTree::forwardDynamics(const double* q, const double* qd, const double* tau,
-                                    const Motion* external, TreeWorkspace& ws,
-                                    double* qdd) const {
+                                    const Motion* external, TreeWorkspace& ws, double* qdd) const {
   kinematics(q, ws);
   const int n = dof();
   // Outward: body velocities v_k, the velocity-product accelerations c_k = v_k × S_k q̇_k (the
@@ -137,8 +150,8 @@ void KinematicTree::forwardDynamics(const double* q, const double* qd, const dou
   }
 }
 
-void KinematicTree::gravityAndKineticEnergy(const double* q, const double* qd,
-                                            TreeWorkspace& ws, double* G, double* T) const {
+void KinematicTree::gravityAndKineticEnergy(const double* q, const double* qd, TreeWorkspace& ws,
+                                            double* G, double* T) const {
   kinematics(q, ws);
   const int n = dof();
   if (G) {
@@ -173,8 +186,7 @@ void KinematicTree::jointTorques(const double* q, const Motion* external, TreeWo
   }
 }
 
-Eigen::Vector3d KinematicTree::pointInWorld(const double* q, int body,
-                                            const Eigen::Vector3d& point,
+Eigen::Vector3d KinematicTree::pointInWorld(const double* q, int body, const Eigen::Vector3d& point,
                                             TreeWorkspace& ws) const {
   if (body < 0) return point;
   kinematics(q, ws);

@@ -31,16 +31,15 @@ class KinematicTree {
   // q̈ = (M + A)⁻¹ (τ + τ_ext − c(q, q̇) − G(q)) by the articulated-body algorithm, with the
   // armature A added to each joint's articulated inertia D_k = S_kᵀ I^A_k S_k + A_k. `external`
   // holds one spatial force per body at the world origin ([moment; force]) or is null.
-  void forwardDynamics(const double* q, const double* qd, const double* tau,
-                       const Motion* external, TreeWorkspace& ws, double* qdd) const;
+  void forwardDynamics(const double* q, const double* qd, const double* tau, const Motion* external,
+                       TreeWorkspace& ws, double* qdd) const;
   // G_k(q) = S_kᵀ Σ_{b ⪰ k} I_b a_g (Newton–Euler at q̇ = q̈ = 0, gravity as the base's
   // acceleration a_g = [0; −g]) and T = ½ Σ_b v_bᵀ I_b v_b + ½ q̇ᵀ A q̇. Either may be null.
-  void gravityAndKineticEnergy(const double* q, const double* qd, TreeWorkspace& ws,
-                               double* G, double* T) const;
+  void gravityAndKineticEnergy(const double* q, const double* qd, TreeWorkspace& ws, double* G,
+                               double* T) const;
   // τ_k = S_kᵀ Σ_{b ⪰ k} f_b: the joint torques of spatial forces on the bodies (⪰: b is k's
   // body or carried by it).
-  void jointTorques(const double* q, const Motion* external, TreeWorkspace& ws,
-                    double* tau) const;
+  void jointTorques(const double* q, const Motion* external, TreeWorkspace& ws, double* tau) const;
   // A point fixed in body `body`'s frame, in world coordinates (body −1: the base).
   Eigen::Vector3d pointInWorld(const double* q, int body, const Eigen::Vector3d& point,
                                TreeWorkspace& ws) const;
@@ -55,14 +54,14 @@ class KinematicTree {
   // origin p = p_parent + R_GM,parent · b with b = Q_parentᵀ p_pj. Prismatic joints have Q = 1
   // and slide along their axis.
   struct Joint {
-    int parent = -1;      // the parent body (−1: the base)
-    Eigen::Matrix3d A;    // parent's M frame → this joint's M frame at q = 0
-    Eigen::Vector3d b;    // the joint origin in the parent's M frame
-    Eigen::Matrix3d Q;    // body frame → M frame (R_GB = R_GM Qᵀ)
+    int parent = -1;         // the parent body (−1: the base)
+    Eigen::Matrix3d A;       // parent's M frame → this joint's M frame at q = 0
+    Eigen::Vector3d b;       // the joint origin in the parent's M frame
+    Eigen::Matrix3d Q;       // body frame → M frame (R_GB = R_GM Qᵀ)
     Eigen::Vector3d axis_M;  // the axis in the M frame (ẑ when revolute)
     bool prismatic = false;
     double mass = 0.0;
-    Eigen::Vector3d com_M;               // centre of mass, M frame
+    Eigen::Vector3d com_M;                // centre of mass, M frame
     Eigen::Matrix3d inertia_about_com_M;  // central inertia, M frame
   };
   std::vector<Joint> joints_;

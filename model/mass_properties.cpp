@@ -56,8 +56,8 @@ InertiaValidity checkCentralInertia(const Eigen::Matrix3d& inertia) {
   }
   if (moments(2) > moments(0) + moments(1) + tol) {
     why << "principal moments " << moments(0) << ", " << moments(1) << ", " << moments(2)
-        << " kg·m² violate the triangle inequality (" << moments(2) << " > " << moments(0)
-        << " + " << moments(1) << ")";
+        << " kg·m² violate the triangle inequality (" << moments(2) << " > " << moments(0) << " + "
+        << moments(1) << ")";
     return {false, why.str()};
   }
   return {true, ""};

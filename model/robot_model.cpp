@@ -83,7 +83,11 @@ Eigen::VectorXd toEigen(const SimTK::Vector& v) {
 }
 
 RobotModel::Impl::Impl(const Chain& chain_)
-    : chain(chain_), tree(chain_), tree_ws(chain_.dof()), matter(system), forces(system),
+    : chain(chain_),
+      tree(chain_),
+      tree_ws(chain_.dof()),
+      matter(system),
+      forces(system),
       gravity(toVec3(chain_.gravity)) {
   for (const ChainJoint& joint : chain.joints) {
     const int k = static_cast<int>(bodies.size());
@@ -108,7 +112,8 @@ RobotModel::Impl::Impl(const Chain& chain_)
     mass_times_com_.push_back(body.mass.mass * toVec3(body.mass.com));
   }
   armature.resize(static_cast<int>(chain.joints.size()));
-  for (std::size_t k = 0; k < chain.joints.size(); ++k) armature[static_cast<int>(k)] = chain.joints[k].armature;
+  for (std::size_t k = 0; k < chain.joints.size(); ++k)
+    armature[static_cast<int>(k)] = chain.joints[k].armature;
   has_armature = (armature.array() != 0.0).any();
   SimTK::Force::Custom(forces, new AppliedForceElement(*this));
   system.setUseUniformBackground(true);
@@ -139,8 +144,8 @@ void RobotModel::Impl::setPosition(const Eigen::VectorXd& q, SimTK::Stage stage)
   system.realize(state, stage);
 }
 
-void RobotModel::Impl::setPositionAndVelocity(const Eigen::VectorXd& q,
-                                               const Eigen::VectorXd& qd, SimTK::Stage stage) {
+void RobotModel::Impl::setPositionAndVelocity(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                              SimTK::Stage stage) {
   assignIfChanged(q, state.getQ(), &SimTK::State::updQ, state);
   assignIfChanged(qd, state.getU(), &SimTK::State::updU, state);
   system.realize(state, stage);
@@ -174,8 +179,9 @@ void RobotModel::Impl::externalSpatialForces(const Eigen::VectorXd& q,
 RobotModel::RobotModel(Chain chain) : chain_(std::move(chain)) {
   for (const ChainJoint& j : chain_.joints)
     if (!(std::isfinite(j.armature) && j.armature >= 0.0))
-      throw InputError(fmt::format("{}: joint '{}': armature {} kg·m², expected a finite number ≥ 0",
-                                   chain_.source, j.name, j.armature));
+      throw InputError(
+          fmt::format("{}: joint '{}': armature {} kg·m², expected a finite number ≥ 0",
+                      chain_.source, j.name, j.armature));
   try {
     impl_ = std::make_unique<Impl>(chain_);
   } catch (const std::exception& e) {
@@ -196,8 +202,8 @@ RobotModel::RobotModel(Chain chain) : chain_(std::move(chain)) {
   Eigen::VectorXd q(dof());
   for (int i = 0; i < dof(); ++i) {
     const auto& lim = chain_.joints[i].limits;
-    q[i] = std::isfinite(lim.lower) && std::isfinite(lim.upper) ? 0.5 * (lim.lower + lim.upper)
-                                                                : 0.0;
+    q[i] =
+        std::isfinite(lim.lower) && std::isfinite(lim.upper) ? 0.5 * (lim.lower + lim.upper) : 0.0;
   }
   const Eigen::MatrixXd M = massMatrix(q);
   for (int i = 0; i < dof(); ++i)
@@ -207,9 +213,10 @@ RobotModel::RobotModel(Chain chain) : chain_(std::move(chain)) {
           "ranges): the mass matrix is singular",
           chain_.source, chain_.joints[i].name, i, i, M(i, i)));
   if (Eigen::LLT<Eigen::MatrixXd>(M).info() != Eigen::Success)
-    throw InputError(fmt::format("{}: the mass matrix is not positive definite at the middle "
-                                 "of the joint ranges",
-                                 chain_.source));
+    throw InputError(
+        fmt::format("{}: the mass matrix is not positive definite at the middle "
+                    "of the joint ranges",
+                    chain_.source));
 }
 
 RobotModel::~RobotModel() = default;
@@ -232,7 +239,9 @@ void RobotModel::checkState(const Eigen::VectorXd& v, const char* what) const {
   for (int i = 0; i < v.size(); ++i)
     if (!std::isfinite(v[i]))
       throw NumericalError(fmt::format("{}[{}] ({}) became {}", what, i, chain_.joints[i].name,
-                                       std::isnan(v[i]) ? "nan" : v[i] > 0 ? "inf" : "-inf"));
+                                       std::isnan(v[i]) ? "nan"
+                                       : v[i] > 0       ? "inf"
+                                                        : "-inf"));
 }
 
 Eigen::MatrixXd RobotModel::massMatrix(const Eigen::VectorXd& q) const {
@@ -297,9 +306,9 @@ Eigen::VectorXd RobotModel::coriolis(const Eigen::VectorXd& q, const Eigen::Vect
   impl_->setPositionAndVelocity(q, qd);
   SimTK::Vector residual;
   // With no applied force and q̈ = 0 the residual of M q̈ + c − f is c(q, q̇) itself.
-  impl_->matter.calcResidualForceIgnoringConstraints(
-      impl_->state, SimTK::Vector(), SimTK::Vector_<SimTK::SpatialVec>(), SimTK::Vector(),
-      residual);
+  impl_->matter.calcResidualForceIgnoringConstraints(impl_->state, SimTK::Vector(),
+                                                     SimTK::Vector_<SimTK::SpatialVec>(),
+                                                     SimTK::Vector(), residual);
   return toEigen(residual);
 }
 
@@ -344,16 +353,18 @@ void RobotModel::forwardDynamics(const Eigen::VectorXd& q, const Eigen::VectorXd
     impl_->externalSpatialForces(q, forces, impl_->external);
     external = impl_->external.data();
   }
-  impl_->tree.forwardDynamics(q.data(), qd.data(), tau.data(), external, impl_->tree_ws, qdd.data());
+  impl_->tree.forwardDynamics(q.data(), qd.data(), tau.data(), external, impl_->tree_ws,
+                              qdd.data());
 }
 
 namespace {
 const LinkPlacement& placementOf(const Chain& chain, const std::string& link) {
   const auto it = chain.links.find(link);
   if (it == chain.links.end())
-    throw InputError(fmt::format("unknown link '{}': not on the chain from '{}' to '{}' nor "
-                                 "rigidly attached to it",
-                                 link, chain.base, chain.tip));
+    throw InputError(
+        fmt::format("unknown link '{}': not on the chain from '{}' to '{}' nor "
+                    "rigidly attached to it",
+                    link, chain.base, chain.tip));
   return it->second;
 }
 }  // namespace
@@ -380,8 +391,8 @@ Eigen::Vector3d RobotModel::pointPosition(const Eigen::VectorXd& q, const std::s
   const Eigen::Vector3d in_body = at.X_body_link * point_in_link;
   if (at.body < 0) return in_body;
   impl_->setPosition(q);
-  return toEigen3(impl_->bodies[at.body].findStationLocationInGround(impl_->state,
-                                                                      toVec3(in_body)));
+  return toEigen3(
+      impl_->bodies[at.body].findStationLocationInGround(impl_->state, toVec3(in_body)));
 }
 
 PointForce RobotModel::pointOnBody(const std::string& link,

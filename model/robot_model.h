@@ -85,7 +85,8 @@ class RobotModel : public Dynamics {
   // here), m_R = 1/(uᵀ J M⁻¹ Jᵀ u) with M including the armature (kg; ISO/TS 15066 Annex A's
   // m_R). Infinite where the point cannot move along u.
   double effectiveMass(const Eigen::VectorXd& q, const std::string& link,
-                       const Eigen::Vector3d& point_in_link, const Eigen::Vector3d& direction) const;
+                       const Eigen::Vector3d& point_in_link,
+                       const Eigen::Vector3d& direction) const;
 
   // A joint vector the user gave: throws InputError unless v has dof() finite entries; `what`
   // names it ("--q", "initial.q").

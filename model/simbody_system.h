@@ -5,9 +5,9 @@
 #include <functional>
 #include <vector>
 
+#include "model/kinematic_tree.h"
 #include "model/robot_model.h"
 #include "model/simbody_guard.h"
-#include "model/kinematic_tree.h"
 #include "model/spatial.h"
 
 namespace ecpd::model {
@@ -41,9 +41,9 @@ struct RobotModel::Impl {
   // The forces Simbody's own integrators see when they realize the system to Acceleration:
   // gravity always, plus whatever this function adds (joint torques τ and point forces) at
   // (t, q, q̇). Empty: gravity alone. The model's queries never realize that far and ignore it.
-  using AppliedForces = std::function<void(double t, const Eigen::VectorXd& q,
-                                           const Eigen::VectorXd& qd, Eigen::VectorXd& tau,
-                                           std::vector<PointForce>& forces)>;
+  using AppliedForces =
+      std::function<void(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                         Eigen::VectorXd& tau, std::vector<PointForce>& forces)>;
   AppliedForces applied_forces;
 
   // Scratch space reused by the queries (sized on first use).

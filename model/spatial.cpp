@@ -65,7 +65,8 @@ std::vector<Eigen::MatrixXd> massMatrixPartialsOfSerialChain(
     const std::vector<Motion>& S, const std::vector<SpatialInertia>& bodies) {
   const int n = static_cast<int>(S.size());
   std::vector<SpatialInertia> Ic(n);  // composite inertia of bodies k..n−1
-  for (int k = n - 1; k >= 0; --k) Ic[k] = bodies[k] + (k + 1 < n ? Ic[k + 1] : SpatialInertia::Zero());
+  for (int k = n - 1; k >= 0; --k)
+    Ic[k] = bodies[k] + (k + 1 < n ? Ic[k + 1] : SpatialInertia::Zero());
 
   std::vector<Eigen::MatrixXd> dM(n, Eigen::MatrixXd::Zero(n, n));
   std::vector<SpatialInertia> dIc(n);  // ∂I^c_l/∂q_k for l ≥ k (l < k: that of l = k)
@@ -106,8 +107,7 @@ Eigen::MatrixXd massMatrixOfSerialChain(const std::vector<Motion>& S,
 
 Eigen::VectorXd biasTorquesOfSerialChain(const std::vector<Motion>& S,
                                          const std::vector<SpatialInertia>& bodies,
-                                         const Eigen::VectorXd& qd,
-                                         const Eigen::Vector3d& gravity,
+                                         const Eigen::VectorXd& qd, const Eigen::Vector3d& gravity,
                                          const std::vector<Motion>& external) {
   const int n = static_cast<int>(S.size());
   Motion v = Motion::Zero(), a;

@@ -42,8 +42,7 @@ Eigen::MatrixXd massMatrixOfSerialChain(const std::vector<Motion>& screws,
 // the inward pass (empty: none).
 Eigen::VectorXd biasTorquesOfSerialChain(const std::vector<Motion>& screws,
                                          const std::vector<SpatialInertia>& bodies,
-                                         const Eigen::VectorXd& qd,
-                                         const Eigen::Vector3d& gravity,
+                                         const Eigen::VectorXd& qd, const Eigen::Vector3d& gravity,
                                          const std::vector<Motion>& external = {});
 // τ_k = S_kᵀ Σ_{i ≥ k} f_ext,i: joint torques equivalent to external spatial forces.
 Eigen::VectorXd jointTorquesOfSpatialForces(const std::vector<Motion>& screws,

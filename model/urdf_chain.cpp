@@ -24,8 +24,10 @@ namespace {
 class CollectingHandler : public console_bridge::OutputHandler {
  public:
   void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
-    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) errors.push_back(text);
-    else if (level == console_bridge::CONSOLE_BRIDGE_LOG_WARN) warnings.push_back(text);
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR)
+      errors.push_back(text);
+    else if (level == console_bridge::CONSOLE_BRIDGE_LOG_WARN)
+      warnings.push_back(text);
   }
   std::string joinedErrors() const {
     std::string out;
@@ -68,10 +70,12 @@ ParsedUrdf parseQuietly(const std::string& xml, const std::string& source) {
 void checkNames(const urdf::ModelInterface& urdf, const std::string& source) {
   for (const auto& [name, link] : urdf.links_)
     if (const auto why = modelNameProblem(name))
-      throw InputError(fmt::format("{}: link '{}': the name {}", source, printableForMessage(name, 80), *why));
+      throw InputError(
+          fmt::format("{}: link '{}': the name {}", source, printableForMessage(name, 80), *why));
   for (const auto& [name, joint] : urdf.joints_)
     if (const auto why = modelNameProblem(name))
-      throw InputError(fmt::format("{}: joint '{}': the name {}", source, printableForMessage(name, 80), *why));
+      throw InputError(
+          fmt::format("{}: joint '{}': the name {}", source, printableForMessage(name, 80), *why));
 }
 
 // --- every number urdfdom hands back is checked here (it accepts nan and inf) -------------
@@ -79,8 +83,8 @@ void checkNames(const urdf::ModelInterface& urdf, const std::string& source) {
 void requireFinite(double value, const std::string& source, const std::string& where,
                    const char* what) {
   if (!std::isfinite(value))
-    throw InputError(fmt::format("{}: {}: {} is {}, expected a finite number", source, where,
-                                 what, value));
+    throw InputError(
+        fmt::format("{}: {}: {} is {}, expected a finite number", source, where, what, value));
 }
 
 void requireFinitePose(const urdf::Pose& pose, const std::string& source,
@@ -99,8 +103,8 @@ void validateLink(const urdf::Link& link, const std::string& source) {
   requireFinitePose(in.origin, source, where);
   requireFinite(in.mass, source, where, "mass");
   if (in.mass < 0.0)
-    throw InputError(fmt::format("{}: {}: mass is {} kg, expected a mass ≥ 0", source, where,
-                                 in.mass));
+    throw InputError(
+        fmt::format("{}: {}: mass is {} kg, expected a mass ≥ 0", source, where, in.mass));
   const std::pair<const char*, double> entries[] = {{"ixx", in.ixx}, {"ixy", in.ixy},
                                                     {"ixz", in.ixz}, {"iyy", in.iyy},
                                                     {"iyz", in.iyz}, {"izz", in.izz}};
@@ -123,9 +127,9 @@ void validateJoint(const urdf::Joint& joint, const std::string& source) {
     requireFinite(joint.dynamics->damping, source, where, "dynamics damping");
     requireFinite(joint.dynamics->friction, source, where, "dynamics friction");
     if (joint.dynamics->damping < 0.0 || joint.dynamics->friction < 0.0)
-      throw InputError(fmt::format(
-          "{}: {}: <dynamics> damping {} and friction {} must both be ≥ 0", source, where,
-          joint.dynamics->damping, joint.dynamics->friction));
+      throw InputError(fmt::format("{}: {}: <dynamics> damping {} and friction {} must both be ≥ 0",
+                                   source, where, joint.dynamics->damping,
+                                   joint.dynamics->friction));
   }
 }
 
@@ -179,8 +183,8 @@ class ChainBuilder {
     chain_.gravity = options_.gravity;
     for (int i = 0; i < 3; ++i)
       if (!std::isfinite(options_.gravity(i)))
-        throw InputError(fmt::format("gravity[{}] is {}, expected a finite number", i,
-                                     options_.gravity(i)));
+        throw InputError(
+            fmt::format("gravity[{}] is {}, expected a finite number", i, options_.gravity(i)));
     validateAll();
     const std::vector<urdf::JointConstSharedPtr> path = pathFromBaseToTip();
     placeLink(options_.base, -1, Eigen::Isometry3d::Identity());
@@ -204,9 +208,10 @@ class ChainBuilder {
       chain_links.emplace_back(joint->child_link_name, body);
     }
     if (chain_.joints.empty())
-      throw InputError(fmt::format("{}: the chain from '{}' to '{}' has no revolute, "
-                                   "continuous or prismatic joint",
-                                   source_, options_.base, options_.tip));
+      throw InputError(
+          fmt::format("{}: the chain from '{}' to '{}' has no revolute, "
+                      "continuous or prismatic joint",
+                      source_, options_.base, options_.tip));
     // Everything hanging off the chain rides rigidly on the chain link it hangs from.
     for (const auto& [link_name, link_body] : chain_links) {
       const auto link = urdf_.getLink(link_name);
@@ -244,11 +249,11 @@ class ChainBuilder {
   }
 
   std::vector<urdf::JointConstSharedPtr> pathFromBaseToTip() const {
-    for (const auto& [what, name] : {std::pair<const char*, std::string>{"base", options_.base},
-                                     {"tip", options_.tip}})
+    for (const auto& [what, name] :
+         {std::pair<const char*, std::string>{"base", options_.base}, {"tip", options_.tip}})
       if (!urdf_.getLink(name))
-        throw InputError(fmt::format("{}: unknown {} link '{}' (links: {})", source_, what,
-                                     name, knownLinks()));
+        throw InputError(
+            fmt::format("{}: unknown {} link '{}' (links: {})", source_, what, name, knownLinks()));
     std::vector<urdf::JointConstSharedPtr> path;
     auto link = urdf_.getLink(options_.tip);
     while (link->name != options_.base) {
@@ -271,9 +276,10 @@ class ChainBuilder {
           "joints on the chain",
           source_, joint.name, urdfTypeName(joint.type)));
     if (joint.mimic)
-      throw InputError(fmt::format("{}: joint '{}' on the chain mimics '{}'; mimic joints are "
-                                   "not supported on the chain",
-                                   source_, joint.name, joint.mimic->joint_name));
+      throw InputError(
+          fmt::format("{}: joint '{}' on the chain mimics '{}'; mimic joints are "
+                      "not supported on the chain",
+                      source_, joint.name, joint.mimic->joint_name));
     ChainJoint j;
     j.name = joint.name;
     j.type = joint.type == urdf::Joint::PRISMATIC    ? JointType::Prismatic
@@ -285,8 +291,8 @@ class ChainBuilder {
     j.X_parentbody_joint = X_body_joint;
     const Eigen::Vector3d axis(joint.axis.x, joint.axis.y, joint.axis.z);
     if (axis.norm() < 1e-9)
-      throw InputError(fmt::format("{}: joint '{}': axis is zero, expected a direction",
-                                   source_, joint.name));
+      throw InputError(
+          fmt::format("{}: joint '{}': axis is zero, expected a direction", source_, joint.name));
     j.axis = axis.normalized();
     if (joint.limits && j.type != JointType::Continuous) {
       if (joint.limits->lower > joint.limits->upper)
@@ -328,8 +334,7 @@ class ChainBuilder {
         X_body_parent * toIsometry(joint.parent_to_joint_origin_transform);
     placeLink(joint.child_link_name, body, X_body_child);
     const auto child = urdf_.getLink(joint.child_link_name);
-    for (const auto& grandchild : child->child_joints)
-      lumpSubtree(*grandchild, body, X_body_child);
+    for (const auto& grandchild : child->child_joints) lumpSubtree(*grandchild, body, X_body_child);
   }
 
   void computeBodyMasses() {
@@ -339,12 +344,15 @@ class ChainBuilder {
         const auto link = urdf_.getLink(link_name);
         const MassProperties own = linkMassProperties(*link);
         if (own.mass == 0.0 && !own.inertia_about_com.isZero(0.0))  // Simbody asserts on it
-          throw InputError(fmt::format("{}: link '{}' <inertial>: the mass is 0 but the inertia is not; expected a "
-                                       "mass > 0 with an inertia, or neither",
-                                       source_, link_name));
+          throw InputError(fmt::format(
+              "{}: link '{}' <inertial>: the mass is 0 but the inertia is not; expected a "
+              "mass > 0 with an inertia, or neither",
+              source_, link_name));
         if (own.mass > 0.0 && own.inertia_about_com.isZero(0.0))
-          chain_.notes.push_back(fmt::format("link '{}' is a point mass ({} kg, no rotational "
-                                             "inertia)", link_name, own.mass));
+          chain_.notes.push_back(
+              fmt::format("link '{}' is a point mass ({} kg, no rotational "
+                          "inertia)",
+                          link_name, own.mass));
         const InertiaValidity own_ok = checkCentralInertia(own.inertia_about_com);
         if (!own_ok.valid && body.links.size() > 1)
           chain_.notes.push_back(fmt::format(
@@ -419,10 +427,22 @@ int xmlNestingDepth(const std::string& xml) {
       ++i;
       continue;
     }
-    if (xml.compare(i, 4, "<!--") == 0) { i = skipPast(i + 4, "-->"); continue; }
-    if (xml.compare(i, 9, "<![CDATA[") == 0) { i = skipPast(i + 9, "]]>"); continue; }
-    if (xml.compare(i, 2, "<?") == 0) { i = skipPast(i + 2, "?>"); continue; }
-    if (xml.compare(i, 2, "<!") == 0) { i = skipPast(i + 2, ">"); continue; }
+    if (xml.compare(i, 4, "<!--") == 0) {
+      i = skipPast(i + 4, "-->");
+      continue;
+    }
+    if (xml.compare(i, 9, "<![CDATA[") == 0) {
+      i = skipPast(i + 9, "]]>");
+      continue;
+    }
+    if (xml.compare(i, 2, "<?") == 0) {
+      i = skipPast(i + 2, "?>");
+      continue;
+    }
+    if (xml.compare(i, 2, "<!") == 0) {
+      i = skipPast(i + 2, ">");
+      continue;
+    }
     const bool closing = i + 1 < n && xml[i + 1] == '/';
     std::size_t j = i + 1;
     char quote = 0;
@@ -436,8 +456,10 @@ int xmlNestingDepth(const std::string& xml) {
       }
     }
     const bool self_closing = j < n && j > i + 1 && xml[j - 1] == '/';
-    if (closing) --depth;
-    else if (!self_closing) deepest = std::max(deepest, ++depth);
+    if (closing)
+      --depth;
+    else if (!self_closing)
+      deepest = std::max(deepest, ++depth);
     i = j + 1;
   }
   return deepest;
@@ -451,14 +473,15 @@ Chain chainFromUrdf(const urdf::ModelInterface& urdf, const std::string& source,
 Chain parseUrdfChain(const std::string& xml, const std::string& source,
                      const ChainOptions& options) {
   if (const int depth = xmlNestingDepth(xml); depth > kMaxXmlDepth)
-    throw InputError(fmt::format("{}: elements nested {} deep; a URDF nests a few levels, the limit is {}",
-                                 source, depth, kMaxXmlDepth));
+    throw InputError(
+        fmt::format("{}: elements nested {} deep; a URDF nests a few levels, the limit is {}",
+                    source, depth, kMaxXmlDepth));
   const ParsedUrdf parsed = parseQuietly(xml, source);
   checkNames(*parsed.model, source);
   Chain chain = chainFromUrdf(*parsed.model, source, options);
   if (chain.dof() > kMaxJoints)
-    throw InputError(fmt::format("{}: the chain {} -> {} has {} moving joints; the limit is {}", source,
-                                 options.base, options.tip, chain.dof(), kMaxJoints));
+    throw InputError(fmt::format("{}: the chain {} -> {} has {} moving joints; the limit is {}",
+                                 source, options.base, options.tip, chain.dof(), kMaxJoints));
   for (const auto& w : parsed.warnings) chain.notes.push_back("urdfdom: " + w);
   return chain;
 }

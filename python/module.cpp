@@ -47,7 +47,8 @@ Eigen::VectorXd vectorArgument(const py::handle& value, const char* name) {
   if (a.ndim() != 1) {
     std::vector<std::string> shape;
     for (py::ssize_t d = 0; d < a.ndim(); ++d) shape.push_back(std::to_string(a.shape(d)));
-    throw py::value_error(fmt::format("{}: expected a 1-D array, got shape ({})", name, fmt::join(shape, ", ")));
+    throw py::value_error(
+        fmt::format("{}: expected a 1-D array, got shape ({})", name, fmt::join(shape, ", ")));
   }
   return Eigen::Map<const Eigen::VectorXd>(a.data(), a.size());
 }
@@ -61,21 +62,25 @@ Eigen::VectorXd jointArgument(const RobotModel& robot, const py::handle& value, 
 Eigen::Vector3d pointArgument(const py::handle& value, const char* name) {
   const Eigen::VectorXd v = vectorArgument(value, name);
   if (v.size() != 3 || !v.allFinite())
-    throw py::value_error(fmt::format("{}: {} values, expected 3 finite numbers (x, y, z in m, in the link's frame)",
-                                      name, v.size()));
+    throw py::value_error(
+        fmt::format("{}: {} values, expected 3 finite numbers (x, y, z in m, in the link's frame)",
+                    name, v.size()));
   return v;
 }
 
-std::unique_ptr<RobotModel> makeModel(const std::optional<std::string>& urdf, const std::string& base,
-                                      const std::string& tip, const py::object& armature, const py::handle& gravity) {
+std::unique_ptr<RobotModel> makeModel(const std::optional<std::string>& urdf,
+                                      const std::string& base, const std::string& tip,
+                                      const py::object& armature, const py::handle& gravity) {
   ecpd::model::ChainOptions options;
   options.base = base;
   options.tip = tip;
   const Eigen::VectorXd g = vectorArgument(gravity, "gravity");
   if (g.size() != 3 || !g.allFinite())
-    throw py::value_error(fmt::format("gravity: {} values, expected 3 finite numbers (x, y, z in m/s²)", g.size()));
+    throw py::value_error(
+        fmt::format("gravity: {} values, expected 3 finite numbers (x, y, z in m/s²)", g.size()));
   options.gravity = g;
-  ecpd::model::Chain chain = ecpd::model::loadUrdfChain(urdf ? *urdf : ecpd::bundledFile(ecpd::kBundledUrdf), options);
+  ecpd::model::Chain chain =
+      ecpd::model::loadUrdfChain(urdf ? *urdf : ecpd::bundledFile(ecpd::kBundledUrdf), options);
   if (!armature.is_none()) {  // kg·m², one number for every joint or one per joint (CONTRACT.md)
     Eigen::VectorXd a = py::isinstance<py::float_>(armature) || py::isinstance<py::int_>(armature)
                             ? Eigen::VectorXd::Constant(chain.dof(), armature.cast<double>())
@@ -107,7 +112,8 @@ ecpd::simulation::Scenario scenarioArgument(const std::string& text, bool is_pat
 }
 
 // Returns (trace columns, budget columns, summary.json text, failure or "").
-py::tuple simulate(const std::string& scenario_text, bool is_path, const std::vector<std::string>& overrides,
+py::tuple simulate(const std::string& scenario_text, bool is_path,
+                   const std::vector<std::string>& overrides,
                    const std::optional<std::string>& out) {
   ecpd::reports::NumericCsv trace, budget;
   std::string summary, failure;
@@ -127,20 +133,23 @@ py::tuple simulate(const std::string& scenario_text, bool is_path, const std::ve
 }
 
 // Returns (verification.json text, whether an integrator gave up somewhere).
-std::tuple<std::string, bool> verify(const std::string& path, const std::vector<std::string>& overrides,
+std::tuple<std::string, bool> verify(const std::string& path,
+                                     const std::vector<std::string>& overrides,
                                      const std::optional<std::string>& out, unsigned threads) {
   py::gil_scoped_release release;
   const ecpd::verification::Campaign campaign = ecpd::verification::loadCampaign(path, overrides);
   std::optional<ecpd::reports::OutputFolder> folder;
   if (out) folder.emplace(*out);
-  const ecpd::verification::CampaignOutcome outcome = ecpd::verification::runCampaign(campaign, threads);
-  if (folder) ecpd::reports::writeVerification(folder->staging(), campaign, outcome), folder->commit();
+  const ecpd::verification::CampaignOutcome outcome =
+      ecpd::verification::runCampaign(campaign, threads);
+  if (folder)
+    ecpd::reports::writeVerification(folder->staging(), campaign, outcome), folder->commit();
   return {ecpd::reports::verificationJson(campaign, outcome).dump(), outcome.numerical_failure};
 }
 
 // Returns (tuning.json text, what went wrong numerically or "").
-std::tuple<std::string, std::string> tune(const std::string& path, const std::optional<std::string>& out,
-                                                       unsigned threads) {
+std::tuple<std::string, std::string> tune(const std::string& path,
+                                          const std::optional<std::string>& out, unsigned threads) {
   py::gil_scoped_release release;
   const ecpd::tuning::TuningSpec spec = ecpd::tuning::loadTuningSpec(path);
   std::optional<ecpd::reports::OutputFolder> folder;
@@ -149,7 +158,8 @@ std::tuple<std::string, std::string> tune(const std::string& path, const std::op
   if (folder) ecpd::reports::writeTuning(folder->staging(), spec, outcome), folder->commit();
   std::string failure;
   if (!outcome.optimizer_succeeded)
-    failure = fmt::format("the optimization did not succeed: Ipopt {}: {}", outcome.result.status, outcome.result.message);
+    failure = fmt::format("the optimization did not succeed: Ipopt {}: {}", outcome.result.status,
+                          outcome.result.message);
   else if (outcome.verification.numerical_failure)
     failure = "numerical failure in the re-verification";
   return {ecpd::reports::tuningJson(spec, outcome).dump(), failure};
@@ -159,18 +169,21 @@ std::tuple<std::string, std::string> tune(const std::string& path, const std::op
 
 // Returns falsification.json's text. A falsification always has a folder: runs.sqlite is its
 // record of finished runs (and what --resume reads).
-std::string falsify(const std::string& path, const std::string& out, std::optional<std::size_t> runs,
-                    std::optional<std::uint64_t> seed, bool resume, unsigned threads) {
+std::string falsify(const std::string& path, const std::string& out,
+                    std::optional<std::size_t> runs, std::optional<std::uint64_t> seed, bool resume,
+                    unsigned threads) {
   py::gil_scoped_release release;
   const ecpd::falsification::Distributed world;  // one process: not started by mpirun
-  const ecpd::falsification::FalsifySpec spec = ecpd::falsification::loadFalsifySpec(path, runs, seed);
+  const ecpd::falsification::FalsifySpec spec =
+      ecpd::falsification::loadFalsifySpec(path, runs, seed);
   ecpd::reports::prepareOutputDirectory(out);
   ecpd::falsification::FalsifyOptions options;
   options.out = out;
   options.resume = resume;
   options.quiet = true;
   options.threads = threads;
-  const ecpd::falsification::FalsifyOutcome outcome = ecpd::falsification::runFalsification(spec, options, world);
+  const ecpd::falsification::FalsifyOutcome outcome =
+      ecpd::falsification::runFalsification(spec, options, world);
   ecpd::falsification::writeFalsification(out, spec, outcome);
   return ecpd::falsification::falsificationJson(spec, outcome).dump();
 }
@@ -180,7 +193,8 @@ PYBIND11_MODULE(_ecpd, m) {
   m.attr("__version__") = ecpd::kVersion;
   m.attr("git_revision") = ecpd::kGitRevision;
 
-  static py::exception<ecpd::NumericalError> numerical_error(m, "NumericalError", PyExc_RuntimeError);
+  static py::exception<ecpd::NumericalError> numerical_error(m, "NumericalError",
+                                                             PyExc_RuntimeError);
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
@@ -191,8 +205,10 @@ PYBIND11_MODULE(_ecpd, m) {
     }
   });
 
-  py::class_<RobotModel>(m, "Model", "A URDF chain from base to tip as a rigid-body model (SI units, rad)")
-      .def(py::init(&makeModel), py::arg("urdf") = py::none(), py::arg("base") = ecpd::model::ChainOptions().base,
+  py::class_<RobotModel>(m, "Model",
+                         "A URDF chain from base to tip as a rigid-body model (SI units, rad)")
+      .def(py::init(&makeModel), py::arg("urdf") = py::none(),
+           py::arg("base") = ecpd::model::ChainOptions().base,
            py::arg("tip") = ecpd::model::ChainOptions().tip, py::arg("armature") = py::none(),
            py::arg("gravity") = defaultGravity(),
            "Loads the URDF (default: the bundled TALOS right arm) between base and tip")
@@ -204,10 +220,12 @@ PYBIND11_MODULE(_ecpd, m) {
                              })
       .def_property_readonly("dof", &RobotModel::dof)
       .def(
-          "mass_matrix", [](const RobotModel& r, py::handle q) { return r.massMatrix(jointArgument(r, q, "q")); },
+          "mass_matrix",
+          [](const RobotModel& r, py::handle q) { return r.massMatrix(jointArgument(r, q, "q")); },
           py::arg("q"), "M(q), n×n, kg·m²")
       .def(
-          "gravity", [](const RobotModel& r, py::handle q) { return r.gravity(jointArgument(r, q, "q")); },
+          "gravity",
+          [](const RobotModel& r, py::handle q) { return r.gravity(jointArgument(r, q, "q")); },
           py::arg("q"), "G(q), the joint torques that hold the chain against gravity, N·m")
       .def(
           "coriolis",
@@ -233,24 +251,29 @@ PYBIND11_MODULE(_ecpd, m) {
             return r.forwardDynamics(jointArgument(r, q, "q"), jointArgument(r, qd, "qd"),
                                      jointArgument(r, tau, "tau"));
           },
-          py::arg("q"), py::arg("qd"), py::arg("tau"), "qdd from joint torques tau (N·m) under gravity")
+          py::arg("q"), py::arg("qd"), py::arg("tau"),
+          "qdd from joint torques tau (N·m) under gravity")
       .def(
           "jacobian",
           [](const RobotModel& r, const std::string& link, py::handle point, py::handle q) {
             return r.pointJacobian(jointArgument(r, q, "q"), link, pointArgument(point, "point"));
           },
           py::arg("link"), py::arg("point"), py::arg("q"),
-          "3×n Jacobian of a point fixed on a link (point in the link frame, m): its world velocity is J·qd")
+          "3×n Jacobian of a point fixed on a link (point in the link frame, m): its world "
+          "velocity is J·qd")
       .def(
           "point_position",
           [](const RobotModel& r, const std::string& link, py::handle point, py::handle q) {
             return r.pointPosition(jointArgument(r, q, "q"), link, pointArgument(point, "point"));
           },
-          py::arg("link"), py::arg("point"), py::arg("q"), "the world position of a point fixed on a link, m");
+          py::arg("link"), py::arg("point"), py::arg("q"),
+          "the world position of a point fixed on a link, m");
 
-  m.def("_simulate", &simulate, py::arg("scenario"), py::arg("is_path"), py::arg("overrides"), py::arg("out"));
-  m.def("_verify", &verify, py::arg("campaign"), py::arg("overrides"), py::arg("out"), py::arg("threads"));
-  m.def("_tune", &tune, py::arg("tuning"), py::arg("out"), py::arg("threads"));
-  m.def("_falsify", &falsify, py::arg("spec"), py::arg("out"), py::arg("runs"), py::arg("seed"), py::arg("resume"),
+  m.def("_simulate", &simulate, py::arg("scenario"), py::arg("is_path"), py::arg("overrides"),
+        py::arg("out"));
+  m.def("_verify", &verify, py::arg("campaign"), py::arg("overrides"), py::arg("out"),
         py::arg("threads"));
+  m.def("_tune", &tune, py::arg("tuning"), py::arg("out"), py::arg("threads"));
+  m.def("_falsify", &falsify, py::arg("spec"), py::arg("out"), py::arg("runs"), py::arg("seed"),
+        py::arg("resume"), py::arg("threads"));
 }

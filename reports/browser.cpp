@@ -1,10 +1,10 @@
 #include "reports/browser.h"
 
+#include <fcntl.h>
 #include <fmt/format.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
-#include <fcntl.h>
 
 #include <chrono>
 #include <cstdlib>
@@ -60,8 +60,8 @@ std::string fileUrl(const std::string& path) {
   static const char* hex = "0123456789ABCDEF";
   std::string url = "file://";
   for (unsigned char c : fs::absolute(path).lexically_normal().string()) {
-    if ((c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '-' || c == '_' || c == '.' ||
-        c == '~' || c == '/')
+    if ((c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '-' ||
+        c == '_' || c == '.' || c == '~' || c == '/')
       url += static_cast<char>(c);
     else
       url += {'%', hex[c >> 4], hex[c & 15]};
@@ -69,11 +69,14 @@ std::string fileUrl(const std::string& path) {
   return url;
 }
 
-BrowserRun runChromium(const std::vector<std::string>& args, double timeout_s, const std::string& purpose) {
+BrowserRun runChromium(const std::vector<std::string>& args, double timeout_s,
+                       const std::string& purpose) {
   const std::string exe = chromiumExecutable();
   if (exe.empty())
-    throw InputError(fmt::format("{}: needs headless Chromium, and there is no chromium on PATH (Debian package "
-                                 "chromium; scripts/install-deps.sh installs it)", purpose));
+    throw InputError(
+        fmt::format("{}: needs headless Chromium, and there is no chromium on PATH (Debian package "
+                    "chromium; scripts/install-deps.sh installs it)",
+                    purpose));
   TempDir tmp;
   std::vector<std::string> argv{exe,
                                 "--headless",
@@ -135,19 +138,20 @@ BrowserRun runChromium(const std::vector<std::string>& args, double timeout_s, c
 void printToPdf(const std::string& html_path, const std::string& pdf_path, double timeout_s) {
   TempDir tmp;
   const fs::path pdf = tmp.path / "report.pdf";
-  const BrowserRun run = runChromium(
-      {"--no-pdf-header-footer", "--run-all-compositor-stages-before-draw", "--print-to-pdf=" + pdf.string(),
-       fileUrl(html_path)},
-      timeout_s, pdf_path);
+  const BrowserRun run =
+      runChromium({"--no-pdf-header-footer", "--run-all-compositor-stages-before-draw",
+                   "--print-to-pdf=" + pdf.string(), fileUrl(html_path)},
+                  timeout_s, pdf_path);
   std::error_code ec;
   if (run.timed_out)
-    throw InputError(fmt::format("{}: chromium did not finish printing {} within {:g} s", pdf_path, html_path, timeout_s));
+    throw InputError(fmt::format("{}: chromium did not finish printing {} within {:g} s", pdf_path,
+                                 html_path, timeout_s));
   if (run.exit_code != 0 || !fs::is_regular_file(pdf, ec) || fs::file_size(pdf, ec) == 0) {
     std::string last = run.err;
     while (!last.empty() && (last.back() == '\n' || last.back() == '\r')) last.pop_back();
     if (const auto nl = last.rfind('\n'); nl != std::string::npos) last = last.substr(nl + 1);
-    throw InputError(fmt::format("{}: chromium could not print {} (exit {}{})", pdf_path, html_path, run.exit_code,
-                                 last.empty() ? "" : ": " + last));
+    throw InputError(fmt::format("{}: chromium could not print {} (exit {}{})", pdf_path, html_path,
+                                 run.exit_code, last.empty() ? "" : ": " + last));
   }
   writeFileAtomically(pdf_path, slurp(pdf));
 }

@@ -78,8 +78,7 @@ std::string modelReportText(const model::RobotModel& robot, const Eigen::VectorX
   std::string s;
   s += fmt::format("robot   {} ({})\n", chain.robot_name, chain.source);
   s += fmt::format("chain   {} -> {}, {} joints, gravity ({:g}, {:g}, {:g}) m/s²\n", chain.base,
-                   chain.tip, chain.dof(), chain.gravity.x(), chain.gravity.y(),
-                   chain.gravity.z());
+                   chain.tip, chain.dof(), chain.gravity.x(), chain.gravity.y(), chain.gravity.z());
   s += fmt::format("moving mass {:.6g} kg in {} bodies\n\n", chain.movingMass(),
                    chain.bodies.size());
   s += fmt::format("{:<3} {:<24} {:<10} {:>9} {:>9} {:>8} {:>8} {:>7} {:>7}\n", "#", "joint",
@@ -87,13 +86,14 @@ std::string modelReportText(const model::RobotModel& robot, const Eigen::VectorX
   for (int i = 0; i < chain.dof(); ++i) {
     const auto& j = chain.joints[i];
     s += fmt::format("{:<3} {:<24} {:<10} {:>9} {:>9} {:>8} {:>8} {:>7g} {:>7g}\n", i, j.name,
-                     model::toString(j.type), limitText(j.limits.lower),
-                     limitText(j.limits.upper), limitText(j.limits.effort),
-                     limitText(j.limits.velocity), j.dynamics.damping, j.dynamics.friction);
+                     model::toString(j.type), limitText(j.limits.lower), limitText(j.limits.upper),
+                     limitText(j.limits.effort), limitText(j.limits.velocity), j.dynamics.damping,
+                     j.dynamics.friction);
   }
   if (robot.hasArmature()) {
     s += "\narmature (kg·m², added to M's diagonal)\n";
-    for (int i = 0; i < chain.dof(); ++i) s += fmt::format("  {:<24} {:>9.6g}\n", chain.joints[i].name, chain.joints[i].armature);
+    for (int i = 0; i < chain.dof(); ++i)
+      s += fmt::format("  {:<24} {:>9.6g}\n", chain.joints[i].name, chain.joints[i].armature);
   }
   s += "\nbodies (mass kg, links lumped)\n";
   for (const auto& b : chain.bodies) {
@@ -133,9 +133,9 @@ struct ContactSpeeds {
   std::vector<Row> rows;
 };
 
-ContactSpeeds contactSpeeds(const model::RobotModel& robot, const Eigen::VectorXd& q, const std::string& link,
-                            const Eigen::Vector3d& point, const Eigen::Vector3d& direction,
-                            const model::BodyModel& table) {
+ContactSpeeds contactSpeeds(const model::RobotModel& robot, const Eigen::VectorXd& q,
+                            const std::string& link, const Eigen::Vector3d& point,
+                            const Eigen::Vector3d& direction, const model::BodyModel& table) {
   ContactSpeeds out;
   out.u = direction.normalized();
   out.robot_mass_kg = robot.effectiveMass(q, link, point, direction);
@@ -143,16 +143,17 @@ ContactSpeeds contactSpeeds(const model::RobotModel& robot, const Eigen::VectorX
     const model::ContactType type =
         region.transient_allowed ? model::ContactType::Transient : model::ContactType::QuasiStatic;
     out.rows.push_back({&region, type, region.reducedMass(out.robot_mass_kg),
-                        region.permissibleSpeed(type, out.robot_mass_kg), region.energyLimit(type)});
+                        region.permissibleSpeed(type, out.robot_mass_kg),
+                        region.energyLimit(type)});
   }
   return out;
 }
 
 }  // namespace
 
-nlohmann::json contactReportJson(const model::RobotModel& robot, const Eigen::VectorXd& q, const std::string& link,
-                                 const Eigen::Vector3d& point, const Eigen::Vector3d& direction,
-                                 const model::BodyModel& table) {
+nlohmann::json contactReportJson(const model::RobotModel& robot, const Eigen::VectorXd& q,
+                                 const std::string& link, const Eigen::Vector3d& point,
+                                 const Eigen::Vector3d& direction, const model::BodyModel& table) {
   const ContactSpeeds c = contactSpeeds(robot, q, link, point, direction, table);
   nlohmann::json out;
   out["effective_mass_kg"] = limitJson(c.robot_mass_kg);
@@ -172,23 +173,26 @@ nlohmann::json contactReportJson(const model::RobotModel& robot, const Eigen::Ve
   return out;
 }
 
-std::string contactReportText(const model::RobotModel& robot, const Eigen::VectorXd& q, const std::string& link,
-                              const Eigen::Vector3d& point, const Eigen::Vector3d& direction,
-                              const model::BodyModel& table) {
+std::string contactReportText(const model::RobotModel& robot, const Eigen::VectorXd& q,
+                              const std::string& link, const Eigen::Vector3d& point,
+                              const Eigen::Vector3d& direction, const model::BodyModel& table) {
   const ContactSpeeds c = contactSpeeds(robot, q, link, point, direction, table);
   std::string s;
-  s += fmt::format("contact {} at [{:g}, {:g}, {:g}] m (link frame), direction [{:.4g}, {:.4g}, {:.4g}] (world)\n",
-                   link, point.x(), point.y(), point.z(), c.u.x(), c.u.y(), c.u.z());
+  s += fmt::format(
+      "contact {} at [{:g}, {:g}, {:g}] m (link frame), direction [{:.4g}, {:.4g}, {:.4g}] "
+      "(world)\n",
+      link, point.x(), point.y(), point.z(), c.u.x(), c.u.y(), c.u.z());
   s += fmt::format("effective mass m_R = 1/(uᵀ J M⁻¹ Jᵀ u) {:.6g} kg{}\n", c.robot_mass_kg,
                    robot.hasArmature() ? " (M with the armature)" : "");
-  s += fmt::format("body regions ({}): permissible speed F/√(μ k), μ = (1/m_R + 1/m_H)⁻¹\n", table.source);
-  s += fmt::format("  {:<18} {:<13} {:>8} {:>9} {:>8} {:>10} {:>10}\n", "region", "contact", "F N", "k N/mm",
-                   "m_H kg", "L_max J", "v m/s");
+  s += fmt::format("body regions ({}): permissible speed F/√(μ k), μ = (1/m_R + 1/m_H)⁻¹\n",
+                   table.source);
+  s += fmt::format("  {:<18} {:<13} {:>8} {:>9} {:>8} {:>10} {:>10}\n", "region", "contact", "F N",
+                   "k N/mm", "m_H kg", "L_max J", "v m/s");
   for (const auto& row : c.rows)
     s += fmt::format("  {:<18} {:<13} {:>8g} {:>9g} {:>8g} {:>10.4g} {:>10.4g}\n", row.region->name,
                      model::toString(row.contact), row.region->permissibleForce(row.contact),
-                     row.region->spring_constant_N_per_mm, row.region->effective_mass_kg, row.energy_limit_J,
-                     row.speed_m_s);
+                     row.region->spring_constant_N_per_mm, row.region->effective_mass_kg,
+                     row.energy_limit_J, row.speed_m_s);
   return s;
 }
 

@@ -20,11 +20,11 @@ std::string modelReportText(const model::RobotModel& robot, const Eigen::VectorX
 // speed F/√(μ k), μ = (1/m_R + 1/m_H)⁻¹, with F for transient contact (2 × quasi-static) where
 // the table allows it, else the quasi-static force. JSON: {"effective_mass_kg": m,
 // "permissible_speed_m_s": {region: v}, ...}.
-nlohmann::json contactReportJson(const model::RobotModel& robot, const Eigen::VectorXd& q, const std::string& link,
-                                 const Eigen::Vector3d& point, const Eigen::Vector3d& direction,
-                                 const model::BodyModel& table);
-std::string contactReportText(const model::RobotModel& robot, const Eigen::VectorXd& q, const std::string& link,
-                              const Eigen::Vector3d& point, const Eigen::Vector3d& direction,
-                              const model::BodyModel& table);
+nlohmann::json contactReportJson(const model::RobotModel& robot, const Eigen::VectorXd& q,
+                                 const std::string& link, const Eigen::Vector3d& point,
+                                 const Eigen::Vector3d& direction, const model::BodyModel& table);
+std::string contactReportText(const model::RobotModel& robot, const Eigen::VectorXd& q,
+                              const std::string& link, const Eigen::Vector3d& point,
+                              const Eigen::Vector3d& direction, const model::BodyModel& table);
 
 }  // namespace ecpd::reports

@@ -3,8 +3,8 @@
 #include <fmt/format.h>
 
 #include <charconv>
-#include <fstream>
 #include <filesystem>
+#include <fstream>
 
 #include "common/errors.h"
 #include "common/input_file.h"
@@ -18,7 +18,8 @@ std::vector<std::string_view> split(std::string_view line) {
   std::size_t from = 0;
   for (;;) {
     const std::size_t comma = line.find(',', from);
-    out.push_back(line.substr(from, comma == std::string_view::npos ? std::string_view::npos : comma - from));
+    out.push_back(
+        line.substr(from, comma == std::string_view::npos ? std::string_view::npos : comma - from));
     if (comma == std::string_view::npos) return out;
     from = comma + 1;
   }
@@ -62,10 +63,12 @@ NumericCsv parseNumericCsv(const std::string& text, const std::string& path) {
   };
   std::string_view line;
   if (!nextLine(line) || line.empty())
-    throw InputError(fmt::format("{}: line 1: no header row (expected comma-separated column names)", path));
+    throw InputError(
+        fmt::format("{}: line 1: no header row (expected comma-separated column names)", path));
   for (std::string_view name : split(line)) {
     if (name.empty())
-      throw InputError(fmt::format("{}: line 1: an empty column name in the header (expected comma-separated names)", path));
+      throw InputError(fmt::format(
+          "{}: line 1: an empty column name in the header (expected comma-separated names)", path));
     csv.names.emplace_back(name);
   }
   csv.columns.resize(csv.names.size());
@@ -73,13 +76,13 @@ NumericCsv parseNumericCsv(const std::string& text, const std::string& path) {
     if (line.empty() && rest.empty()) break;  // the newline ending the last row
     const auto fields = split(line);
     if (fields.size() != csv.names.size())
-      throw InputError(fmt::format("{}: line {}: {} fields, expected {} (one per header column)", path,
-                                   line_number, fields.size(), csv.names.size()));
+      throw InputError(fmt::format("{}: line {}: {} fields, expected {} (one per header column)",
+                                   path, line_number, fields.size(), csv.names.size()));
     for (std::size_t k = 0; k < fields.size(); ++k) {
       double value = 0.0;
       if (!parseNumber(fields[k], value))
-        throw InputError(fmt::format("{}: line {}: column '{}' is '{}', expected a number", path, line_number,
-                                     csv.names[k], shown(fields[k])));
+        throw InputError(fmt::format("{}: line {}: column '{}' is '{}', expected a number", path,
+                                     line_number, csv.names[k], shown(fields[k])));
       csv.columns[k].push_back(value);
     }
   }

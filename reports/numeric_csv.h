@@ -9,8 +9,8 @@ namespace ecpd::reports {
 
 struct NumericCsv {
   std::string path;
-  std::vector<std::string> names;             // the header, in order
-  std::vector<std::vector<double>> columns;   // columns[k][row], in header order
+  std::vector<std::string> names;            // the header, in order
+  std::vector<std::vector<double>> columns;  // columns[k][row], in header order
 
   std::size_t rows() const { return columns.empty() ? 0 : columns.front().size(); }
   // The column named `name`. Throws InputError naming the file and the missing column.

@@ -24,9 +24,12 @@ namespace {
 std::string quoted(const std::string& s) {
   std::string out = "'";
   for (char c : s) {
-    if (c == '\'') out += "''";
-    else if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) out += ' ';
-    else out += c;
+    if (c == '\'')
+      out += "''";
+    else if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f)
+      out += ' ';
+    else
+      out += c;
   }
   return out + "'";
 }
@@ -61,8 +64,10 @@ void writeSeries(std::ofstream& out, const std::vector<double>& x, const std::ve
                  const std::vector<std::size_t>& drawn) {
   out.precision(9);
   for (std::size_t i : drawn) {
-    if (std::isfinite(x[i]) && std::isfinite(y[i])) out << x[i] << ' ' << y[i] << '\n';
-    else out << '\n';
+    if (std::isfinite(x[i]) && std::isfinite(y[i]))
+      out << x[i] << ' ' << y[i] << '\n';
+    else
+      out << '\n';
   }
 }
 
@@ -72,23 +77,28 @@ void writeSeries(std::ofstream& out, const std::vector<double>& x, const std::ve
 // one decimal (0.1 px). What is drawn is unchanged to 0.1 px.
 std::string compactSvg(std::string svg) {
   auto replaceAll = [](std::string& s, const std::string& from, const std::string& to) {
-    for (std::size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size())) s.replace(at, from.size(), to);
+    for (std::size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size()))
+      s.replace(at, from.size(), to);
   };
   replaceAll(svg, " stroke-linecap=\"butt\" stroke-linejoin=\"miter\"", "");
   // The one font of every text, said once on the canvas (SVG inherits it).
   replaceAll(svg, " font-family=\"sans\" font-size=\"10.00\" ", " ");
-  replaceAll(svg, "<g id=\"gnuplot_canvas\">", "<g id=\"gnuplot_canvas\" font-family=\"sans\" font-size=\"10.00\">");
+  replaceAll(svg, "<g id=\"gnuplot_canvas\">",
+             "<g id=\"gnuplot_canvas\" font-family=\"sans\" font-size=\"10.00\">");
   replaceAll(svg, "  ", " ");
   // Paths of a single point (the tic marks of `set tics scale 0`) draw nothing.
   for (std::size_t at = svg.find("<path stroke='black' d='M"); at != std::string::npos;
        at = svg.find("<path stroke='black' d='M", at)) {
     const std::size_t end = svg.find("'/>", at);
     const std::string d = end == std::string::npos ? "" : svg.substr(at + 25, end - at - 25);
-    if (!d.empty() && d.find_first_not_of("0123456789., -") == std::string::npos) svg.erase(at, end + 3 - at);
-    else at += 25;
+    if (!d.empty() && d.find_first_not_of("0123456789., -") == std::string::npos)
+      svg.erase(at, end + 3 - at);
+    else
+      at += 25;
   }
-  if (const auto defs = svg.find("<defs>"), end = svg.find("</defs>"); defs != std::string::npos && end != std::string::npos &&
-                                                                       svg.find("<use", end) == std::string::npos)
+  if (const auto defs = svg.find("<defs>"), end = svg.find("</defs>");
+      defs != std::string::npos && end != std::string::npos &&
+      svg.find("<use", end) == std::string::npos)
     svg.erase(defs, end + 7 - defs);
   // Lines without their indentation, blank lines dropped.
   std::string out;
@@ -112,8 +122,11 @@ std::string compactSvg(std::string svg) {
         break;
       }
       const std::size_t close_tag = out.find('>', open);
-      const std::size_t next = close_tag == std::string::npos ? std::string::npos : out.find_first_not_of(" \t\n", close_tag + 1);
-      if (next != std::string::npos && out[close_tag - 1] != '/' && out.compare(next, 4, "</g>") == 0) {
+      const std::size_t next = close_tag == std::string::npos
+                                   ? std::string::npos
+                                   : out.find_first_not_of(" \t\n", close_tag + 1);
+      if (next != std::string::npos && out[close_tag - 1] != '/' &&
+          out.compare(next, 4, "</g>") == 0) {
         kept.append(out, at, open - at);
         at = next + 4;
         if (at < out.size() && out[at] == '\n') ++at;
@@ -134,15 +147,17 @@ std::string compactSvg(std::string svg) {
     if (!in_coordinates) {
       lean.push_back(c);
       auto endsWith = [&](const std::string& tail) {
-        return lean.size() >= tail.size() && lean.compare(lean.size() - tail.size(), tail.size(), tail) == 0;
+        return lean.size() >= tail.size() &&
+               lean.compare(lean.size() - tail.size(), tail.size(), tail) == 0;
       };
-      if (c == '\'' && (endsWith(" d='") || endsWith("points = '") || endsWith("points='"))) in_coordinates = true;
+      if (c == '\'' && (endsWith(" d='") || endsWith("points = '") || endsWith("points='")))
+        in_coordinates = true;
       continue;
     }
     if (c == '\'') in_coordinates = false;
     // Skip a second decimal: digit '.' digit, then digits.
-    if (std::isdigit(static_cast<unsigned char>(c)) && lean.size() >= 2 && lean[lean.size() - 2] == '.' &&
-        std::isdigit(static_cast<unsigned char>(lean.back())))
+    if (std::isdigit(static_cast<unsigned char>(c)) && lean.size() >= 2 &&
+        lean[lean.size() - 2] == '.' && std::isdigit(static_cast<unsigned char>(lean.back())))
       continue;
     lean.push_back(c);
   }
@@ -151,8 +166,9 @@ std::string compactSvg(std::string svg) {
 
 }  // namespace
 
-std::vector<std::size_t> drawnSamples(const std::vector<double>& x, const std::vector<double>& y, int columns,
-                                      double height_px, double y_low, double y_high, double tolerance_px) {
+std::vector<std::size_t> drawnSamples(const std::vector<double>& x, const std::vector<double>& y,
+                                      int columns, double height_px, double y_low, double y_high,
+                                      double tolerance_px) {
   const std::size_t n = std::min(x.size(), y.size());
   std::vector<std::size_t> m4;
   if (n == 0) return m4;
@@ -222,7 +238,8 @@ std::vector<std::string> plotSvgs(const std::vector<Panel>& panels) {
   const fs::path tmp = fs::temp_directory_path();
   removeStaleTemporaries(tmp.string(), "ecpd_plot_");
   std::string pattern = (tmp / (temporaryPrefix("ecpd_plot_") + "XXXXXX")).string();
-  if (!::mkdtemp(pattern.data())) throw std::runtime_error("cannot make a temporary folder for gnuplot");
+  if (!::mkdtemp(pattern.data()))
+    throw std::runtime_error("cannot make a temporary folder for gnuplot");
   const fs::path dir(pattern);
   registerTemporary(pattern);
   struct Remove {  // on every way out of here, an exception included
@@ -248,34 +265,41 @@ std::vector<std::string> plotSvgs(const std::vector<Panel>& panels) {
     const auto [xlow, xhigh] = x_lo < x_hi ? std::pair{x_lo, x_hi} : axisRange(x_lo, x_hi);
     script += fmt::format(
         "reset\nset terminal svg size {},{} fixed noenhanced font 'sans,10'\nset output {}\n"
-        "set title {}\nset xlabel {}\nset ylabel {}\nset border 3\nset xtics nomirror {:.6g}\nset ytics nomirror {:.6g}\n"
+        "set title {}\nset xlabel {}\nset ylabel {}\nset border 3\nset xtics nomirror {:.6g}\nset "
+        "ytics nomirror {:.6g}\n"
         "set tics scale 0\nset grid ytics\nset key outside right top\n"
-        "set lmargin at screen {}\nset rmargin at screen {}\nset bmargin at screen {}\nset tmargin at screen {}\n"
+        "set lmargin at screen {}\nset rmargin at screen {}\nset bmargin at screen {}\nset tmargin "
+        "at screen {}\n"
         "set xrange [{:.17g}:{:.17g}]\nset yrange [{:.17g}:{:.17g}]\n",
-        kPanelWidthPx, kPanelHeightPx, quoted((dir / fmt::format("out{}.svg", p)).string()), quoted(panel.title),
-        quoted(panel.xlabel), quoted(panel.ylabel), ticStep(xlow, xhigh, 5), ticStep(ylow, yhigh, 5), kPlotLeft, kPlotRight, kPlotBottom, kPlotTop, xlow, xhigh, ylow,
+        kPanelWidthPx, kPanelHeightPx, quoted((dir / fmt::format("out{}.svg", p)).string()),
+        quoted(panel.title), quoted(panel.xlabel), quoted(panel.ylabel), ticStep(xlow, xhigh, 5),
+        ticStep(ylow, yhigh, 5), kPlotLeft, kPlotRight, kPlotBottom, kPlotTop, xlow, xhigh, ylow,
         yhigh);
     int object = 1;
     for (const auto& [a, b] : panel.shaded)
-      script += fmt::format("set object {} rect from {},graph 0 to {},graph 1 fc rgb '#dde8ff' fs solid 0.5 noborder behind\n",
-                            object++, a, b);
+      script += fmt::format(
+          "set object {} rect from {},graph 0 to {},graph 1 fc rgb '#dde8ff' fs solid 0.5 noborder "
+          "behind\n",
+          object++, a, b);
     script += "plot ";
     for (std::size_t k = 0; k < panel.series.size(); ++k) {
       const Series& s = panel.series[k];
       const fs::path data = dir / fmt::format("data{}_{}.txt", p, k);
       std::ofstream out(data);
       writeSeries(out, panel.x, s.y, drawnSamples(panel.x, s.y, columns, height_px, ylow, yhigh));
-      script += fmt::format("{}{} using 1:2 with {} lw 1.5 title {}", k ? ", " : "", quoted(data.string()), s.style,
-                            quoted(s.title));
+      script += fmt::format("{}{} using 1:2 with {} lw 1.5 title {}", k ? ", " : "",
+                            quoted(data.string()), s.style, quoted(s.title));
     }
     if (panel.series.empty()) script += "NaN notitle";
     script += "\nunset output\n";  // closes the SVG before the next panel
   }
   std::ofstream(dir / "plot.gp") << script;
-  const std::string cmd = fmt::format("gnuplot {} 2>{}", (dir / "plot.gp").string(), (dir / "err.txt").string());
+  const std::string cmd =
+      fmt::format("gnuplot {} 2>{}", (dir / "plot.gp").string(), (dir / "err.txt").string());
   const int rc = std::system(cmd.c_str());
   std::vector<std::string> svgs;
-  for (std::size_t p = 0; p < panels.size(); ++p) svgs.push_back(slurp(dir / fmt::format("out{}.svg", p)));
+  for (std::size_t p = 0; p < panels.size(); ++p)
+    svgs.push_back(slurp(dir / fmt::format("out{}.svg", p)));
   const std::string err = slurp(dir / "err.txt");
   for (std::size_t p = 0; p < panels.size(); ++p) {
     if (rc != 0 || svgs[p].empty())

@@ -24,7 +24,8 @@ struct Panel {
 // The panel's canvas (px) and its plot area, fixed so that a sample's pixel column is known
 // before gnuplot draws it: the decimation below works in those pixels.
 constexpr int kPanelWidthPx = 640, kPanelHeightPx = 300;
-constexpr double kPlotLeft = 0.10, kPlotRight = 0.70, kPlotBottom = 0.15, kPlotTop = 0.90;  // fractions of the canvas
+constexpr double kPlotLeft = 0.10, kPlotRight = 0.70, kPlotBottom = 0.15,
+                 kPlotTop = 0.90;  // fractions of the canvas
 
 // The samples of one series drawn over `columns` pixel columns spanning [x.front(), x.back()],
 // as indices into x and y (increasing): per column the first, the smallest, the largest and
@@ -33,8 +34,9 @@ constexpr double kPlotLeft = 0.10, kPlotRight = 0.70, kPlotBottom = 0.15, kPlotT
 // of `height_px` over [y_low, y_high]); a sample that sticks out of that straight run by more
 // is kept, so every visible peak and every crossing stays where it is. A non-finite sample is
 // kept and breaks the line.
-std::vector<std::size_t> drawnSamples(const std::vector<double>& x, const std::vector<double>& y, int columns,
-                                      double height_px, double y_low, double y_high, double tolerance_px = 0.5);
+std::vector<std::size_t> drawnSamples(const std::vector<double>& x, const std::vector<double>& y,
+                                      int columns, double height_px, double y_low, double y_high,
+                                      double tolerance_px = 0.5);
 
 // The panel as an SVG document (from gnuplot's svg terminal, kPanelWidthPx × kPanelHeightPx,
 // with that explicit width and height; the page scales it), without its XML prolog. Each

@@ -24,8 +24,10 @@ nlohmann::json optional(const std::optional<T>& v) {
 // ("-nan"); the CSVs say "nan" whatever the sign (the law's s is NaN where a = b = 0).
 void put(fmt::memory_buffer& b, double x, bool first = false) {
   if (!first) b.push_back(',');
-  if (std::isnan(x)) fmt::format_to(std::back_inserter(b), "nan");
-  else fmt::format_to(std::back_inserter(b), "{:.10g}", x);
+  if (std::isnan(x))
+    fmt::format_to(std::back_inserter(b), "nan");
+  else
+    fmt::format_to(std::back_inserter(b), "{:.10g}", x);
 }
 
 // The CSVs in pieces of about 1 MiB, handed to `sink` (a string, or a file being written), so
@@ -56,7 +58,8 @@ void traceCsvTo(const simulation::RunResult& run, Sink&& sink) {
 template <class Sink>
 void budgetCsvTo(const simulation::RunResult& run, Sink&& sink) {
   std::string header = "t,dV_flow,dV_gain,dV_reference";
-  for (int b = 0; b < simulation::kBudgetTerms; ++b) header += std::string(",") + simulation::budgetTermName(b);
+  for (int b = 0; b < simulation::kBudgetTerms; ++b)
+    header += std::string(",") + simulation::budgetTermName(b);
   for (const auto& j : run.joints) header += ",tau_cmd_" + j;
   header += "\n";
   sink(header.data(), header.size());
@@ -153,7 +156,8 @@ void writeSimulation(const std::string& dir, const simulation::Scenario& sc,
   budgetCsvTo(run, [&budget](const char* p, std::size_t n) { budget.write(p, n); });
   budget.commit();
   writeFileAtomically(dir + "/summary.json", summaryJson(sc, run).dump(2) + "\n");
-  if (!sc.contacts.empty()) writeFileAtomically(dir + "/contact_energy.csv", contactEnergyCsv(sc, run));
+  if (!sc.contacts.empty())
+    writeFileAtomically(dir + "/contact_energy.csv", contactEnergyCsv(sc, run));
 }
 
 }  // namespace ecpd::reports

@@ -15,9 +15,9 @@ std::string traceCsv(const simulation::RunResult& run);
 // lyapunov_identity, beside trace.csv (whose columns CONTRACT.md fixes).
 std::string budgetCsv(const simulation::RunResult& run);
 // contact_energy.csv (scenarios with contacts): t, then ½ μ v² / L_max of each contact.
-std::string contactEnergyCsv(const simulation::Scenario& scenario, const simulation::RunResult& run);
-nlohmann::json summaryJson(const simulation::Scenario& scenario,
-                           const simulation::RunResult& run);
+std::string contactEnergyCsv(const simulation::Scenario& scenario,
+                             const simulation::RunResult& run);
+nlohmann::json summaryJson(const simulation::Scenario& scenario, const simulation::RunResult& run);
 // Writes DIR/trace.csv, DIR/budget.csv and DIR/summary.json, each atomically.
 void writeSimulation(const std::string& dir, const simulation::Scenario& scenario,
                      const simulation::RunResult& run);

@@ -13,7 +13,8 @@ namespace ecpd::reports {
 
 std::string tunedYaml(const tuning::TuningSpec& spec, const tuning::TuneOutcome& outcome);
 nlohmann::json tuningJson(const tuning::TuningSpec& spec, const tuning::TuneOutcome& outcome);
-void writeTuning(const std::string& dir, const tuning::TuningSpec& spec, const tuning::TuneOutcome& outcome);
+void writeTuning(const std::string& dir, const tuning::TuningSpec& spec,
+                 const tuning::TuneOutcome& outcome);
 
 // report.html of a tuning, built only from its files (DIR/tuning.json, DIR/verification/
 // verification.json, DIR/before/<scenario>/trace.csv, DIR/verification/<scenario>/trace.csv):

@@ -77,7 +77,8 @@ nlohmann::json controllerJson(const controller::ControllerConfig& c) {
           {"stability", controller::toString(c.stability)},
           {"eta", c.eta},
           {"gain_rise_rate", c.gain_rise_rate},
-          {"energy_feedback", c.energy_feedback == controller::EnergyFeedback::Consistent ? "consistent" : "previous"},
+          {"energy_feedback",
+           c.energy_feedback == controller::EnergyFeedback::Consistent ? "consistent" : "previous"},
           {"torque_limits", c.torque_limits ? "urdf" : "none"}};
 }
 
@@ -96,8 +97,9 @@ nlohmann::json verificationJson(const verification::Campaign& campaign,
   for (const auto& o : outcome.scenarios) {
     files.insert(o.scenario.source.substr(0, o.scenario.source.find(": ")));
     files.insert(o.scenario.urdf);
-    if (!o.scenario.srdf.empty()) files.insert(o.scenario.srdf);              // the armature's source
-    if (!o.scenario.body_model.empty()) files.insert(o.scenario.body_model);  // the ISO/TS 15066 table
+    if (!o.scenario.srdf.empty()) files.insert(o.scenario.srdf);  // the armature's source
+    if (!o.scenario.body_model.empty())
+      files.insert(o.scenario.body_model);  // the ISO/TS 15066 table
   }
   nlohmann::json inputs = nlohmann::json::array();
   for (const auto& f : files) inputs.push_back({{"file", f}, {"sha256", sha256OfFile(f)}});
@@ -126,9 +128,10 @@ nlohmann::json verificationJson(const verification::Campaign& campaign,
                               {"role", simulation::toString(o.scenario.role)},
                               {"figure_joint", jointOfInterest(o)},
                               {"disturbance_intervals_s", pushes},
-                              {"integrator", {{"method", integrators::toString(o.scenario.method)},
-                                              {"rtol", o.scenario.tolerances.rtol},
-                                              {"atol", o.scenario.tolerances.atol}}},
+                              {"integrator",
+                               {{"method", integrators::toString(o.scenario.method)},
+                                {"rtol", o.scenario.tolerances.rtol},
+                                {"atol", o.scenario.tolerances.atol}}},
                               {"controller", controllerJson(o.scenario.controller)},
                               {"summary", summaryJson(o.scenario, o.run)}});
   }
@@ -160,7 +163,8 @@ void writeVerification(const std::string& dir, const verification::Campaign& cam
     prepareOutputDirectory(folder);
     writeSimulation(folder, o.scenario, o.run);
   }
-  writeFileAtomically(dir + "/verification.json", verificationJson(campaign, outcome).dump(2) + "\n");
+  writeFileAtomically(dir + "/verification.json",
+                      verificationJson(campaign, outcome).dump(2) + "\n");
   // The report is always built from the files just written, as `ecpd report DIR` builds it.
   writeReportFromDirectory(dir);
 }

@@ -6,25 +6,24 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <map>
 #include <fstream>
+#include <map>
 #include <optional>
 #include <sstream>
 #include <vector>
 
 #include "common/errors.h"
 #include "common/input_file.h"
+#include "common/parallel.h"
 #include "reports/atomic_file.h"
 #include "reports/numeric_csv.h"
 #include "reports/plots.h"
 #include "simulation/closed_loop.h"
-#include "common/parallel.h"
 
 namespace ecpd::reports {
 namespace {
 
 using nlohmann::json;
-
 
 // A value inside a JSON document read from `file`, reached by `path` (e.g.
 // "scenarios[1].integrator.rtol"). Every typed read names the file and the path when the value
@@ -37,7 +36,8 @@ class Field {
   Field operator[](const char* key) const {
     if (!value_ || !value_->is_object()) fail("an object");
     const auto it = value_->find(key);
-    return Field(it == value_->end() ? nullptr : &*it, path_.empty() ? key : path_ + "." + key, *file_);
+    return Field(it == value_->end() ? nullptr : &*it, path_.empty() ? key : path_ + "." + key,
+                 *file_);
   }
   std::vector<Field> items() const {
     if (!value_ || !value_->is_array()) fail("an array");
@@ -86,7 +86,8 @@ json readJson(const std::string& path, const std::string& expected) {
     return json::parse(text);
   } catch (const json::exception& e) {  // a syntax error, or a number out of range (1e400)
     std::string why = e.what();
-    if (const auto at = why.find("] "); why.rfind("[json.exception", 0) == 0 && at != std::string::npos)
+    if (const auto at = why.find("] ");
+        why.rfind("[json.exception", 0) == 0 && at != std::string::npos)
       why = why.substr(at + 2);
     std::replace(why.begin(), why.end(), '\n', ' ');
     throw InputError(fmt::format("{}: not valid JSON ({}; expected {})", path, why, expected));
@@ -106,7 +107,8 @@ std::string gains(const Field& f) {  // a per-joint vector: one number when ever
 
 // The class of a property's cell or row: a baseline's are grey; a subject's pass, fail as
 // recorded (accepted), fail unexpectedly, or pass where a failure was recorded.
-std::string outcomeClass(const std::string& role, const std::string& status, const std::string& expected) {
+std::string outcomeClass(const std::string& role, const std::string& status,
+                         const std::string& expected) {
   if (role == "baseline") return "baseline";
   if (status == "pass") return expected == "pass" ? "pass" : "surprise";
   return expected == "fail" ? "accepted" : "fail";
@@ -115,11 +117,15 @@ std::string outcomeClass(const std::string& role, const std::string& status, con
 std::string propertyRows(const Field& root) {
   std::string rows;
   for (const Field& p : root["properties"].items()) {
-    const std::string role = p["role"].str(), status = p["status"].str(), expected = p["expected"].str();
+    const std::string role = p["role"].str(), status = p["status"].str(),
+                      expected = p["expected"].str();
     rows += fmt::format(
-        "<tr class=\"{}\"><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
-        outcomeClass(role, status, expected), escapeHtml(p["scenario"].str()), escapeHtml(role), escapeHtml(p["id"].str()),
-        escapeHtml(status), escapeHtml(expected), number(p["value"].numOrNull()), number(p["limit"].numOrNull()),
+        "<tr "
+        "class=\"{}\"><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</"
+        "td><td>{}</td><td>{}</td></tr>\n",
+        outcomeClass(role, status, expected), escapeHtml(p["scenario"].str()), escapeHtml(role),
+        escapeHtml(p["id"].str()), escapeHtml(status), escapeHtml(expected),
+        number(p["value"].numOrNull()), number(p["limit"].numOrNull()),
         escapeHtml(p["detail"].str()), escapeHtml(p["why"].str()));
   }
   return rows;
@@ -143,8 +149,11 @@ std::string requirementCell(const Field* p, const std::string& text) {
   if (!p) return "<td>—</td>";
   const std::string status = (*p)["status"].str(), expected = (*p)["expected"].str();
   const std::string cls = outcomeClass("subject", status, expected);
-  const std::string mark = cls == "accepted" ? " (recorded: accepted deviation)" : cls == "fail" ? " (not as recorded)" : "";
-  return fmt::format("<td class=\"{}\"><b>{}</b>{}{}</td>", cls, status == "pass" ? "held" : "violated", escapeHtml(mark),
+  const std::string mark = cls == "accepted" ? " (recorded: accepted deviation)"
+                           : cls == "fail"   ? " (not as recorded)"
+                                             : "";
+  return fmt::format("<td class=\"{}\"><b>{}</b>{}{}</td>", cls,
+                     status == "pass" ? "held" : "violated", escapeHtml(mark),
                      text.empty() ? "" : "<br>" + escapeHtml(text));
 }
 
@@ -163,16 +172,24 @@ std::string verdictsSection(const Field& root) {
   const std::string requirements = root["requirements_verdict"].str();
   std::string html = fmt::format(
       "<section class=\"verdicts\">\n<p class=\"banner {0}\">Requirements: <b>{1}</b></p>\n"
-      "<p>Separately, the regression verdict (every property as the campaign records it): <b>{4}</b>, below after "
+      "<p>Separately, the regression verdict (every property as the campaign records it): "
+      "<b>{4}</b>, below after "
       "the accepted deviations.</p>\n"
-      "<p>The requirements are the energy limit (L = T + U never above L_lim) and the stability condition "
-      "(the proportional gain never rises faster than the Lyapunov condition allows){2}, on every subject scenario. "
-      "Convergence (back into the settle band) is shown beside them. Baselines are run for comparison and do not count.</p>\n"
-      "<h2>Requirements per subject scenario</h2>\n<table class=\"requirements\"><tr><th>scenario</th>"
-      "<th>energy limit: peak L against L_lim</th><th>margin (+) or excess (−), J</th><th>time over L_lim</th>"
+      "<p>The requirements are the energy limit (L = T + U never above L_lim) and the stability "
+      "condition "
+      "(the proportional gain never rises faster than the Lyapunov condition allows){2}, on every "
+      "subject scenario. "
+      "Convergence (back into the settle band) is shown beside them. Baselines are run for "
+      "comparison and do not count.</p>\n"
+      "<h2>Requirements per subject scenario</h2>\n<table "
+      "class=\"requirements\"><tr><th>scenario</th>"
+      "<th>energy limit: peak L against L_lim</th><th>margin (+) or excess (−), J</th><th>time "
+      "over L_lim</th>"
       "<th>stability condition</th>{3}<th>convergence</th></tr>\n",
       requirements == "held" ? "held" : "violated", escapeHtml(requirements),
-      contacts ? ", and the contact energy (½ μ v² at each contact point within its body region's limit)" : "",
+      contacts
+          ? ", and the contact energy (½ μ v² at each contact point within its body region's limit)"
+          : "",
       contacts ? "<th>contact energy</th>" : "", escapeHtml(root["verdict"].str()));
   for (const Field& sc : root["scenarios"].items()) {
     if (sc["role"].str() != "subject") continue;
@@ -180,12 +197,15 @@ std::string verdictsSection(const Field& root) {
     const Field summary = sc["summary"];
     std::string row = fmt::format("<tr><td>{}</td>", escapeHtml(name));
     if (const Field* e = find(name, "energy_bound")) {
-      const std::optional<double> peak = (*e)["value"].numOrNull(), limit = (*e)["limit"].numOrNull();
+      const std::optional<double> peak = (*e)["value"].numOrNull(),
+                                  limit = (*e)["limit"].numOrNull();
       const double over = summary["time_over_limit_s"].num();
-      const std::string compare =
-          peak && limit ? fmt::format("{:.4g} J {} {:.4g} J", *peak, *peak <= *limit ? "≤" : ">", *limit) : "—";
+      const std::string compare = peak && limit ? fmt::format("{:.4g} J {} {:.4g} J", *peak,
+                                                              *peak <= *limit ? "≤" : ">", *limit)
+                                                : "—";
       row += requirementCell(e, compare);
-      row += peak && limit ? fmt::format("<td class=\"num\">{:+.4f}</td>", *limit - *peak) : "<td>—</td>";
+      row += peak && limit ? fmt::format("<td class=\"num\">{:+.4f}</td>", *limit - *peak)
+                           : "<td>—</td>";
       row += fmt::format("<td class=\"num\">{:.3f} s</td>", over);
     } else {
       row += "<td>—</td><td>—</td><td>—</td>";
@@ -193,12 +213,14 @@ std::string verdictsSection(const Field& root) {
     row += requirementCell(find(name, "stability_condition"), "");
     if (contacts) {  // a scenario without contact points has nothing to hold: say so, not "held"
       const Field* c = find(name, "contact_energy");
-      row += c && (*c)["detail"].str() == "no contacts in the scenario" ? "<td>none (no contact points)</td>"
-                                                                         : requirementCell(c, "");
+      row += c && (*c)["detail"].str() == "no contacts in the scenario"
+                 ? "<td>none (no contact points)</td>"
+                 : requirementCell(c, "");
     }
     const std::optional<double> settle = summary["settle_time_s"].numOrNull();
-    row += requirementCell(find(name, "convergence"),
-                           settle ? fmt::format("settles {:.2f} s after the last push", *settle) : "does not settle");
+    row += requirementCell(
+        find(name, "convergence"),
+        settle ? fmt::format("settles {:.2f} s after the last push", *settle) : "does not settle");
     html += row + "</tr>\n";
   }
   html += "</table>\n";
@@ -211,34 +233,47 @@ std::string verdictsSection(const Field& root) {
     if (p["role"].str() != "subject") continue;
     ++total;
     const std::string status = p["status"].str(), expected = p["expected"].str();
-    if (status == expected) ++as_recorded;
+    if (status == expected)
+      ++as_recorded;
     else
-      surprises += fmt::format("<li>{} <code>{}</code> is {} where {} is recorded{}</li>\n", escapeHtml(p["scenario"].str()),
-                               escapeHtml(p["id"].str()), escapeHtml(status), escapeHtml(expected),
-                               p["why"].str().empty() ? "" : " (" + escapeHtml(p["why"].str()) + ")");
+      surprises +=
+          fmt::format("<li>{} <code>{}</code> is {} where {} is recorded{}</li>\n",
+                      escapeHtml(p["scenario"].str()), escapeHtml(p["id"].str()),
+                      escapeHtml(status), escapeHtml(expected),
+                      p["why"].str().empty() ? "" : " (" + escapeHtml(p["why"].str()) + ")");
     if (status == "fail" && expected == "fail")
-      accepted += fmt::format("<tr class=\"accepted\"><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
-                              escapeHtml(p["scenario"].str()), escapeHtml(p["id"].str()), escapeHtml(p["detail"].str()),
-                              escapeHtml(p["why"].str()));
+      accepted +=
+          fmt::format("<tr class=\"accepted\"><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+                      escapeHtml(p["scenario"].str()), escapeHtml(p["id"].str()),
+                      escapeHtml(p["detail"].str()), escapeHtml(p["why"].str()));
   }
   html += "<h2>Accepted deviations</h2>\n";
-  html += accepted.empty()
-              ? "<p>None: no property of a subject scenario is recorded as failing.</p>\n"
-              : "<p>Properties of subject scenarios that fail and that the campaign records as failing, each with the "
-                "reason recorded beside it (<code>expect: {property: {status: fail, why: ...}}</code>). Accepted here "
-                "means known and explained, not safe: the requirements verdict above counts them.</p>\n"
-                "<table class=\"deviations\"><tr><th>scenario</th><th>property</th><th>evidence</th><th>why (recorded)</th></tr>\n" +
-                    accepted + "</table>\n";
+  html +=
+      accepted.empty()
+          ? "<p>None: no property of a subject scenario is recorded as failing.</p>\n"
+          : "<p>Properties of subject scenarios that fail and that the campaign records as "
+            "failing, each with the "
+            "reason recorded beside it (<code>expect: {property: {status: fail, why: "
+            "...}}</code>). Accepted here "
+            "means known and explained, not safe: the requirements verdict above counts them.</p>\n"
+            "<table "
+            "class=\"deviations\"><tr><th>scenario</th><th>property</th><th>evidence</th><th>why "
+            "(recorded)</th></tr>\n" +
+                accepted + "</table>\n";
   const std::string verdict = root["verdict"].str();
   html += fmt::format(
-      "<h2>Regression verdict: <span class=\"{}\">{}</span></h2>\n<p>{} of {} properties of subject scenarios came "
-      "out as the campaign records them (<code>expect</code>; pass where it is silent). This verdict says whether "
-      "anything changed since the outcomes were recorded; it is not the requirements verdict.</p>\n{}",
+      "<h2>Regression verdict: <span class=\"{}\">{}</span></h2>\n<p>{} of {} properties of "
+      "subject scenarios came "
+      "out as the campaign records them (<code>expect</code>; pass where it is silent). This "
+      "verdict says whether "
+      "anything changed since the outcomes were recorded; it is not the requirements "
+      "verdict.</p>\n{}",
       verdict == "pass" ? "pass" : "fail", escapeHtml(verdict), as_recorded, total,
       surprises.empty() ? "" : "<p>Not as recorded:</p><ul>\n" + surprises + "</ul>\n");
 
   // The scenario × property matrix.
-  html += "<h2>Scenario × property</h2>\n<table class=\"matrix\"><tr><th>scenario</th><th>role</th>";
+  html +=
+      "<h2>Scenario × property</h2>\n<table class=\"matrix\"><tr><th>scenario</th><th>role</th>";
   for (const auto& id : ids) html += "<th>" + escapeHtml(id) + "</th>";
   html += "</tr>\n";
   for (const Field& sc : root["scenarios"].items()) {
@@ -250,15 +285,20 @@ std::string verdictsSection(const Field& root) {
         html += "<td>—</td>";
         continue;
       }
-      const std::string status = (*p)["status"].str(), cls = outcomeClass(role, status, (*p)["expected"].str());
-      html += fmt::format("<td class=\"{}\">{}{}</td>", cls, escapeHtml(status), cls == "accepted" ? "*" : "");
+      const std::string status = (*p)["status"].str(),
+                        cls = outcomeClass(role, status, (*p)["expected"].str());
+      html += fmt::format("<td class=\"{}\">{}{}</td>", cls, escapeHtml(status),
+                          cls == "accepted" ? "*" : "");
     }
     html += "</tr>\n";
   }
   html +=
-      "</table>\n<p class=\"legend\"><span class=\"pass\">pass</span> <span class=\"fail\">fail, not as recorded</span> "
-      "<span class=\"accepted\">fail* as recorded (accepted deviation)</span> <span class=\"surprise\">pass where a "
-      "failure is recorded</span> <span class=\"baseline\">baseline (does not count)</span></p>\n</section>\n";
+      "</table>\n<p class=\"legend\"><span class=\"pass\">pass</span> <span class=\"fail\">fail, "
+      "not as recorded</span> "
+      "<span class=\"accepted\">fail* as recorded (accepted deviation)</span> <span "
+      "class=\"surprise\">pass where a "
+      "failure is recorded</span> <span class=\"baseline\">baseline (does not "
+      "count)</span></p>\n</section>\n";
   return html;
 }
 
@@ -272,7 +312,8 @@ std::string findingsSection(const Field& root) {
     const std::optional<double> value = f["value"].numOrNull();
     const std::string unit = f["unit"].str();
     html += fmt::format("<tr><td>{} <code>{}</code></td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
-                        escapeHtml(f["title"].str()), escapeHtml(f["id"].str()), escapeHtml(f["scenario"].str()),
+                        escapeHtml(f["title"].str()), escapeHtml(f["id"].str()),
+                        escapeHtml(f["scenario"].str()),
                         value ? escapeHtml(number(value) + (unit.empty() ? "" : " " + unit)) : "—",
                         escapeHtml(f["text"].str()));
   }
@@ -289,10 +330,14 @@ std::string claimsSection(const Field& root) {
   for (const Field& c : claims) {
     const bool holds = c["holds"].boolean();
     html += fmt::format(
-        "<tr class=\"{}\"><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
-        holds ? "claim-holds" : "claim-fails", escapeHtml(c["claim"].str()), escapeHtml(c["scenario"].str()),
-        escapeHtml(c["quantity"].str()), escapeHtml(c["condition"].str()), number(c["thesis"].numOrNull()),
-        number(c["ecpd"].numOrNull()), holds ? "holds" : "does not hold here", escapeHtml(c["why"].str()));
+        "<tr "
+        "class=\"{}\"><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</"
+        "td><td>{}</td></tr>\n",
+        holds ? "claim-holds" : "claim-fails", escapeHtml(c["claim"].str()),
+        escapeHtml(c["scenario"].str()), escapeHtml(c["quantity"].str()),
+        escapeHtml(c["condition"].str()), number(c["thesis"].numOrNull()),
+        number(c["ecpd"].numOrNull()), holds ? "holds" : "does not hold here",
+        escapeHtml(c["why"].str()));
   }
   return html + "</table>\n";
 }
@@ -302,24 +347,30 @@ std::string provenanceSection(const Field& root) {
   std::string html = fmt::format(
       "<h2>Provenance</h2>\n<p>ecpd {} ({}), run {}. The inputs and their SHA-256:</p>\n"
       "<table><tr><th>input file</th><th>SHA-256</th></tr>\n",
-      escapeHtml(root["ecpd_version"].str()), escapeHtml(root["git_revision"].str()), escapeHtml(provenance["date"].str()));
+      escapeHtml(root["ecpd_version"].str()), escapeHtml(root["git_revision"].str()),
+      escapeHtml(provenance["date"].str()));
   for (const Field& f : provenance["inputs"].items())
-    html += fmt::format("<tr><td>{}</td><td><code>{}</code></td></tr>\n", escapeHtml(f["file"].str()),
-                        escapeHtml(f["sha256"].str()));
+    html += fmt::format("<tr><td>{}</td><td><code>{}</code></td></tr>\n",
+                        escapeHtml(f["file"].str()), escapeHtml(f["sha256"].str()));
   html +=
       "</table>\n<p>The integrator and the controller of each scenario:</p>\n"
       "<table><tr><th>scenario</th><th>integrator</th><th>rtol</th><th>atol</th><th>rate (Hz)</th>"
-      "<th>controller</th><th>K_p0</th><th>K_d0</th><th>K_dmax</th><th>L_lim (J)</th><th>α</th><th>β</th>"
-      "<th>stability</th><th>η</th><th>gain rise (per tick)</th><th>energy feedback</th><th>torque limits</th></tr>\n";
+      "<th>controller</th><th>K_p0</th><th>K_d0</th><th>K_dmax</th><th>L_lim "
+      "(J)</th><th>α</th><th>β</th>"
+      "<th>stability</th><th>η</th><th>gain rise (per tick)</th><th>energy feedback</th><th>torque "
+      "limits</th></tr>\n";
   for (const Field& s : root["scenarios"].items()) {
     const Field i = s["integrator"], c = s["controller"];
     const double rate = c["rate_hz"].num();
     html += fmt::format(
-        "<tr><td>{}</td><td>{}</td><td>{:g}</td><td>{:g}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
-        "<td>{}</td><td>{:g}</td><td>{:g}</td><td>{:g}</td><td>{}</td><td>{:g}</td><td>{:g}</td><td>{}</td><td>{}</td></tr>\n",
-        escapeHtml(s["name"].str()), escapeHtml(i["method"].str()), i["rtol"].num(), i["atol"].num(),
-        rate > 0 ? fmt::format("{:g}", rate) : "continuous", escapeHtml(c["type"].str()), gains(c["kp0"]),
-        gains(c["kd0"]), gains(c["kd_max"]), c["energy_limit"].num(), c["alpha"].num(), c["beta"].num(),
+        "<tr><td>{}</td><td>{}</td><td>{:g}</td><td>{:g}</td><td>{}</td><td>{}</td><td>{}</"
+        "td><td>{}</td>"
+        "<td>{}</td><td>{:g}</td><td>{:g}</td><td>{:g}</td><td>{}</td><td>{:g}</td><td>{:g}</"
+        "td><td>{}</td><td>{}</td></tr>\n",
+        escapeHtml(s["name"].str()), escapeHtml(i["method"].str()), i["rtol"].num(),
+        i["atol"].num(), rate > 0 ? fmt::format("{:g}", rate) : "continuous",
+        escapeHtml(c["type"].str()), gains(c["kp0"]), gains(c["kd0"]), gains(c["kd_max"]),
+        c["energy_limit"].num(), c["alpha"].num(), c["beta"].num(),
         escapeHtml(c["stability"].str()), c["eta"].num(), c["gain_rise_rate"].num(),
         escapeHtml(c["energy_feedback"].str()), escapeHtml(c["torque_limits"].str()));
   }
@@ -345,20 +396,24 @@ ScenarioFigures loadFigures(const std::string& dir, const Field& entry) {
   }
   const std::string folder = dir + "/" + fig.name;
   if (!std::filesystem::is_directory(folder))
-    throw InputError(fmt::format("{}: no such folder (expected the scenario's trace.csv, budget.csv and "
-                                 "summary.json, as verification.json lists it)", folder));
+    throw InputError(
+        fmt::format("{}: no such folder (expected the scenario's trace.csv, budget.csv and "
+                    "summary.json, as verification.json lists it)",
+                    folder));
   const std::string summary_file = folder + "/summary.json";
   const json summary = readJson(summary_file, "the scenario's summary.json written by ecpd");
   const Field s(&summary, "", summary_file);
   if (s["scenario"].str() != fig.name)
-    throw InputError(fmt::format("{}: scenario: '{}', expected '{}' (the scenario verification.json lists for this folder)",
-                                 summary_file, s["scenario"].str(), fig.name));
+    throw InputError(fmt::format(
+        "{}: scenario: '{}', expected '{}' (the scenario verification.json lists for this folder)",
+        summary_file, s["scenario"].str(), fig.name));
   const double limit = s["energy_limit_J"].num();
   const NumericCsv trace = readNumericCsv(folder + "/trace.csv");
   const NumericCsv budget = readNumericCsv(folder + "/budget.csv");
   const std::size_t n = trace.rows();
   if (budget.rows() != n)
-    throw InputError(fmt::format("{}: {} rows, expected {} (one per row of trace.csv)", budget.path, budget.rows(), n));
+    throw InputError(fmt::format("{}: {} rows, expected {} (one per row of trace.csv)", budget.path,
+                                 budget.rows(), n));
   if (n == 0) return fig;
 
   // Every row: plotSvgs decimates each series for drawing (plots.h, drawnSamples).
@@ -370,18 +425,32 @@ ScenarioFigures loadFigures(const std::string& dir, const Field& entry) {
   };
   const std::vector<double>& t = trace.column("t");
   const std::string& j = fig.joint;
-  fig.panels.push_back({"Energies", "t (s)", "J", t,
+  fig.panels.push_back({"Energies",
+                        "t (s)",
+                        "J",
+                        t,
                         {series("T (kinetic)", trace.column("T")),
                          series("U (controller potential)", trace.column("U")),
                          series("L = T + U", trace.column("L")), constant("L_lim", limit)},
                         pushes});
-  fig.panels.push_back({"Gains of " + j, "t (s)", "N·m/rad, N·m·s/rad", t,
-                        {series("K_p", trace.column("kp_" + j)), series("K_d", trace.column("kd_" + j))},
-                        pushes});
-  fig.panels.push_back({"Position of " + j, "t (s)", "rad", t,
-                        {series("q", trace.column("q_" + j)), series("q_ref", trace.column("qref_" + j))},
-                        pushes});
-  fig.panels.push_back({"Torque of " + j, "t (s)", "N·m", t,
+  fig.panels.push_back(
+      {"Gains of " + j,
+       "t (s)",
+       "N·m/rad, N·m·s/rad",
+       t,
+       {series("K_p", trace.column("kp_" + j)), series("K_d", trace.column("kd_" + j))},
+       pushes});
+  fig.panels.push_back(
+      {"Position of " + j,
+       "t (s)",
+       "rad",
+       t,
+       {series("q", trace.column("q_" + j)), series("q_ref", trace.column("qref_" + j))},
+       pushes});
+  fig.panels.push_back({"Torque of " + j,
+                        "t (s)",
+                        "N·m",
+                        t,
                         {series("τ commanded (the law)", budget.column("tau_cmd_" + j)),
                          series("τ applied (effort limits)", trace.column("tau_" + j))},
                         pushes});
@@ -402,27 +471,34 @@ ScenarioFigures loadFigures(const std::string& dir, const Field& entry) {
     return out;
   };
   for (int b = 0; b < simulation::kBudgetTerms; ++b)
-    integrated.series.push_back(runningSum(simulation::budgetTermName(b), budget.column(simulation::budgetTermName(b)), false));
+    integrated.series.push_back(runningSum(simulation::budgetTermName(b),
+                                           budget.column(simulation::budgetTermName(b)), false));
   integrated.series.push_back(runningSum("gain changes", budget.column("dV_gain"), true));
   // Reference steps inside a tick move V by themselves (q_e jumps); shown where there are any.
   const std::vector<double>& jump = budget.column("dV_reference");
   if (std::any_of(jump.begin(), jump.end(), [](double v) { return v != 0.0; }))
     integrated.series.push_back(runningSum("reference steps", jump, false));
   fig.panels.push_back(std::move(integrated));
-  fig.panels.push_back({"Lyapunov function V (eq. 4.7)", "t (s)", "J", t,
-                        {series("V", trace.column("V")), constant("L_lim", limit)}, pushes});
+  fig.panels.push_back({"Lyapunov function V (eq. 4.7)",
+                        "t (s)",
+                        "J",
+                        t,
+                        {series("V", trace.column("V")), constant("L_lim", limit)},
+                        pushes});
   // Scenarios with contacts: ISO/TS 15066's transferred energy against each region's limit.
   if (summary.contains("contacts")) {
     const NumericCsv contacts = readNumericCsv(folder + "/contact_energy.csv");
     if (contacts.rows() != n)
-      throw InputError(fmt::format("{}: {} rows, expected {} (one per row of trace.csv)", contacts.path,
-                                   contacts.rows(), n));
-    Panel panel{"Contact energy ½μv² / L_max (ISO/TS 15066)", "t (s)", "ratio (≤ 1 passes)", t, {}, pushes};
+      throw InputError(fmt::format("{}: {} rows, expected {} (one per row of trace.csv)",
+                                   contacts.path, contacts.rows(), n));
+    Panel panel{
+        "Contact energy ½μv² / L_max (ISO/TS 15066)", "t (s)", "ratio (≤ 1 passes)", t, {}, pushes};
     const std::vector<Field> list = s["contacts"].items();
     for (std::size_t c = 0; c < list.size(); ++c)
-      panel.series.push_back(series(fmt::format("contact {}: {}, {}", c, list[c]["body_region"].str(),
-                                                list[c]["contact"].str()),
-                                    contacts.column(fmt::format("ratio_{}", c))));
+      panel.series.push_back(
+          series(fmt::format("contact {}: {}, {}", c, list[c]["body_region"].str(),
+                             list[c]["contact"].str()),
+                 contacts.column(fmt::format("ratio_{}", c))));
     panel.series.push_back(constant("limit", 1.0));
     fig.panels.push_back(std::move(panel));
   }
@@ -432,9 +508,11 @@ ScenarioFigures loadFigures(const std::string& dir, const Field& entry) {
 // Each scenario's panels as SVG, one gnuplot process per scenario, the scenarios spread over
 // up to `threads` threads; results in their scenario's slot, so the order never depends on
 // timing. The first failure in scenario order is rethrown.
-std::vector<std::vector<std::string>> drawAll(const std::vector<ScenarioFigures>& figures, unsigned threads) {
+std::vector<std::vector<std::string>> drawAll(const std::vector<ScenarioFigures>& figures,
+                                              unsigned threads) {
   std::vector<std::vector<std::string>> svg(figures.size());
-  parallelFor(figures.size(), threads, [&](std::size_t k) { svg[k] = plotSvgs(figures[k].panels); });
+  parallelFor(figures.size(), threads,
+              [&](std::size_t k) { svg[k] = plotSvgs(figures[k].panels); });
   return svg;
 }
 
@@ -453,13 +531,14 @@ std::string verdictHtml(const json& v, const std::string& panels, const std::str
 {rows}</table></section>
 {findings}{claims}{provenance}{panels}</body></html>
 )",
-                     fmt::arg("campaign", escapeHtml(root["campaign"].str())), fmt::arg("style", kReportStyle),
-                     fmt::arg("verdicts", verdictsSection(root)),
+                     fmt::arg("campaign", escapeHtml(root["campaign"].str())),
+                     fmt::arg("style", kReportStyle), fmt::arg("verdicts", verdictsSection(root)),
                      fmt::arg("version", escapeHtml(root["ecpd_version"].str())),
                      fmt::arg("revision", escapeHtml(root["git_revision"].str())),
-                     fmt::arg("rows", propertyRows(root)), fmt::arg("findings", findingsSection(root)),
-                     fmt::arg("claims", claimsSection(root)), fmt::arg("provenance", provenanceSection(root)),
-                     fmt::arg("panels", panels));
+                     fmt::arg("rows", propertyRows(root)),
+                     fmt::arg("findings", findingsSection(root)),
+                     fmt::arg("claims", claimsSection(root)),
+                     fmt::arg("provenance", provenanceSection(root)), fmt::arg("panels", panels));
 }
 
 std::string reportFromDirectory(const std::string& dir, unsigned threads) {
@@ -480,12 +559,15 @@ std::string reportFromDirectory(const std::string& dir, unsigned threads) {
     }
     const std::string folder = escapeHtml(urlSegment(f.name));
     panels += fmt::format(
-        "<section class=\"scenario\"><h2 id=\"{0}\">{0}</h2><p>{1}; figures for {2}; pushes shaded. Drawn at the "
+        "<section class=\"scenario\"><h2 id=\"{0}\">{0}</h2><p>{1}; figures for {2}; pushes "
+        "shaded. Drawn at the "
         "panels' pixel columns ({3}); every sample in <a href=\"{4}/trace.csv\">trace.csv</a> and "
-        "<a href=\"{4}/budget.csv\">budget.csv</a>, the run's numbers in <a href=\"{4}/summary.json\">summary.json</a>.</p>\n"
+        "<a href=\"{4}/budget.csv\">budget.csv</a>, the run's numbers in <a "
+        "href=\"{4}/summary.json\">summary.json</a>.</p>\n"
         "<div class=\"panels\">",
         escapeHtml(f.name), escapeHtml(f.source), escapeHtml(f.joint), kDecimationNote, folder);
-    for (std::size_t i = 0; i < f.panels.size(); ++i) panels += "<div class=\"panel\">" + svg[k][i] + "</div>\n";
+    for (std::size_t i = 0; i < f.panels.size(); ++i)
+      panels += "<div class=\"panel\">" + svg[k][i] + "</div>\n";
     panels += "</div></section>\n";
   }
   return verdictHtml(v, panels, file);

@@ -7,11 +7,11 @@
 #include <cmath>
 #include <memory>
 
+#include "common/errors.h"
 #include "controller/controller.h"
 #include "integrators/simbody_integrator.h"
-#include "model/simbody_system.h"
-#include "common/errors.h"
 #include "model/robot_model.h"
+#include "model/simbody_system.h"
 #include "model/urdf_chain.h"
 
 namespace ecpd::simulation {
@@ -43,8 +43,13 @@ class ClosedLoopOde : public integrators::OdeSystem {
   ClosedLoopOde(const Scenario& sc, const model::RobotModel& plant,
                 const model::RobotModel& controller_model, controller::Controller& controller,
                 const StopModel& stops, bool integrate_budget)
-      : sc_(sc), plant_(plant), controller_model_(controller_model), controller_(controller),
-        stops_(stops), n_(plant.dof()), budget_(integrate_budget) {
+      : sc_(sc),
+        plant_(plant),
+        controller_model_(controller_model),
+        controller_(controller),
+        stops_(stops),
+        n_(plant.dof()),
+        budget_(integrate_budget) {
     for (const auto& d : sc.disturbances) {
       Applied a;
       a.spec = &d;
@@ -118,7 +123,7 @@ class ClosedLoopOde : public integrators::OdeSystem {
       return;
     }
     const Eigen::VectorXd& qe = qe_;
-  // The continuous-time law: no hold, and gains that are functions of the state. K̇_p is the
+    // The continuous-time law: no hold, and gains that are functions of the state. K̇_p is the
     // derivative of K_p(q, q̇) along the motion (q̇, q̈), by a central difference over ±h in time
     // (h = 1e-6 s: the state moves by ~1e-6 of its scale, so truncation is ~1e-12 and the
     // consistent-energy solve's rounding ~1e-10 relative).
@@ -137,7 +142,8 @@ class ClosedLoopOde : public integrators::OdeSystem {
   // one definition both the SUNDIALS right-hand side and Simbody's own integrators use.
   void appliedForces(double t, const Eigen::Ref<const Eigen::VectorXd>& q,
                      const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::VectorXd& tau,
-                     std::vector<model::PointForce>& forces, controller::ControlUpdate* law = nullptr) const {
+                     std::vector<model::PointForce>& forces,
+                     controller::ControlUpdate* law = nullptr) const {
     if (controller_.sampled()) {
       tau = tau_held_;
     } else {
@@ -163,8 +169,10 @@ class ClosedLoopOde : public integrators::OdeSystem {
   // the next segment, as the next tick's gain change does).
   void holdReference(const Eigen::VectorXd& q_ref) { q_ref_held_ = q_ref; }
   // L with the held gains against a given reference (a tick's end sees the reference it held).
-  double energyAgainst(const Eigen::VectorXd& q_ref, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const {
-    if (!controller_.sampled()) return plant_.kineticEnergy(q, qd) + controller_.evaluate(q, qd, q_ref).U;
+  double energyAgainst(const Eigen::VectorXd& q_ref, const Eigen::VectorXd& q,
+                       const Eigen::VectorXd& qd) const {
+    if (!controller_.sampled())
+      return plant_.kineticEnergy(q, qd) + controller_.evaluate(q, qd, q_ref).U;
     const Eigen::VectorXd qe = controller_.positionError(q, q_ref);
     return plant_.kineticEnergy(q, qd) + 0.5 * qe.dot(kp_held_.cwiseProduct(qe));
   }
@@ -221,9 +229,10 @@ class ClosedLoopOde : public integrators::OdeSystem {
       const int j = plant_.chain().jointIndex(a.spec->tangent_of);
       const Eigen::Vector3d col = plant_.pointJacobian(q, a.spec->link, a.spec->point).col(j);
       if (col.norm() < 1e-9)
-        throw InputError(fmt::format("{}: the force on '{}' acts on the axis of '{}' at t = {} s: "
-                                     "its tangent is undefined",
-                                     sc_.source, a.spec->link, a.spec->tangent_of, t));
+        throw InputError(
+            fmt::format("{}: the force on '{}' acts on the axis of '{}' at t = {} s: "
+                        "its tangent is undefined",
+                        sc_.source, a.spec->link, a.spec->tangent_of, t));
       a.direction = col.normalized();
       a.fixed = true;
     }
@@ -294,7 +303,8 @@ void summarize(const Scenario& sc, const model::Chain& chain, RunResult& run, bo
     s.peak_kinetic_J = std::max(s.peak_kinetic_J, row.T);
     s.peak_potential_J = std::max(s.peak_potential_J, row.U);
     s.peak_stop_energy_J = std::max(s.peak_stop_energy_J, row.stop_energy);
-    s.max_abs_error_rad = s.max_abs_error_rad.cwiseMax(controller::wrappedError(row.q, row.q_ref, sc.wraps).cwiseAbs());
+    s.max_abs_error_rad = s.max_abs_error_rad.cwiseMax(
+        controller::wrappedError(row.q, row.q_ref, sc.wraps).cwiseAbs());
     s.peak_torque_Nm = s.peak_torque_Nm.cwiseMax(row.tau.cwiseAbs());
   }
   // Time above the limit from the located crossings (alternately up and down).
@@ -303,8 +313,10 @@ void summarize(const Scenario& sc, const model::Chain& chain, RunResult& run, bo
   double since = 0.0;
   const double t_end = run.trace.empty() ? 0.0 : run.trace.back().t;
   for (double t : s.limit_crossings_s) {
-    if (above) s.time_over_limit_s += t - since;
-    else if (!s.first_limit_crossing_s) s.first_limit_crossing_s = t;
+    if (above)
+      s.time_over_limit_s += t - since;
+    else if (!s.first_limit_crossing_s)
+      s.first_limit_crossing_s = t;
     above = !above;
     since = t;
   }
@@ -316,7 +328,9 @@ void summarize(const Scenario& sc, const model::Chain& chain, RunResult& run, bo
     // The settle joint's error, the short way round for a continuous joint (as the controller's).
     const auto jointError = [&](const auto& row) {
       const double e = row.q[j] - row.q_ref[j];
-      return sc.wraps.size() > static_cast<std::size_t>(j) && sc.wraps[j] ? std::remainder(e, 2.0 * M_PI) : e;
+      return sc.wraps.size() > static_cast<std::size_t>(j) && sc.wraps[j]
+                 ? std::remainder(e, 2.0 * M_PI)
+                 : e;
     };
     const double from = sc.lastDisturbanceEnd();
     const double onset = sc.disturbances.empty() ? 0.0 : sc.disturbances.front().start;
@@ -329,14 +343,17 @@ void summarize(const Scenario& sc, const model::Chain& chain, RunResult& run, bo
     for (const auto& row : run.trace) {
       if (row.t < from) continue;
       any = true;
-      const double band = sc.settle->relative_to == SettleRelativeTo::Deflection
-                              ? sc.settle->band * deflection
-                              : sc.settle->band * (row.q_ref[j] != 0.0 ? std::abs(row.q_ref[j]) : 1.0);
+      const double band =
+          sc.settle->relative_to == SettleRelativeTo::Deflection
+              ? sc.settle->band * deflection
+              : sc.settle->band * (row.q_ref[j] != 0.0 ? std::abs(row.q_ref[j]) : 1.0);
       if (std::abs(jointError(row)) > band) last_outside = row.t;
     }
     if (any) {
-      if (!last_outside) s.settle_time_s = 0.0;
-      else if (*last_outside < t_end) s.settle_time_s = *last_outside - from;
+      if (!last_outside)
+        s.settle_time_s = 0.0;
+      else if (*last_outside < t_end)
+        s.settle_time_s = *last_outside - from;
       // else: still outside at the end: never settled (null).
     }
   }
@@ -345,8 +362,8 @@ void summarize(const Scenario& sc, const model::Chain& chain, RunResult& run, bo
 }  // namespace
 
 const char* budgetTermName(int term) {
-  static const char* names[kBudgetTerms] = {"damping", "gravity_model", "sampling", "saturation",
-                                            "external", "friction", "stops", "gain_rate"};
+  static const char* names[kBudgetTerms] = {"damping",  "gravity_model", "sampling", "saturation",
+                                            "external", "friction",      "stops",    "gain_rate"};
   return term >= 0 && term < kBudgetTerms ? names[term] : "?";
 }
 
@@ -371,8 +388,9 @@ RunResult runScenario(const Scenario& sc, const StopModel& stops, bool power_bud
   const double dt = sc.outputPeriod();
   std::unique_ptr<integrators::Integrator> integrator;
   if (simbody_method) {
-    plant.impl().applied_forces = [&ode](double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                                         Eigen::VectorXd& tau, std::vector<model::PointForce>& forces) {
+    plant.impl().applied_forces = [&ode](double t, const Eigen::VectorXd& q,
+                                         const Eigen::VectorXd& qd, Eigen::VectorXd& tau,
+                                         std::vector<model::PointForce>& forces) {
       ode.appliedForces(t, q, qd, tau, forces);
     };
     integrator = integrators::makeSimbodyIntegrator(sc.method, plant, ode, sc.tolerances);
@@ -426,19 +444,25 @@ RunResult runScenario(const Scenario& sc, const StopModel& stops, bool power_bud
     row.s = u.s;
     // V = ½ q̇_eᵀ M q̇_e + ½ q_eᵀ K_p q_e (eq. 4.7) with q̇_r = 0: the energy L itself.
     row.V = row.L;
-    const Eigen::VectorXd kp_dot = k == 0 ? Eigen::VectorXd::Zero(n) : Eigen::VectorXd((u.kp - kp_before) / dt);
-    row.Vdot_formula = -qd.dot(u.kd.cwiseProduct(qd)) + 0.5 * u.qe.dot(kp_dot.cwiseProduct(u.qe));  // (4.10)
+    const Eigen::VectorXd kp_dot =
+        k == 0 ? Eigen::VectorXd::Zero(n) : Eigen::VectorXd((u.kp - kp_before) / dt);
+    row.Vdot_formula =
+        -qd.dot(u.kd.cwiseProduct(qd)) + 0.5 * u.qe.dot(kp_dot.cwiseProduct(u.qe));  // (4.10)
     // Backward difference over the last tick, the gain change at this tick included, as the
     // formula's K̇_p is.
     row.Vdot_measured = k == 0 ? 0.0 : (row.V - V_before) / dt;
-    row.dV_gain = k == 0 || !controller.sampled() ? 0.0 : 0.5 * u.qe.dot((u.kp - kp_before).cwiseProduct(u.qe));
+    row.dV_gain = k == 0 || !controller.sampled()
+                      ? 0.0
+                      : 0.5 * u.qe.dot((u.kp - kp_before).cwiseProduct(u.qe));
     const std::vector<model::PointForce> pushes = ode.pointForces(t);
     row.P_ext = pushes.empty() ? 0.0 : qd.dot(plant.generalizedForce(q, pushes));
     row.stop_energy = ode.stopEnergy(q);
     // A change of the held gains makes L jump at the tick: a crossing located at the tick.
     const bool above = row.L > sc.controller.law.energy_limit;
-    if (k == 0) started_above = above;
-    else if (above != (L_before_tick > sc.controller.law.energy_limit)) run.summary.limit_crossings_s.push_back(t);
+    if (k == 0)
+      started_above = above;
+    else if (above != (L_before_tick > sc.controller.law.energy_limit))
+      run.summary.limit_crossings_s.push_back(t);
     kp_before = u.kp;
     V_before = row.V;
     if (k == ticks) break;
@@ -454,14 +478,15 @@ RunResult runScenario(const Scenario& sc, const StopModel& stops, bool power_bud
       for (std::size_t i = 0; i + 1 < stops_here.size(); ++i) {
         // The right-hand side jumps at a tick (the held torque) and at a switch: the state
         // carries on, so a one-step method keeps its step size (Integrator::restartAfterJump).
-        if (controller.sampled() || i > 0 || std::binary_search(switches.begin(), switches.end(), t))
+        if (controller.sampled() || i > 0 ||
+            std::binary_search(switches.begin(), switches.end(), t))
           integrator->restartAfterJump(stops_here[i], y);
         if (i > 0) {
           const Eigen::Map<const Eigen::VectorXd> q_s(y.data(), n), qd_s(y.data() + n, n);
           ode.fixDirections(stops_here[i], q_s);
           if (ode.budgeted())  // V jumps with q_ref at a reference step inside the tick
             row.dV_reference += ode.energyAgainst(sc.referenceAt(stops_here[i]), q_s, qd_s) -
-                                             ode.energy(stops_here[i], q_s, qd_s);
+                                ode.energy(stops_here[i], q_s, qd_s);
         }
         ode.holdReference(sc.referenceAt(stops_here[i]));
         crossings.clear();
@@ -471,9 +496,11 @@ RunResult runScenario(const Scenario& sc, const StopModel& stops, bool power_bud
     } catch (const integrators::IntegrationFailure& e) {
       run.summary.failure = e.what();
       break;
-    } catch (const NumericalError& e) {  // the motion diverged: a non-finite state reached the model
-      run.summary.failure = fmt::format("{}: the state became non-finite between t = {} s and {} s ({})",
-                                        integrators::toString(sc.method), t, t_next, e.what());
+    } catch (
+        const NumericalError& e) {  // the motion diverged: a non-finite state reached the model
+      run.summary.failure =
+          fmt::format("{}: the state became non-finite between t = {} s and {} s ({})",
+                      integrators::toString(sc.method), t, t_next, e.what());
       break;
     }
     if (!std::all_of(y.begin(), y.end(), [](double v) { return std::isfinite(v); })) {
@@ -497,7 +524,8 @@ RunResult runScenario(const Scenario& sc, const StopModel& stops, bool power_bud
   plant.impl().applied_forces = nullptr;
   summarize(sc, nominal.chain(), run, started_above);
   run.summary.integrator = integrator->statistics();
-  run.summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  run.summary.wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return run;
 }
 

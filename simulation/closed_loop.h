@@ -27,7 +27,7 @@ enum BudgetTerm {
   kExternal,    // q̇ᵀ τ_ext: the pushes
   kFriction,    // q̇ᵀ τ_friction
   kStops,       // q̇ᵀ τ_stops
-  kGainRate,    // ½ q_eᵀ K̇_p q_e: the continuous-time law's gains move with the state (0 when sampled)
+  kGainRate,  // ½ q_eᵀ K̇_p q_e: the continuous-time law's gains move with the state (0 when sampled)
   kBudgetTerms
 };
 const char* budgetTermName(int term);
@@ -35,7 +35,8 @@ const char* budgetTermName(int term);
 struct TraceRow {
   double t = 0;
   Eigen::VectorXd q, qd, q_ref, tau, kp, kd;
-  Eigen::VectorXd tau_cmd;  // the law's torque before the effort limits (the report; not in trace.csv)
+  Eigen::VectorXd
+      tau_cmd;  // the law's torque before the effort limits (the report; not in trace.csv)
   double T = 0, U = 0, L = 0, L_ctrl = 0, r = 1, r_T = 1, a = 0, b = 0, s = 0;
   double V = 0, Vdot_formula = 0, Vdot_measured = 0, P_ext = 0;
   double stop_energy = 0;  // J held in the joint-limit stops (not part of L)
@@ -43,7 +44,7 @@ struct TraceRow {
   // continuous-time law): V just before the next tick minus V here, and its budget.
   double dV_flow = 0;
   double budget[kBudgetTerms] = {};
-  double dV_gain = 0;       // the jump of V at this tick, ½ q_eᵀ (K_p − K_p,previous) q_e
+  double dV_gain = 0;  // the jump of V at this tick, ½ q_eᵀ (K_p − K_p,previous) q_e
   // The jumps of V at reference steps strictly inside the tick (part of dV_flow): q_e jumps
   // with q_ref while q, q̇ and the held gains do not. A step on the next tick is not in it.
   double dV_reference = 0;
@@ -55,7 +56,7 @@ struct RunSummary {
   std::optional<double> first_limit_crossing_s;
   std::vector<double> limit_crossings_s;  // every crossing of L = L_lim, up or down
   Eigen::VectorXd max_abs_error_rad, peak_torque_Nm;
-  std::optional<double> settle_time_s;    // from the end of the last disturbance
+  std::optional<double> settle_time_s;  // from the end of the last disturbance
   double peak_stop_energy_J = 0;
   integrators::Statistics integrator;
   double wall_s = 0;
@@ -80,6 +81,7 @@ struct StopModel {
 // does not throw: the result holds what was computed and summary.failure says why.
 // `power_budget`: integrate the power budget's quadratures (lyapunov_identity's evidence); off,
 // the continuous-time law runs 1.7× faster (the tuner's simulations).
-RunResult runScenario(const Scenario& scenario, const StopModel& stops = {}, bool power_budget = true);
+RunResult runScenario(const Scenario& scenario, const StopModel& stops = {},
+                      bool power_budget = true);
 
 }  // namespace ecpd::simulation

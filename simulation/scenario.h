@@ -1,8 +1,8 @@
 #pragma once
 // A closed-loop scenario (CONTRACT.md, "Scenario file"): read from YAML, with `--set`
 // overrides, validated completely before anything runs.
-#include <Eigen/Core>
 #include <yaml-cpp/yaml.h>
+#include <Eigen/Core>
 #include <map>
 #include <optional>
 #include <string>
@@ -17,9 +17,9 @@
 namespace ecpd::simulation {
 
 // Limits on a run (README, "Limits"), checked when the scenario is read.
-inline constexpr double kMaxRate_hz = 1e6;              // control ticks of 1 µs at the fastest
-inline constexpr long kMaxTicks = 2000000;              // rows of trace.csv (2000 s at 1 kHz)
-inline constexpr double kContinuousOutputPeriod_s = 1e-3;   // the continuous-time law's rows
+inline constexpr double kMaxRate_hz = 1e6;                 // control ticks of 1 µs at the fastest
+inline constexpr long kMaxTicks = 2000000;                 // rows of trace.csv (2000 s at 1 kHz)
+inline constexpr double kContinuousOutputPeriod_s = 1e-3;  // the continuous-time law's rows
 // The trace itself is on disk (trace.h): its space is claimed when the run starts.
 
 enum class ForceProfile {
@@ -33,9 +33,9 @@ struct ForceDisturbance {
   Eigen::Vector3d point = Eigen::Vector3d::Zero();  // in the link's frame, m
   // Direction: a world unit vector, or the tangent of a joint (fixed at the force's onset):
   // the direction in which a force at the point turns that joint positively fastest.
-  std::string tangent_of;                            // joint name, or empty
+  std::string tangent_of;  // joint name, or empty
   Eigen::Vector3d world_direction = Eigen::Vector3d::Zero();
-  double magnitude = 0.0;  // N; negative pushes the other way
+  double magnitude = 0.0;                     // N; negative pushes the other way
   double start = 0.0, end = 0.0, rise = 0.0;  // s
   ForceProfile profile = ForceProfile::Step;
 
@@ -80,9 +80,9 @@ struct Expect {
 struct ContactPoint {
   std::string link;
   Eigen::Vector3d point = Eigen::Vector3d::Zero();  // in the link's frame, m
-  model::BodyRegion region;                          // from the scenario's body-region table
+  model::BodyRegion region;                         // from the scenario's body-region table
   model::ContactType contact = model::ContactType::Transient;
-  double energy_limit_J = 0.0;                       // the region's L_max = F²/(2k) for `contact`
+  double energy_limit_J = 0.0;  // the region's L_max = F²/(2k) for `contact`
 };
 
 struct Scenario {

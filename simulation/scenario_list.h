@@ -13,7 +13,8 @@ namespace ecpd::simulation {
 
 // `path` is the listing file, `key` the list's field name (for messages). Throws InputError
 // naming the file and the entry.
-std::vector<Scenario> scenarioList(const YAML::Node& list, const std::string& path, const std::string& key,
+std::vector<Scenario> scenarioList(const YAML::Node& list, const std::string& path,
+                                   const std::string& key,
                                    const std::vector<std::string>& overrides = {});
 
 }  // namespace ecpd::simulation

@@ -19,9 +19,9 @@
 namespace ecpd::simulation {
 namespace {
 
-constexpr std::size_t kAlign = 8;                   // doubles: 64 bytes
-constexpr std::size_t kWindowShift = 20;            // 1 MiB chunks stay mapped around the last row read
-constexpr std::size_t kFirstMapping = 1u << 20;     // bytes
+constexpr std::size_t kAlign = 8;         // doubles: 64 bytes
+constexpr std::size_t kWindowShift = 20;  // 1 MiB chunks stay mapped around the last row read
+constexpr std::size_t kFirstMapping = 1u << 20;  // bytes
 
 std::size_t aligned(std::size_t doubles) { return (doubles + kAlign - 1) / kAlign * kAlign; }
 
@@ -31,11 +31,13 @@ std::size_t pageAligned(std::size_t bytes) {
 }
 
 const Eigen::VectorXd& vectorOf(const TraceRow& row, int i) {
-  const Eigen::VectorXd* v[TraceLayout::kVectors] = {&row.q, &row.qd, &row.q_ref, &row.tau, &row.kp, &row.kd, &row.tau_cmd};
+  const Eigen::VectorXd* v[TraceLayout::kVectors] = {&row.q,  &row.qd, &row.q_ref,  &row.tau,
+                                                     &row.kp, &row.kd, &row.tau_cmd};
   return *v[i];
 }
 
-const char* kVectorNames[TraceLayout::kVectors] = {"q", "qd", "q_ref", "tau", "kp", "kd", "tau_cmd"};
+const char* kVectorNames[TraceLayout::kVectors] = {"q",  "qd", "q_ref",  "tau",
+                                                   "kp", "kd", "tau_cmd"};
 
 TraceLayout layoutFor(const TraceRow& row) {
   TraceLayout l;
@@ -58,8 +60,8 @@ std::string temporaryFolder() {
 
 [[noreturn]] void fail(const std::string& folder, const std::string& what, int error,
                        const char* remedy = "free space there or set TMPDIR to another folder") {
-  throw ResourceError(fmt::format("the trace's temporary file in {}: {} ({}); {}", printableForMessage(folder), what,
-                                  std::strerror(error), remedy));
+  throw ResourceError(fmt::format("the trace's temporary file in {}: {} ({}); {}",
+                                  printableForMessage(folder), what, std::strerror(error), remedy));
 }
 
 }  // namespace
@@ -68,8 +70,10 @@ template <bool Mutable>
 TraceRow BasicTraceView<Mutable>::copy() const {
   TraceRow row;
   row.t = t;
-  row.q = q, row.qd = qd, row.q_ref = q_ref, row.tau = tau, row.kp = kp, row.kd = kd, row.tau_cmd = tau_cmd;
-  row.T = T, row.U = U, row.L = L, row.L_ctrl = L_ctrl, row.r = r, row.r_T = r_T, row.a = a, row.b = b, row.s = s;
+  row.q = q, row.qd = qd, row.q_ref = q_ref, row.tau = tau, row.kp = kp, row.kd = kd,
+  row.tau_cmd = tau_cmd;
+  row.T = T, row.U = U, row.L = L, row.L_ctrl = L_ctrl, row.r = r, row.r_T = r_T, row.a = a,
+  row.b = b, row.s = s;
   row.V = V, row.Vdot_formula = Vdot_formula, row.Vdot_measured = Vdot_measured, row.P_ext = P_ext;
   row.stop_energy = stop_energy;
   row.dV_flow = dV_flow;
@@ -97,7 +101,8 @@ Trace::Trace(const Trace& other) : reserved_(other.reserved_) {
   if (other.rows_ == 0) return;
   open();
   // In pieces, dropping the source's pages behind, like any other pass over it.
-  const std::size_t per = std::max<std::size_t>(1, (std::size_t{1} << kWindowShift) / other.rowBytes());
+  const std::size_t per =
+      std::max<std::size_t>(1, (std::size_t{1} << kWindowShift) / other.rowBytes());
   for (std::size_t k = 0; k < other.rows_; k += per) {
     const std::size_t n = std::min(per, other.rows_ - k);
     appendBytes(other.row(k), n * rowBytes());
@@ -111,15 +116,21 @@ Trace& Trace::operator=(const Trace& other) {
 }
 
 Trace::Trace(Trace&& o) noexcept
-    : layout_(o.layout_), fd_(o.fd_), folder_(std::move(o.folder_)), map_(o.map_), mapped_(o.mapped_),
-      rows_(o.rows_), reserved_(o.reserved_) {
+    : layout_(o.layout_),
+      fd_(o.fd_),
+      folder_(std::move(o.folder_)),
+      map_(o.map_),
+      mapped_(o.mapped_),
+      rows_(o.rows_),
+      reserved_(o.reserved_) {
   o.fd_ = -1, o.map_ = nullptr, o.mapped_ = 0, o.rows_ = 0;
 }
 
 Trace& Trace::operator=(Trace&& o) noexcept {
   if (this == &o) return *this;
   release();
-  layout_ = o.layout_, fd_ = o.fd_, folder_ = std::move(o.folder_), map_ = o.map_, mapped_ = o.mapped_;
+  layout_ = o.layout_, fd_ = o.fd_, folder_ = std::move(o.folder_), map_ = o.map_,
+  mapped_ = o.mapped_;
   rows_ = o.rows_, reserved_ = o.reserved_;
   window_.store(~std::size_t{0}, std::memory_order_relaxed);
   o.fd_ = -1, o.map_ = nullptr, o.mapped_ = 0, o.rows_ = 0;
@@ -135,7 +146,8 @@ void Trace::open() {
     std::vector<char> name(pattern.begin(), pattern.end());
     name.push_back('\0');
     fd_ = ::mkostemp(name.data(), O_CLOEXEC);
-    if (fd_ < 0) fail(folder_, "cannot create it", errno, "set TMPDIR to a folder ecpd may write in");
+    if (fd_ < 0)
+      fail(folder_, "cannot create it", errno, "set TMPDIR to a folder ecpd may write in");
     ::unlink(name.data());
   }
 }
@@ -175,27 +187,46 @@ void Trace::push_back(const TraceRow& row) {
   if (rows_ == 0) {
     if (fd_ < 0) open();
     layout_ = layoutFor(row);
-    if (reserved_ > 0) {  // claim the disk space now (KEEP_SIZE: the file's size stays that of its rows)
+    if (reserved_ >
+        0) {  // claim the disk space now (KEEP_SIZE: the file's size stays that of its rows)
       const off_t bytes = static_cast<off_t>(reserved_ * rowBytes());
-      if (::fallocate(fd_, FALLOC_FL_KEEP_SIZE, 0, bytes) != 0 && errno != EOPNOTSUPP && errno != ENOSYS)
-        fail(folder_, fmt::format("cannot claim {:.3g} MiB for {} rows", bytes / 1048576.0, reserved_), errno);
+      if (::fallocate(fd_, FALLOC_FL_KEEP_SIZE, 0, bytes) != 0 && errno != EOPNOTSUPP &&
+          errno != ENOSYS)
+        fail(folder_,
+             fmt::format("cannot claim {:.3g} MiB for {} rows", bytes / 1048576.0, reserved_),
+             errno);
     }
   }
   for (int i = 0; i < TraceLayout::kVectors; ++i)
     if (vectorOf(row, i).size() != layout_.length[i])
-      throw std::logic_error(fmt::format("Trace::push_back: {} has {} values, the trace's rows {}", kVectorNames[i],
-                                         vectorOf(row, i).size(), layout_.length[i]));
+      throw std::logic_error(fmt::format("Trace::push_back: {} has {} values, the trace's rows {}",
+                                         kVectorNames[i], vectorOf(row, i).size(),
+                                         layout_.length[i]));
   thread_local std::vector<double> buffer;
   buffer.assign(layout_.stride, 0.0);
   for (int i = 0; i < TraceLayout::kVectors; ++i) {
     const Eigen::VectorXd& v = vectorOf(row, i);
-    std::copy(v.data(), v.data() + v.size(), buffer.begin() + static_cast<std::ptrdiff_t>(layout_.vector[i]));
+    std::copy(v.data(), v.data() + v.size(),
+              buffer.begin() + static_cast<std::ptrdiff_t>(layout_.vector[i]));
   }
-  const double scalars[TraceLayout::kScalars] = {row.t,      row.T,          row.U,          row.L,
-                                                 row.L_ctrl, row.r,          row.r_T,        row.a,
-                                                 row.b,      row.s,          row.V,          row.Vdot_formula,
-                                                 row.Vdot_measured, row.P_ext, row.stop_energy, row.dV_flow,
-                                                 row.dV_gain, row.dV_reference};
+  const double scalars[TraceLayout::kScalars] = {row.t,
+                                                 row.T,
+                                                 row.U,
+                                                 row.L,
+                                                 row.L_ctrl,
+                                                 row.r,
+                                                 row.r_T,
+                                                 row.a,
+                                                 row.b,
+                                                 row.s,
+                                                 row.V,
+                                                 row.Vdot_formula,
+                                                 row.Vdot_measured,
+                                                 row.P_ext,
+                                                 row.stop_energy,
+                                                 row.dV_flow,
+                                                 row.dV_gain,
+                                                 row.dV_reference};
   double* at = buffer.data() + layout_.scalars;
   std::copy(scalars, scalars + TraceLayout::kScalars, at);
   std::copy(row.budget, row.budget + kBudgetTerms, at + TraceLayout::kScalars);
@@ -213,7 +244,8 @@ double* Trace::row(std::size_t k) const {
   std::size_t last = window_.load(std::memory_order_relaxed);
   if (chunk != last && window_.compare_exchange_strong(last, chunk, std::memory_order_relaxed)) {
     char* base = reinterpret_cast<char*>(map_);
-    const std::size_t lo = chunk > 0 ? (chunk - 1) << kWindowShift : 0, hi = (chunk + 2) << kWindowShift;
+    const std::size_t lo = chunk > 0 ? (chunk - 1) << kWindowShift : 0, hi = (chunk + 2)
+                                                                             << kWindowShift;
     if (lo > 0) ::madvise(base, std::min(lo, mapped_), MADV_DONTNEED);
     if (hi < mapped_) ::madvise(base + hi, mapped_ - hi, MADV_DONTNEED);
   }

@@ -29,13 +29,13 @@ struct TraceRow;  // closed_loop.h: one row as the closed loop builds it
 // Where a row's fields lie in the file, in doubles from the row's start. The vectors' lengths
 // are set by the first row appended (usually all the chain's dof; a vector may be empty).
 struct TraceLayout {
-  static constexpr int kVectors = 7;  // q, qd, q_ref, tau, kp, kd, tau_cmd
+  static constexpr int kVectors = 7;   // q, qd, q_ref, tau, kp, kd, tau_cmd
   static constexpr int kScalars = 18;  // t, T, U, L, L_ctrl, r, r_T, a, b, s, V, Vdot_formula,
-                                       // Vdot_measured, P_ext, stop_energy, dV_flow, dV_gain, dV_reference
+      // Vdot_measured, P_ext, stop_energy, dV_flow, dV_gain, dV_reference
   Eigen::Index length[kVectors] = {};
   std::size_t vector[kVectors] = {};
-  std::size_t scalars = 0;   // then the budget terms
-  std::size_t stride = 0;    // doubles a row, a multiple of 8 (64 bytes)
+  std::size_t scalars = 0;  // then the budget terms
+  std::size_t stride = 0;   // doubles a row, a multiple of 8 (64 bytes)
 };
 
 // A row of a trace: `Mutable` views write through to the file (the tests corrupt rows so).
@@ -54,19 +54,51 @@ class BasicTraceView {
         kp(row + l.vector[4], l.length[4]),
         kd(row + l.vector[5], l.length[5]),
         tau_cmd(row + l.vector[6], l.length[6]),
-        T(row[l.scalars + 1]), U(row[l.scalars + 2]), L(row[l.scalars + 3]), L_ctrl(row[l.scalars + 4]),
-        r(row[l.scalars + 5]), r_T(row[l.scalars + 6]), a(row[l.scalars + 7]), b(row[l.scalars + 8]),
-        s(row[l.scalars + 9]), V(row[l.scalars + 10]), Vdot_formula(row[l.scalars + 11]),
-        Vdot_measured(row[l.scalars + 12]), P_ext(row[l.scalars + 13]), stop_energy(row[l.scalars + 14]),
-        dV_flow(row[l.scalars + 15]), budget(row + l.scalars + TraceLayout::kScalars),
-        dV_gain(row[l.scalars + 16]), dV_reference(row[l.scalars + 17]) {}
+        T(row[l.scalars + 1]),
+        U(row[l.scalars + 2]),
+        L(row[l.scalars + 3]),
+        L_ctrl(row[l.scalars + 4]),
+        r(row[l.scalars + 5]),
+        r_T(row[l.scalars + 6]),
+        a(row[l.scalars + 7]),
+        b(row[l.scalars + 8]),
+        s(row[l.scalars + 9]),
+        V(row[l.scalars + 10]),
+        Vdot_formula(row[l.scalars + 11]),
+        Vdot_measured(row[l.scalars + 12]),
+        P_ext(row[l.scalars + 13]),
+        stop_energy(row[l.scalars + 14]),
+        dV_flow(row[l.scalars + 15]),
+        budget(row + l.scalars + TraceLayout::kScalars),
+        dV_gain(row[l.scalars + 16]),
+        dV_reference(row[l.scalars + 17]) {}
   template <bool M, class = std::enable_if_t<M && !Mutable>>
   BasicTraceView(const BasicTraceView<M>& o)  // a mutable view as a read-only one
-      : t(o.t), q(o.q.data(), o.q.size()), qd(o.qd.data(), o.qd.size()), q_ref(o.q_ref.data(), o.q_ref.size()),
-        tau(o.tau.data(), o.tau.size()), kp(o.kp.data(), o.kp.size()), kd(o.kd.data(), o.kd.size()),
-        tau_cmd(o.tau_cmd.data(), o.tau_cmd.size()), T(o.T), U(o.U), L(o.L), L_ctrl(o.L_ctrl), r(o.r),
-        r_T(o.r_T), a(o.a), b(o.b), s(o.s), V(o.V), Vdot_formula(o.Vdot_formula), Vdot_measured(o.Vdot_measured),
-        P_ext(o.P_ext), stop_energy(o.stop_energy), dV_flow(o.dV_flow), budget(o.budget), dV_gain(o.dV_gain),
+      : t(o.t),
+        q(o.q.data(), o.q.size()),
+        qd(o.qd.data(), o.qd.size()),
+        q_ref(o.q_ref.data(), o.q_ref.size()),
+        tau(o.tau.data(), o.tau.size()),
+        kp(o.kp.data(), o.kp.size()),
+        kd(o.kd.data(), o.kd.size()),
+        tau_cmd(o.tau_cmd.data(), o.tau_cmd.size()),
+        T(o.T),
+        U(o.U),
+        L(o.L),
+        L_ctrl(o.L_ctrl),
+        r(o.r),
+        r_T(o.r_T),
+        a(o.a),
+        b(o.b),
+        s(o.s),
+        V(o.V),
+        Vdot_formula(o.Vdot_formula),
+        Vdot_measured(o.Vdot_measured),
+        P_ext(o.P_ext),
+        stop_energy(o.stop_energy),
+        dV_flow(o.dV_flow),
+        budget(o.budget),
+        dV_gain(o.dV_gain),
         dV_reference(o.dV_reference) {}
 
   D& t;
@@ -97,7 +129,10 @@ class Trace {
     using difference_type = std::ptrdiff_t;
     Iterator(Owner* trace, std::size_t k) : trace_(trace), k_(k) {}
     value_type operator*() const { return (*trace_)[k_]; }
-    Iterator& operator++() { ++k_; return *this; }
+    Iterator& operator++() {
+      ++k_;
+      return *this;
+    }
     bool operator==(const Iterator& o) const { return k_ == o.k_; }
     bool operator!=(const Iterator& o) const { return k_ != o.k_; }
 
@@ -150,9 +185,9 @@ class Trace {
 
   TraceLayout layout_;
   int fd_ = -1;
-  std::string folder_;        // where the file is (for messages)
-  double* map_ = nullptr;     // the shared mapping of the file
-  std::size_t mapped_ = 0;    // bytes mapped (may exceed the file's size)
+  std::string folder_;      // where the file is (for messages)
+  double* map_ = nullptr;   // the shared mapping of the file
+  std::size_t mapped_ = 0;  // bytes mapped (may exceed the file's size)
   std::size_t rows_ = 0;
   std::size_t reserved_ = 0;
   mutable std::atomic<std::size_t> window_{~std::size_t{0}};  // the 1 MiB chunk last handed out

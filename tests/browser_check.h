@@ -29,11 +29,14 @@ using ecpd::testing::slurp;
 
 // The rows of a report's verdict table (scenario, property, status, expected, value, limit)
 // against verification.json's `properties`: each field checked, and how many rows matched.
-inline std::size_t verdictRowsMatching(const std::string& html, const nlohmann::json& verification) {
-  const std::regex row("<tr class=\"[a-z]+\"><td>([^<]*)</td><td>[^<]*</td><td>([^<]*)</td><td>([^<]*)</td>"
-                       "<td>([^<]*)</td><td>([^<]*)</td><td>([^<]*)</td>");
+inline std::size_t verdictRowsMatching(const std::string& html,
+                                       const nlohmann::json& verification) {
+  const std::regex row(
+      "<tr class=\"[a-z]+\"><td>([^<]*)</td><td>[^<]*</td><td>([^<]*)</td><td>([^<]*)</td>"
+      "<td>([^<]*)</td><td>([^<]*)</td><td>([^<]*)</td>");
   std::size_t matched = 0;
-  for (auto it = std::sregex_iterator(html.begin(), html.end(), row); it != std::sregex_iterator(); ++it) {
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), row); it != std::sregex_iterator();
+       ++it) {
     const auto& m = *it;
     for (const auto& p : verification["properties"])
       if (p["scenario"] == m[1].str() && p["id"] == m[2].str()) {
@@ -50,26 +53,33 @@ inline std::size_t verdictRowsMatching(const std::string& html, const nlohmann::
 // The rendered box of every `.panel svg` of the page, in document order: a copy of the page
 // beside it (so that relative links resolve alike) gets a script that writes each box into
 // the DOM, which --dump-dom hands back. `window_width` px wide.
-inline std::vector<Box> renderedPanelBoxes(const fs::path& html, std::string* error = nullptr, int window_width = 1400) {
+inline std::vector<Box> renderedPanelBoxes(const fs::path& html, std::string* error = nullptr,
+                                           int window_width = 1400) {
   std::string page = slurp(html);
   const std::string script =
       "<script>(function(){var out=[];document.querySelectorAll('.panel svg').forEach(function(s){"
       "var r=s.getBoundingClientRect();out.push(r.width.toFixed(1)+'x'+r.height.toFixed(1));});"
-      "var p=document.createElement('pre');p.id='ecpd-panel-boxes';p.textContent='BOXES['+out.join(' ')+']';"
+      "var "
+      "p=document.createElement('pre');p.id='ecpd-panel-boxes';p.textContent='BOXES['+out.join(' "
+      "')+']';"
       "document.body.appendChild(p);})();</script>";
   const std::size_t end = page.rfind("</body>");
   page.insert(end == std::string::npos ? page.size() : end, script);
   const fs::path copy = html.parent_path() / (".boxes-" + html.filename().string());
   std::ofstream(copy, std::ios::binary) << page;
-  const reports::BrowserRun run = reports::runChromium(
-      {fmt::format("--window-size={},3000", window_width), "--dump-dom", reports::fileUrl(copy.string())}, 120.0,
-      "render " + html.string());
+  const reports::BrowserRun run =
+      reports::runChromium({fmt::format("--window-size={},3000", window_width), "--dump-dom",
+                            reports::fileUrl(copy.string())},
+                           120.0, "render " + html.string());
   fs::remove(copy);
   std::vector<Box> boxes;
   const std::string marker = "id=\"ecpd-panel-boxes\">BOXES[";
-  const std::size_t at = run.out.find(marker), end_list = at == std::string::npos ? at : run.out.find(']', at);
+  const std::size_t at = run.out.find(marker),
+                    end_list = at == std::string::npos ? at : run.out.find(']', at);
   if (end_list == std::string::npos) {
-    if (error) *error = fmt::format("no boxes in the dumped DOM (exit {}, timed out {}): {}", run.exit_code, run.timed_out, run.err);
+    if (error)
+      *error = fmt::format("no boxes in the dumped DOM (exit {}, timed out {}): {}", run.exit_code,
+                           run.timed_out, run.err);
     return boxes;
   }
   std::stringstream list(run.out.substr(at + marker.size(), end_list - at - marker.size()));
@@ -91,10 +101,10 @@ inline std::size_t emptyBoxes(const std::vector<Box>& boxes) {
 // A screenshot of the page (1400 px wide, `height` px tall) as a PNG.
 inline bool screenshot(const fs::path& html, const fs::path& png, int height = 3000) {
   fs::create_directories(png.parent_path());
-  const reports::BrowserRun run =
-      reports::runChromium({fmt::format("--window-size=1400,{}", height), "--hide-scrollbars",
-                            "--screenshot=" + fs::absolute(png).string(), reports::fileUrl(html.string())},
-                           120.0, "screenshot of " + html.string());
+  const reports::BrowserRun run = reports::runChromium(
+      {fmt::format("--window-size=1400,{}", height), "--hide-scrollbars",
+       "--screenshot=" + fs::absolute(png).string(), reports::fileUrl(html.string())},
+      120.0, "screenshot of " + html.string());
   return run.exit_code == 0 && fs::exists(png) && fs::file_size(png) > 0;
 }
 
@@ -102,13 +112,15 @@ inline bool screenshot(const fs::path& html, const fs::path& png, int height = 3
 // pdftoppm (grey, 40 dpi, PGM); -1 when it cannot be rendered. A blank page gives 0.
 inline double inkOnFirstPage(const fs::path& pdf, const fs::path& png_artefact = {}) {
   const fs::path prefix = fs::temp_directory_path() / fmt::format("ecpd_page_{}", ::getpid());
-  const std::string cmd = fmt::format("pdftoppm -f 1 -l 1 -singlefile -r 40 -gray '{}' '{}' 2>/dev/null", pdf.string(),
-                                      prefix.string());
+  const std::string cmd =
+      fmt::format("pdftoppm -f 1 -l 1 -singlefile -r 40 -gray '{}' '{}' 2>/dev/null", pdf.string(),
+                  prefix.string());
   if (std::system(cmd.c_str()) != 0) return -1;
   if (!png_artefact.empty()) {
     fs::create_directories(png_artefact.parent_path());
-    const std::string png = fmt::format("pdftoppm -f 1 -l 1 -singlefile -r 80 -png '{}' '{}' 2>/dev/null", pdf.string(),
-                                        (png_artefact.parent_path() / png_artefact.stem()).string());
+    const std::string png =
+        fmt::format("pdftoppm -f 1 -l 1 -singlefile -r 80 -png '{}' '{}' 2>/dev/null", pdf.string(),
+                    (png_artefact.parent_path() / png_artefact.stem()).string());
     if (std::system(png.c_str()) != 0) return -1;
   }
   const std::string pgm = slurp(prefix.string() + ".pgm");
@@ -122,14 +134,16 @@ inline double inkOnFirstPage(const fs::path& pdf, const fs::path& png_artefact =
   const std::size_t start = static_cast<std::size_t>(head.tellg()) + 1;
   if (pgm.size() < start + static_cast<std::size_t>(w) * h) return -1;
   std::size_t dark = 0;
-  for (std::size_t i = 0; i < static_cast<std::size_t>(w) * h; ++i) dark += static_cast<unsigned char>(pgm[start + i]) < 200;
+  for (std::size_t i = 0; i < static_cast<std::size_t>(w) * h; ++i)
+    dark += static_cast<unsigned char>(pgm[start + i]) < 200;
   return static_cast<double>(dark) / (static_cast<double>(w) * h);
 }
 
 // The text of a PDF's first page (pdftotext), "" when it cannot be read.
 inline std::string textOfFirstPage(const fs::path& pdf) {
   const fs::path txt = fs::temp_directory_path() / fmt::format("ecpd_page_{}.txt", ::getpid());
-  const std::string cmd = fmt::format("pdftotext -f 1 -l 1 '{}' '{}' 2>/dev/null", pdf.string(), txt.string());
+  const std::string cmd =
+      fmt::format("pdftotext -f 1 -l 1 '{}' '{}' 2>/dev/null", pdf.string(), txt.string());
   if (std::system(cmd.c_str()) != 0) return "";
   const std::string text = slurp(txt);
   fs::remove(txt);

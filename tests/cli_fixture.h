@@ -34,13 +34,16 @@ inline std::string slurp(const fs::path& p) {
 // `extra` (indented lines) is appended to it.
 inline std::string shortPushEntry(const std::string& name, const std::string& duration,
                                   const std::string& extra = "") {
-  return "  - name: " + name + "\n"
+  return "  - name: " + name +
+         "\n"
          "    controller: {type: adaptive, rate_hz: 1000}\n"
          "    initial: {q: [0.2, -0.8, 0.3, -1.0, 0.2, 0.1, 0.0]}\n"
          "    disturbances:\n"
-         "      - {type: force, link: arm_right_4_link, direction: {tangent_of: arm_right_2_joint}, magnitude: 8, "
+         "      - {type: force, link: arm_right_4_link, direction: {tangent_of: "
+         "arm_right_2_joint}, magnitude: 8, "
          "start: 0.1, end: 0.2}\n"
-         "    duration: " + duration + "\n" + extra;
+         "    duration: " +
+         duration + "\n" + extra;
 }
 
 // A test's own temporary folder, `prefix` + the process id + the test's name, made empty before
@@ -50,7 +53,8 @@ class TestFolder : public ::testing::Test {
   explicit TestFolder(std::string prefix = "ecpd_cli_") : prefix_(std::move(prefix)) {}
   void SetUp() override {
     dir_ = fs::temp_directory_path() /
-           (prefix_ + std::to_string(::getpid()) + "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+           (prefix_ + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -66,8 +70,8 @@ class TestFolder : public ::testing::Test {
   // never ends) fails the test with exit 124 instead of stalling the suite.
   ProgramRun ecpd(const std::string& args, const std::string& prefix = "") const {
     const fs::path out = dir_ / "stdout", err = dir_ / "stderr";
-    const std::string cmd =
-        "timeout 600 " + prefix + std::string(ECPD_BINARY) + " " + args + " >" + out.string() + " 2>" + err.string();
+    const std::string cmd = "timeout 600 " + prefix + std::string(ECPD_BINARY) + " " + args + " >" +
+                            out.string() + " 2>" + err.string();
     const int status = std::system(cmd.c_str());
     ProgramRun r;
     r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
@@ -106,7 +110,8 @@ class CliFixture : public TestFolder {
     EXPECT_EQ(r.out, "") << args;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "not one line:\n" << r.err;
     EXPECT_EQ(r.err.rfind("ecpd: ", 0), 0u) << r.err;
-    EXPECT_NE(r.err.find(expected), std::string::npos) << "expected '" << expected << "' in:\n" << r.err;
+    EXPECT_NE(r.err.find(expected), std::string::npos) << "expected '" << expected << "' in:\n"
+                                                       << r.err;
   }
 
   std::string talos_;

@@ -67,7 +67,10 @@ inline RandomChain randomChain(std::mt19937& rng, int dof) {
     const std::string child = "link" + std::to_string(j);
     const int k = kind(rng);
     TestJoint moving = joint("joint" + std::to_string(j),
-                             k < 6 ? "revolute" : k < 8 ? "continuous" : "prismatic", parent, child, 0.3);
+                             k < 6   ? "revolute"
+                             : k < 8 ? "continuous"
+                                     : "prismatic",
+                             parent, child, 0.3);
     moving.axis = vec(1.0);
     if (moving.axis.norm() < 0.1) moving.axis = Eigen::Vector3d::UnitZ();
     w.link(body(child)).joint(moving);
@@ -76,7 +79,8 @@ inline RandomChain randomChain(std::mt19937& rng, int dof) {
       const std::string attached = "attached" + std::to_string(extra++);
       const bool branch = kind(rng) < 5;
       w.link(body(attached))
-          .joint(joint("attach" + std::to_string(extra), branch ? "revolute" : "fixed", child, attached, 0.2));
+          .joint(joint("attach" + std::to_string(extra), branch ? "revolute" : "fixed", child,
+                       attached, 0.2));
     }
     parent = child;
   }

@@ -54,7 +54,8 @@ struct TwoLinkForm {
   Eigen::Matrix2d M;
   Eigen::Vector2d c, G;
 };
-TwoLinkForm closedForm(const Eigen::Vector2d& A, const Eigen::Vector2d& q, const Eigen::Vector2d& qd) {
+TwoLinkForm closedForm(const Eigen::Vector2d& A, const Eigen::Vector2d& q,
+                       const Eigen::Vector2d& qd) {
   const double c2 = std::cos(q[1]), s2 = std::sin(q[1]);
   const double h = -m2 * l1 * lc2 * s2;
   TwoLinkForm f;
@@ -75,12 +76,15 @@ TEST(Armature, TwoLinkClosedFormWithArmature) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> angle(-M_PI, M_PI), rate(-3.0, 3.0);
   for (int s = 0; s < 50; ++s) {
-    const Eigen::Vector2d q(angle(rng), angle(rng)), qd(rate(rng), rate(rng)), tau(rate(rng), rate(rng));
+    const Eigen::Vector2d q(angle(rng), angle(rng)), qd(rate(rng), rate(rng)),
+        tau(rate(rng), rate(rng));
     const TwoLinkForm f = closedForm(A, q, qd);
     EXPECT_LT(relativeDifference(robot.massMatrix(q), f.M), 1e-12) << s;
     EXPECT_NEAR(robot.kineticEnergy(q, qd), 0.5 * qd.dot(f.M * qd), 1e-12 * qd.dot(f.M * qd)) << s;
-    EXPECT_LT(relativeDifference(robot.coriolis(q, qd), f.c), 1e-11) << s;  // A is constant: c unchanged
-    EXPECT_LT(relativeDifference(robot.forwardDynamics(q, qd, tau), Eigen::Vector2d(f.M.ldlt().solve(tau - f.c - f.G))),
+    EXPECT_LT(relativeDifference(robot.coriolis(q, qd), f.c), 1e-11)
+        << s;  // A is constant: c unchanged
+    EXPECT_LT(relativeDifference(robot.forwardDynamics(q, qd, tau),
+                                 Eigen::Vector2d(f.M.ldlt().solve(tau - f.c - f.G))),
               1e-11)
         << s;
   }
@@ -92,7 +96,8 @@ TEST(Armature, ClosedFormTellsTheArmatureMissing) {
   const Eigen::Vector2d q(0.3, -0.8), qd(1.0, -2.0), tau(1.0, 0.5);
   const TwoLinkForm f = closedForm(Eigen::Vector2d(0.3, 0.07), q, qd);
   EXPECT_GT(relativeDifference(robot.massMatrix(q), f.M), 1e-2);
-  EXPECT_GT(relativeDifference(robot.forwardDynamics(q, qd, tau), Eigen::Vector2d(f.M.ldlt().solve(tau - f.c - f.G))),
+  EXPECT_GT(relativeDifference(robot.forwardDynamics(q, qd, tau),
+                               Eigen::Vector2d(f.M.ldlt().solve(tau - f.c - f.G))),
             1e-2);
 }
 
@@ -100,9 +105,8 @@ TEST(Armature, ClosedFormTellsTheArmatureMissing) {
 // plus diag(A), with Simbody's c and G, and with point forces through Jᵀ f.
 TEST(Armature, TalosForwardDynamicsIsADenseSolveWithTheArmature) {
   model::Chain chain = model::loadUrdfChain(bundledFile(kBundledUrdf), {});
-  const Eigen::VectorXd A =
-      model::armatureFromRotorParams(model::loadSrdfRotorParams(bundledFile("model/talos/talos_right_arm.srdf")),
-                                     chain, "srdf");
+  const Eigen::VectorXd A = model::armatureFromRotorParams(
+      model::loadSrdfRotorParams(bundledFile("model/talos/talos_right_arm.srdf")), chain, "srdf");
   model::setArmature(chain, A, "test");
   const model::RobotModel with(chain);
   const model::RobotModel without(model::loadUrdfChain(bundledFile(kBundledUrdf), {}));
@@ -113,12 +117,14 @@ TEST(Armature, TalosForwardDynamicsIsADenseSolveWithTheArmature) {
   for (int s = 0; s < 20; ++s) {
     Eigen::VectorXd q(n), qd(n), tau(n);
     for (int i = 0; i < n; ++i) q[i] = u(rng), qd[i] = 2 * u(rng), tau[i] = 5 * u(rng);
-    std::vector<model::PointForce> forces{with.pointOnBody("arm_right_5_link", Eigen::Vector3d(0.01, 0, -0.05))};
+    std::vector<model::PointForce> forces{
+        with.pointOnBody("arm_right_5_link", Eigen::Vector3d(0.01, 0, -0.05))};
     forces[0].force_world = Eigen::Vector3d(3 * u(rng), 3 * u(rng), 3 * u(rng));
     // Independent of RobotModel's armature path: the rigid-body M, c, G from the model without it.
     Eigen::MatrixXd M = without.massMatrix(q);
     M.diagonal() += A;
-    const Eigen::VectorXd rhs = tau + without.generalizedForce(q, forces) - without.coriolis(q, qd) - without.gravity(q);
+    const Eigen::VectorXd rhs =
+        tau + without.generalizedForce(q, forces) - without.coriolis(q, qd) - without.gravity(q);
     const Eigen::VectorXd expected = M.ldlt().solve(rhs);
     EXPECT_LT(relativeDifference(with.forwardDynamics(q, qd, tau, forces), expected), 1e-10) << s;
     EXPECT_LT(relativeDifference(with.massMatrix(q), M), 1e-14) << s;
@@ -171,15 +177,18 @@ TEST(Srdf, RefusesBrokenFilesNamingTheJointAndAttribute) {
       {"<robot", "not valid XML"},
       {"<srdf/>", "<robot> root"},
       {"<robot name=\"r\"/>", "no <rotor_params>"},
-      {wrap("<joint name=\"j\" mass=\"nan\" gear_ratio=\"100\"/>"), "mass=\"nan\", expected a finite number"},
-      {wrap("<joint name=\"j\" mass=\"1e-5\" gear_ratio=\"-100\"/>"), "gear_ratio=-100, expected ≥ 0"},
+      {wrap("<joint name=\"j\" mass=\"nan\" gear_ratio=\"100\"/>"),
+       "mass=\"nan\", expected a finite number"},
+      {wrap("<joint name=\"j\" mass=\"1e-5\" gear_ratio=\"-100\"/>"),
+       "gear_ratio=-100, expected ≥ 0"},
       {wrap("<joint name=\"j\" mass=\"-1e-5\" gear_ratio=\"100\"/>"), "mass=-1e-05, expected ≥ 0"},
       {wrap("<joint name=\"j\" gear_ratio=\"100\"/>"), "missing attribute 'mass'"},
       {wrap("<joint name=\"j\" mass=\"1e-5\" gear_ratio=\"1e999\"/>"), "expected a finite number"},
       {wrap("<joint name=\"j\" mass=\"1e-5x\" gear_ratio=\"1\"/>"), "expected a finite number"},
       {wrap("<joint mass=\"1\" gear_ratio=\"1\"/>"), "without a name"},
       {wrap("<link name=\"j\"/>"), "holds <link>"},
-      {wrap("<joint name=\"j\" mass=\"1\" gear_ratio=\"1\"/><joint name=\"j\" mass=\"1\" gear_ratio=\"1\"/>"),
+      {wrap("<joint name=\"j\" mass=\"1\" gear_ratio=\"1\"/><joint name=\"j\" mass=\"1\" "
+            "gear_ratio=\"1\"/>"),
        "listed twice"},
   };
   for (const auto& [xml, expected] : cases) {
@@ -219,32 +228,40 @@ std::string scenarioRejection(const std::vector<std::string>& overrides) {
 TEST(ArmatureScenario, SrdfAndArmatureReachThePlantAndTheController) {
   const simulation::Scenario sc = simulation::parseScenario(kScenario, "probe.yaml");
   EXPECT_TRUE(sc.armature.isApprox(Eigen::VectorXd::Constant(7, 0.1)));
-  const simulation::Scenario one = simulation::parseScenario(kScenario, "probe.yaml", {"model.armature=0.25"});
+  const simulation::Scenario one =
+      simulation::parseScenario(kScenario, "probe.yaml", {"model.armature=0.25"});
   EXPECT_TRUE(one.armature.isApprox(Eigen::VectorXd::Constant(7, 0.25)));  // overrides the SRDF
-  const simulation::Scenario per =
-      simulation::parseScenario(kScenario, "probe.yaml", {"model.armature=[0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6]"});
+  const simulation::Scenario per = simulation::parseScenario(
+      kScenario, "probe.yaml", {"model.armature=[0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6]"});
   EXPECT_DOUBLE_EQ(per.armature[6], 0.6);
   // The run's T is the plant's ½ q̇ᵀ (M + A) q̇.
   const simulation::RunResult run = simulation::runScenario(sc, {}, false);
   const model::RobotModel rigid(model::loadUrdfChain(bundledFile(kBundledUrdf), {}));
   const auto& row = run.trace.back();
   ASSERT_GT(row.qd.norm(), 0.0);
-  EXPECT_NEAR(row.T, rigid.kineticEnergy(row.q, row.qd) + 0.5 * row.qd.dot(sc.armature.cwiseProduct(row.qd)),
-              1e-12 * row.T);
+  EXPECT_NEAR(
+      row.T,
+      rigid.kineticEnergy(row.q, row.qd) + 0.5 * row.qd.dot(sc.armature.cwiseProduct(row.qd)),
+      1e-12 * row.T);
 }
 
 TEST(ArmatureScenario, RefusesBadArmatureAndSimbodyIntegratorsNamingTheField) {
-  EXPECT_NE(scenarioRejection({"model.armature=-0.1"}).find("probe.yaml: model.armature: -0.1"), std::string::npos);
-  EXPECT_NE(scenarioRejection({"model.armature=.nan"}).find("model.armature: expected a finite number"),
+  EXPECT_NE(scenarioRejection({"model.armature=-0.1"}).find("probe.yaml: model.armature: -0.1"),
             std::string::npos);
-  EXPECT_NE(scenarioRejection({"model.armature=[1, 2]"}).find("model.armature: 2 values, expected 7"),
-            std::string::npos);
+  EXPECT_NE(
+      scenarioRejection({"model.armature=.nan"}).find("model.armature: expected a finite number"),
+      std::string::npos);
+  EXPECT_NE(
+      scenarioRejection({"model.armature=[1, 2]"}).find("model.armature: 2 values, expected 7"),
+      std::string::npos);
   EXPECT_NE(scenarioRejection({"model.srdf=nowhere.srdf"}).find("model.srdf:"), std::string::npos);
-  EXPECT_NE(scenarioRejection({"model.srdf=../../etc/passwd"}).find("model.srdf:"), std::string::npos);
+  EXPECT_NE(scenarioRejection({"model.srdf=../../etc/passwd"}).find("model.srdf:"),
+            std::string::npos);
   for (const char* method : {"simbody-rkm", "simbody-cpodes"}) {
     const std::string m = scenarioRejection({std::string("integrator.method=") + method});
-    EXPECT_NE(m.find(std::string("integrator.method: ") + method + " integrates Simbody's own system"),
-              std::string::npos)
+    EXPECT_NE(
+        m.find(std::string("integrator.method: ") + method + " integrates Simbody's own system"),
+        std::string::npos)
         << m;
   }
   // Zero armature: Simbody's integrators stay available.
@@ -254,7 +271,8 @@ TEST(ArmatureScenario, RefusesBadArmatureAndSimbodyIntegratorsNamingTheField) {
 // The bundled armature campaign: every as-written experiment of the thesis campaign, each with
 // the SRDF armature (loading only; `ecpd verify` runs it, docs/thesis-comparison.md reports it).
 TEST(ArmatureCampaign, EveryAsWrittenExperimentWithTheSrdfArmature) {
-  const verification::Campaign c = verification::loadCampaign(bundledFile("scenarios/thesis-campaign-armature.yaml"));
+  const verification::Campaign c =
+      verification::loadCampaign(bundledFile("scenarios/thesis-campaign-armature.yaml"));
   ASSERT_EQ(c.scenarios.size(), 15u);
   for (const auto& sc : c.scenarios) {
     EXPECT_TRUE(sc.armature.isApprox(Eigen::VectorXd::Constant(7, 0.1), 1e-15)) << sc.name;
@@ -271,7 +289,8 @@ TEST(ArmatureCampaign, FileEntriesWithTheirOwnOverridesAndTheirRefusals) {
   const auto list = [&](const std::string& yaml) {
     return simulation::scenarioList(YAML::Load(yaml), folder + "/probe.yaml", "scenarios");
   };
-  const auto both = list("[sim-adaptive-15N.yaml, {file: sim-adaptive-15N.yaml, set: [name=x, model.armature=0.3]}]");
+  const auto both = list(
+      "[sim-adaptive-15N.yaml, {file: sim-adaptive-15N.yaml, set: [name=x, model.armature=0.3]}]");
   ASSERT_EQ(both.size(), 2u);
   EXPECT_EQ(both[0].armature.sum(), 0.0);
   EXPECT_EQ(both[1].name, "x");
@@ -284,12 +303,17 @@ TEST(ArmatureCampaign, FileEntriesWithTheirOwnOverridesAndTheirRefusals) {
     }
     return std::string();
   };
-  EXPECT_NE(rejection("[{file: sim-adaptive-15N.yaml, sets: []}]").find("scenarios[0].sets: unknown key"), std::string::npos);
-  EXPECT_NE(rejection("[{file: sim-adaptive-15N.yaml, set: name=x}]").find("scenarios[0].set: expected a list"),
+  EXPECT_NE(
+      rejection("[{file: sim-adaptive-15N.yaml, sets: []}]").find("scenarios[0].sets: unknown key"),
+      std::string::npos);
+  EXPECT_NE(rejection("[{file: sim-adaptive-15N.yaml, set: name=x}]")
+                .find("scenarios[0].set: expected a list"),
             std::string::npos);
-  EXPECT_NE(rejection("[{file: [a], set: []}]").find("scenarios[0].file: expected a scenario file name"),
-            std::string::npos);
-  EXPECT_NE(rejection("[{file: sim-adaptive-15N.yaml, set: [model.armature=-2]}]").find("model.armature: -2"),
+  EXPECT_NE(
+      rejection("[{file: [a], set: []}]").find("scenarios[0].file: expected a scenario file name"),
+      std::string::npos);
+  EXPECT_NE(rejection("[{file: sim-adaptive-15N.yaml, set: [model.armature=-2]}]")
+                .find("model.armature: -2"),
             std::string::npos);
 }
 

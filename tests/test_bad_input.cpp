@@ -26,20 +26,24 @@ TEST_F(BadInput, TheBundledModelIsAccepted) {  // the positive twin of every cas
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.err, "");
   EXPECT_NE(r.out.find("\"coriolis\""), std::string::npos);
-  const ProgramRun edited = ecpd("model --urdf " + talosWith("<mass value=\"1.47029\"/>", "<mass value=\"1.47029\"/>"));
+  const ProgramRun edited =
+      ecpd("model --urdf " + talosWith("<mass value=\"1.47029\"/>", "<mass value=\"1.47029\"/>"));
   EXPECT_EQ(edited.exit_code, 0) << edited.err;
 }
 
 TEST_F(BadInput, MissingFile) {
-  expectRejected("model --urdf " + (dir_ / "absent.urdf").string(), "absent.urdf: cannot open the URDF file");
+  expectRejected("model --urdf " + (dir_ / "absent.urdf").string(),
+                 "absent.urdf: cannot open the URDF file");
 }
 
 TEST_F(BadInput, MalformedXml) {
-  expectRejected("model --urdf " + write("broken.urdf", "<robot name=\"x\"><link name=\"a\">"), "broken.urdf: not a valid URDF");
+  expectRejected("model --urdf " + write("broken.urdf", "<robot name=\"x\"><link name=\"a\">"),
+                 "broken.urdf: not a valid URDF");
 }
 
 TEST_F(BadInput, NotARobot) {
-  expectRejected("model --urdf " + write("other.urdf", "<?xml version=\"1.0\"?><world/>"), "not a valid URDF");
+  expectRejected("model --urdf " + write("other.urdf", "<?xml version=\"1.0\"?><world/>"),
+                 "not a valid URDF");
 }
 
 TEST_F(BadInput, UnknownBaseAndTip) {
@@ -53,8 +57,9 @@ TEST_F(BadInput, NoChainBetweenBaseAndTip) {
 }
 
 TEST_F(BadInput, NegativeMass) {
-  expectRejected("model --urdf " + talosWith("<mass value=\"1.47029\"/>", "<mass value=\"-1.47029\"/>"),
-                 "link 'arm_right_3_link' <inertial>: mass is -1.47029 kg, expected a mass ≥ 0");
+  expectRejected(
+      "model --urdf " + talosWith("<mass value=\"1.47029\"/>", "<mass value=\"-1.47029\"/>"),
+      "link 'arm_right_3_link' <inertial>: mass is -1.47029 kg, expected a mass ≥ 0");
 }
 
 // `ecpd model` on the bundled URDF with one text replaced: {from, to, what the message says}.
@@ -67,9 +72,11 @@ TEST_F(BadInput, NanAndInfValues) {
            {"<origin xyz=\"-0.00655 -0.02107 -0.02612\"", "<origin xyz=\"nan -0.02107 -0.02612\"",
             "Could not parse inertial element for Link [arm_right_4_link]"},
            {"effort=\"22.32\"", "effort=\"inf\"",
-            "effort value (inf) is not a valid float; Could not parse limit element for joint [arm_right_2_joint]"},
+            "effort value (inf) is not a valid float; Could not parse limit element for joint "
+            "[arm_right_2_joint]"},
            {"ixx=\"0.002217\"", "ixx=\"nan\"",
-            "inertia element ixx is not a valid double; Could not parse inertial element for Link [arm_right_4_link]"},
+            "inertia element ixx is not a valid double; Could not parse inertial element for Link "
+            "[arm_right_4_link]"},
            {"<mass value=\"1.10216\"/>", "<mass value=\"1e400\"/>",
             "Could not parse inertial element for Link [arm_right_4_link]"}})
     expectRejected("model --urdf " + talosWith(e.from, e.to), e.expected);
@@ -77,17 +84,22 @@ TEST_F(BadInput, NanAndInfValues) {
 
 TEST_F(BadInput, UnsupportedJointTypes) {
   // The last off the chain: a floating joint cannot be held rigid there either.
-  for (const auto& [joint, type] : std::vector<std::pair<std::string, std::string>>{
-           {"arm_right_4_joint", "floating"}, {"arm_right_4_joint", "planar"}, {"gripper_right_joint", "floating"}})
-    expectRejected("model --urdf " + talosWith("\"" + joint + "\" type=\"revolute\"", "\"" + joint + "\" type=\"" + type + "\""),
+  for (const auto& [joint, type] :
+       std::vector<std::pair<std::string, std::string>>{{"arm_right_4_joint", "floating"},
+                                                        {"arm_right_4_joint", "planar"},
+                                                        {"gripper_right_joint", "floating"}})
+    expectRejected("model --urdf " + talosWith("\"" + joint + "\" type=\"revolute\"",
+                                               "\"" + joint + "\" type=\"" + type + "\""),
                    "joint '" + joint + "' is " + type);
 }
 
 TEST_F(BadInput, LoopedStructure) {
-  expectRejected("model --urdf " + talosWith("</robot>",
-                                             "<joint name=\"loop\" type=\"fixed\"><parent link=\"arm_right_3_link\"/>"
-                                             "<child link=\"arm_right_5_link\"/></joint></robot>"),
-                 "looped structure: link 'arm_right_5_link'");
+  expectRejected(
+      "model --urdf " +
+          talosWith("</robot>",
+                    "<joint name=\"loop\" type=\"fixed\"><parent link=\"arm_right_3_link\"/>"
+                    "<child link=\"arm_right_5_link\"/></joint></robot>"),
+      "looped structure: link 'arm_right_5_link'");
 }
 
 TEST_F(BadInput, JointVectorsOfTheWrongLength) {
@@ -99,27 +111,40 @@ TEST_F(BadInput, JointVectorsOfTheWrongLength) {
 }
 
 TEST_F(BadInput, UnphysicalInertiaNeedsTheExplicitRepair) {
-  testing::TestJoint j1{"j1", "revolute", "base", "a"}, j2{"j2", "revolute", "a", "b", Eigen::Vector3d(0.3, 0, 0)};
-  const std::string urdf = write("triangle.urdf",
-      testing::UrdfWriter()
-          .link({"base"})
-          .link({"a", 1.0, Eigen::Vector3d(0.1, 0, 0), Eigen::Vector3d::Zero(), Eigen::Vector3d(0.01, 0.01, 0.01).asDiagonal()})
-          .link({"b", 1.0, Eigen::Vector3d(0.1, 0, 0), Eigen::Vector3d::Zero(), Eigen::Vector3d(0.01, 0.01, 0.03).asDiagonal()})
-          .joint(j1).joint(j2).str());
+  testing::TestJoint j1{"j1", "revolute", "base", "a"},
+      j2{"j2", "revolute", "a", "b", Eigen::Vector3d(0.3, 0, 0)};
+  const std::string urdf = write(
+      "triangle.urdf", testing::UrdfWriter()
+                           .link({"base"})
+                           .link({"a", 1.0, Eigen::Vector3d(0.1, 0, 0), Eigen::Vector3d::Zero(),
+                                  Eigen::Vector3d(0.01, 0.01, 0.01).asDiagonal()})
+                           .link({"b", 1.0, Eigen::Vector3d(0.1, 0, 0), Eigen::Vector3d::Zero(),
+                                  Eigen::Vector3d(0.01, 0.01, 0.03).asDiagonal()})
+                           .joint(j1)
+                           .joint(j2)
+                           .str());
   expectRejected("model --urdf " + urdf + " --base base --tip b",
                  "link 'b' (moving body with 1 lumped link(s)): composite principal moments");
-  const ProgramRun repaired = ecpd("model --urdf " + urdf + " --base base --tip b --repair-inertia");
+  const ProgramRun repaired =
+      ecpd("model --urdf " + urdf + " --base base --tip b --repair-inertia");
   EXPECT_EQ(repaired.exit_code, 0) << repaired.err;
   EXPECT_NE(repaired.out.find("repaired (--repair-inertia)"), std::string::npos) << repaired.out;
 }
 
 TEST_F(BadInput, MasslessEndOfTheChain) {
-  testing::TestJoint j1{"j1", "revolute", "base", "a"}, j2{"j2", "revolute", "a", "b", Eigen::Vector3d(0.3, 0, 0)};
-  const std::string urdf = write("massless.urdf",
-      testing::UrdfWriter().link({"base"}).link({"a", 1.0, Eigen::Vector3d(0.1, 0, 0), Eigen::Vector3d::Zero(),
-                                                 Eigen::Vector3d(0.01, 0.01, 0.01).asDiagonal()})
-          .link({"b"}).joint(j1).joint(j2).str());
-  expectRejected("model --urdf " + urdf + " --base base --tip b", "joint 'j2' moves no mass or inertia");
+  testing::TestJoint j1{"j1", "revolute", "base", "a"},
+      j2{"j2", "revolute", "a", "b", Eigen::Vector3d(0.3, 0, 0)};
+  const std::string urdf = write(
+      "massless.urdf", testing::UrdfWriter()
+                           .link({"base"})
+                           .link({"a", 1.0, Eigen::Vector3d(0.1, 0, 0), Eigen::Vector3d::Zero(),
+                                  Eigen::Vector3d(0.01, 0.01, 0.01).asDiagonal()})
+                           .link({"b"})
+                           .joint(j1)
+                           .joint(j2)
+                           .str());
+  expectRejected("model --urdf " + urdf + " --base base --tip b",
+                 "joint 'j2' moves no mass or inertia");
 }
 
 TEST_F(BadInput, SimulateRefusesABadScenarioAndWritesNothing) {
@@ -130,43 +155,59 @@ TEST_F(BadInput, SimulateRefusesABadScenarioAndWritesNothing) {
   expectRejected("simulate " + write("bad.yaml", bad) + " --out " + out,
                  "bad.yaml: controller.kd0: 2 values, expected 7 (one per joint)");
   EXPECT_FALSE(fs::exists(out + "/trace.csv"));
-  expectRejected("simulate " + (dir_ / "absent.yaml").string() + " --out " + out, "absent.yaml: cannot open the scenario file");
-  expectRejected("simulate " + write("good.yaml", good) + " --out " + out + " --set controller.kp0=-1",
-                 "controller.kp0: -1 for arm_right_1_joint is negative, expected gains ≥ 0");
+  expectRejected("simulate " + (dir_ / "absent.yaml").string() + " --out " + out,
+                 "absent.yaml: cannot open the scenario file");
+  expectRejected(
+      "simulate " + write("good.yaml", good) + " --out " + out + " --set controller.kp0=-1",
+      "controller.kp0: -1 for arm_right_1_joint is negative, expected gains ≥ 0");
   EXPECT_FALSE(fs::exists(out + "/trace.csv"));
   // An output folder that cannot be made is refused before any work.
   const std::string file = write("not_a_folder", "x");
-  expectRejected("simulate " + write("good.yaml", good) + " --out " + file + "/sub", "cannot create the folder");
+  expectRejected("simulate " + write("good.yaml", good) + " --out " + file + "/sub",
+                 "cannot create the folder");
 }
 
 TEST_F(BadInput, SimulateWritesBothOutputsForAGoodScenario) {  // the positive twin
   const std::string out = (dir_ / "good_out").string();
-  const ProgramRun r = ecpd("simulate " + std::string(ECPD_SOURCE_DIR) + "/scenarios/sim-pd-15N.yaml --set duration=0.05 --out " + out);
+  const ProgramRun r = ecpd("simulate " + std::string(ECPD_SOURCE_DIR) +
+                            "/scenarios/sim-pd-15N.yaml --set duration=0.05 --out " + out);
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(fs::exists(out + "/trace.csv"));
   EXPECT_TRUE(fs::exists(out + "/summary.json"));
   EXPECT_NE(slurp(out + "/trace.csv").find("t,q_arm_right_1_joint"), std::string::npos);
-  EXPECT_EQ(slurp(out + "/budget.csv").rfind("t,dV_flow,dV_gain,dV_reference,damping,gravity_model,sampling,saturation,external,friction,stops,gain_rate,tau_cmd_arm_right_1_joint", 0), 0u);
+  EXPECT_EQ(slurp(out + "/budget.csv")
+                .rfind("t,dV_flow,dV_gain,dV_reference,damping,gravity_model,sampling,saturation,"
+                       "external,friction,stops,gain_rate,tau_cmd_arm_right_1_joint",
+                       0),
+            0u);
 }
 
 TEST_F(BadInput, VerifyRefusesABadCampaignBeforeRunning) {
   const std::string out = (dir_ / "verify_out").string();
-  expectRejected("verify " + write("c.yaml", "name: c\nscenarios: [missing.yaml]\n") + " --out " + out,
-                 "missing.yaml: cannot open the scenario file");
+  expectRejected(
+      "verify " + write("c.yaml", "name: c\nscenarios: [missing.yaml]\n") + " --out " + out,
+      "missing.yaml: cannot open the scenario file");
   EXPECT_FALSE(fs::exists(out + "/verification.json"));
-  expectRejected("verify " + (dir_ / "absent.yaml").string(), "absent.yaml: cannot open the campaign file");
+  expectRejected("verify " + (dir_ / "absent.yaml").string(),
+                 "absent.yaml: cannot open the campaign file");
   // An expectation without its reason is refused before anything runs, naming the scenario and
   // the property; its twin with the reason runs (positive twin in test_campaign.cpp).
-  expectRejected("verify " + write("nowhy.yaml", "name: c\nscenarios:\n  - name: pushed\n    expect: {energy_bound: fail}\n"
-                                                 "    controller: {type: pd}\n    duration: 0.01\n") + " --out " + out,
-                 "scenarios[0]: expect.energy_bound: scenario 'pushed', property energy_bound: no reason recorded");
+  expectRejected(
+      "verify " +
+          write("nowhy.yaml",
+                "name: c\nscenarios:\n  - name: pushed\n    expect: {energy_bound: fail}\n"
+                "    controller: {type: pd}\n    duration: 0.01\n") +
+          " --out " + out,
+      "scenarios[0]: expect.energy_bound: scenario 'pushed', property energy_bound: no reason "
+      "recorded");
   EXPECT_FALSE(fs::exists(out + "/verification.json"));
 }
 
 // `ecpd report DIR` reads only DIR's files; each bad one is one line naming it, and report.html
 // is not written (or is left as it was).
 TEST_F(BadInput, ReportRefusesBadFilesAndWritesNothing) {
-  const std::string campaign = write("tiny.yaml", "name: tiny\nscenarios:\n" + testing::shortPushEntry("probe", "0.2"));
+  const std::string campaign =
+      write("tiny.yaml", "name: tiny\nscenarios:\n" + testing::shortPushEntry("probe", "0.2"));
   const fs::path good = dir_ / "verified";
   const ProgramRun verify = ecpd("verify " + campaign + " --out " + good.string());
   ASSERT_TRUE(verify.exit_code == 0 || verify.exit_code == 1) << verify.err;
@@ -226,7 +267,8 @@ TEST_F(BadInput, ReportRefusesBadFilesAndWritesNothing) {
   c = copy();
   {
     std::string text = slurp(c / "probe" / "trace.csv");
-    const std::size_t row3 = text.find('\n', text.find('\n', text.find('\n') + 1) + 1) + 1;  // line 4
+    const std::size_t row3 =
+        text.find('\n', text.find('\n', text.find('\n') + 1) + 1) + 1;  // line 4
     text.replace(row3, text.find(',', row3) - row3, "0.0x3");
     std::ofstream(c / "probe" / "trace.csv") << text;
   }

@@ -36,18 +36,21 @@ class BodyRegions : public testing::TestFolder {
   void SetUp() override {
     TestFolder::SetUp();
     TestJoint j{"joint1", "revolute", "world", "link1"};
-    write("one_link.urdf", UrdfWriter()
-                               .link({"world"})
-                               .link({"link1", 2.0, Eigen::Vector3d(0.5, 0, 0), Eigen::Vector3d::Zero(),
-                                      Eigen::Vector3d(0.1, 0.1, 0.1).asDiagonal()})
-                               .joint(j)
-                               .str());
+    write("one_link.urdf",
+          UrdfWriter()
+              .link({"world"})
+              .link({"link1", 2.0, Eigen::Vector3d(0.5, 0, 0), Eigen::Vector3d::Zero(),
+                     Eigen::Vector3d(0.1, 0.1, 0.1).asDiagonal()})
+              .joint(j)
+              .str());
   }
   std::string scenario(const std::string& extra) {
     return "name: one-link\nmodel: {urdf: one_link.urdf, base: world, tip: link1, armature: 0.2}\n"
-           "controller: {type: pd, kp0: 10, kd0: 1, energy_limit: 0.8}\nduration: 0.01\n" + extra;
+           "controller: {type: pd, kp0: 10, kd0: 1, energy_limit: 0.8}\nduration: 0.01\n" +
+           extra;
   }
-  simulation::Scenario parse(const std::string& extra, const std::vector<std::string>& overrides = {}) {
+  simulation::Scenario parse(const std::string& extra,
+                             const std::vector<std::string>& overrides = {}) {
     return simulation::parseScenario(scenario(extra), (dir_ / "s.yaml").string(), overrides);
   }
   std::string rejection(const std::string& extra, const std::vector<std::string>& overrides = {}) {
@@ -59,7 +62,6 @@ class BodyRegions : public testing::TestFolder {
     return "";
   }
 };
-
 
 double handMu(double m_R, double m_H) { return 1.0 / (1.0 / m_R + 1.0 / m_H); }
 
@@ -82,7 +84,8 @@ TEST_F(BodyRegions, EnergyLimitFromABodyRegionAndItsSource) {
       parse("", {"controller.energy_limit={body_region: hand_finger, contact: transient}"});
   EXPECT_NEAR(sc.controller.law.energy_limit, 78400.0 / 150000.0, 1e-15);
   EXPECT_EQ(sc.energy_limit_source, "body_region:hand_finger:transient");
-  const simulation::Scenario face = parse("", {"controller.energy_limit={body_region: face, contact: quasi_static}"});
+  const simulation::Scenario face =
+      parse("", {"controller.energy_limit={body_region: face, contact: quasi_static}"});
   EXPECT_NEAR(face.controller.law.energy_limit, 65.0 * 65.0 / 150000.0, 1e-15);
   EXPECT_EQ(parse("").energy_limit_source, "value");
 }
@@ -95,38 +98,48 @@ void has(const std::string& message, const std::string& part) {
 
 TEST_F(BodyRegions, RefusesBadRegionsContactsAndTables) {
   has(rejection("", {"controller.energy_limit={body_region: face, contact: transient}"}),
-      "controller.energy_limit.contact: body region 'face': the table does not allow transient contact");
+      "controller.energy_limit.contact: body region 'face': the table does not allow transient "
+      "contact");
   has(rejection("", {"controller.energy_limit={body_region: elbow, contact: transient}"}),
       "controller.energy_limit.body_region: unknown body region 'elbow'");
-  has(rejection("", {"controller.energy_limit={body_region: ../../etc/passwd, contact: transient}"}),
+  has(rejection("",
+                {"controller.energy_limit={body_region: ../../etc/passwd, contact: transient}"}),
       "unknown body region '../../etc/passwd'");
   has(rejection("", {"controller.energy_limit={body_region: neck, contact: sideways}"}),
       "controller.energy_limit.contact: 'sideways', expected quasi_static | transient");
-  has(rejection("", {"controller.energy_limit={body_region: neck}"}), "controller.energy_limit.contact: missing");
+  has(rejection("", {"controller.energy_limit={body_region: neck}"}),
+      "controller.energy_limit.contact: missing");
   has(rejection("", {"controller.energy_limit={body_region: neck, contact: transient, force: 3}"}),
       "controller.energy_limit.force: unknown key");
   // A user's table replaces the bundled one; every broken entry is named.
-  write("mine.yaml", "regions:\n  palm: {quasi_static_force_N: 100, transient_allowed: true, "
-                     "spring_constant_N_per_mm: 50, effective_mass_kg: 0.5}\n");
+  write("mine.yaml",
+        "regions:\n  palm: {quasi_static_force_N: 100, transient_allowed: true, "
+        "spring_constant_N_per_mm: 50, effective_mass_kg: 0.5}\n");
   const simulation::Scenario mine =
-      parse("", {"controller.body_model=mine.yaml", "controller.energy_limit={body_region: palm, contact: transient}"});
+      parse("", {"controller.body_model=mine.yaml",
+                 "controller.energy_limit={body_region: palm, contact: transient}"});
   EXPECT_NEAR(mine.controller.law.energy_limit, 200.0 * 200.0 / 100000.0, 1e-15);
   has(rejection("", {"controller.body_model=mine.yaml",
                      "controller.energy_limit={body_region: hand_finger, contact: transient}"}),
       "unknown body region 'hand_finger'");
   const std::vector<std::pair<std::string, std::string>> tables = {
-      {"regions:\n  palm: {quasi_static_force_N: .nan, transient_allowed: true, spring_constant_N_per_mm: 50, "
+      {"regions:\n  palm: {quasi_static_force_N: .nan, transient_allowed: true, "
+       "spring_constant_N_per_mm: 50, "
        "effective_mass_kg: 0.5}\n",
        "regions.palm.quasi_static_force_N: expected a finite number"},
-      {"regions:\n  palm: {quasi_static_force_N: 100, transient_allowed: true, spring_constant_N_per_mm: -5, "
+      {"regions:\n  palm: {quasi_static_force_N: 100, transient_allowed: true, "
+       "spring_constant_N_per_mm: -5, "
        "effective_mass_kg: 0.5}\n",
        "regions.palm.spring_constant_N_per_mm: -5, expected a number > 0"},
-      {"regions:\n  palm: {quasi_static_force_N: 100, transient_allowed: maybe, spring_constant_N_per_mm: 5, "
+      {"regions:\n  palm: {quasi_static_force_N: 100, transient_allowed: maybe, "
+       "spring_constant_N_per_mm: 5, "
        "effective_mass_kg: 0.5}\n",
        "regions.palm.transient_allowed: expected true or false"},
-      {"regions:\n  palm: {quasi_static_force_N: 100, transient_allowed: true, spring_constant_N_per_mm: 5}\n",
+      {"regions:\n  palm: {quasi_static_force_N: 100, transient_allowed: true, "
+       "spring_constant_N_per_mm: 5}\n",
        "regions.palm.effective_mass_kg: missing"},
-      {"regions:\n  \"../x\": {quasi_static_force_N: 100, transient_allowed: true, spring_constant_N_per_mm: 5, "
+      {"regions:\n  \"../x\": {quasi_static_force_N: 100, transient_allowed: true, "
+       "spring_constant_N_per_mm: 5, "
        "effective_mass_kg: 1}\n",
        "region name '../x' is not 1 to 64 of a-z, 0-9, _"},
       {"regions: [1, 2]\n", "regions: expected a mapping"},
@@ -143,15 +156,17 @@ TEST_F(BodyRegions, RefusesBadRegionsContactsAndTables) {
 }
 
 TEST_F(BodyRegions, ContactsAreReadAndChecked) {
-  const simulation::Scenario sc =
-      parse("contacts:\n  - {link: link1, point: [0.8, 0, 0], body_region: hand_finger, contact: transient}\n");
+  const simulation::Scenario sc = parse(
+      "contacts:\n  - {link: link1, point: [0.8, 0, 0], body_region: hand_finger, contact: "
+      "transient}\n");
   ASSERT_EQ(sc.contacts.size(), 1u);
   EXPECT_EQ(sc.contacts[0].region.name, "hand_finger");
   EXPECT_NEAR(sc.contacts[0].energy_limit_J, 78400.0 / 150000.0, 1e-15);
   const std::vector<std::pair<std::string, std::string>> bad = {
       {"contacts:\n  - {link: world, body_region: chest, contact: transient}\n",
        "contacts[0].link: 'world' is not a moving link"},
-      {"contacts:\n  - {link: link1, point: [0, .nan, 0], body_region: chest, contact: transient}\n",
+      {"contacts:\n  - {link: link1, point: [0, .nan, 0], body_region: chest, contact: "
+       "transient}\n",
        "contacts[0].point[1]: expected a finite number"},
       {"contacts:\n  - {link: link1, body_region: skull_forehead, contact: transient}\n",
        "contacts[0].contact: body region 'skull_forehead'"},
@@ -165,8 +180,9 @@ TEST_F(BodyRegions, ContactsAreReadAndChecked) {
 // ½ μ v² at the tip of the one-link arm, by hand: v = r ω along the tangent, m_R = I/r² with
 // I = I_joint + armature, μ = (1/m_R + 1/m_H)⁻¹.
 TEST_F(BodyRegions, ContactEnergyMatchesTheHandComputationAndItsTwinFails) {
-  const simulation::Scenario sc =
-      parse("contacts:\n  - {link: link1, point: [0.8, 0, 0], body_region: hand_finger, contact: transient}\n");
+  const simulation::Scenario sc = parse(
+      "contacts:\n  - {link: link1, point: [0.8, 0, 0], body_region: hand_finger, contact: "
+      "transient}\n");
   const double m_R = (kJointInertia + kArmature) / (kReach * kReach), mu = handMu(m_R, 0.6);
   const double L_max = 78400.0 / 150000.0;
   simulation::RunResult run;
@@ -197,22 +213,26 @@ TEST_F(BodyRegions, ModelContactPrintsTheHandComputedMassAndSpeeds) {
   const std::string base = bare + "--armature 0.2 ";
   // Along the tangent at q: u = (−sin q, cos q, 0) in the base (world) frame.
   const double q = 0.3;
-  const auto tangent = ecpd(base + "--contact link1:0.8,0,0 --direction " + std::to_string(-std::sin(q)) + "," +
-                           std::to_string(std::cos(q)) + ",0 --json");
+  const auto tangent =
+      ecpd(base + "--contact link1:0.8,0,0 --direction " + std::to_string(-std::sin(q)) + "," +
+           std::to_string(std::cos(q)) + ",0 --json");
   ASSERT_EQ(tangent.exit_code, 0) << tangent.err;
   const auto j = nlohmann::json::parse(tangent.out);
   const double m_R = (kJointInertia + kArmature) / (kReach * kReach);
   EXPECT_NEAR(j["effective_mass_kg"].get<double>(), m_R, 1e-5 * m_R);
   const double v_hand = 280.0 / std::sqrt(handMu(m_R, 0.6) * 75000.0);
   EXPECT_NEAR(j["permissible_speed_m_s"]["hand_finger"].get<double>(), v_hand, 1e-5 * v_hand);
-  const double v_face = 65.0 / std::sqrt(handMu(m_R, 4.4) * 75000.0);  // no transient contact: F = 65 N
+  const double v_face =
+      65.0 / std::sqrt(handMu(m_R, 4.4) * 75000.0);  // no transient contact: F = 65 N
   EXPECT_NEAR(j["permissible_speed_m_s"]["face"].get<double>(), v_face, 1e-5 * v_face);
   EXPECT_EQ(j["permissible_speed_m_s"].size(), 12u);
   // At 45° to the tangent the point moves by r ω cos 45° along u: twice the effective mass.
-  const auto oblique = ecpd(base + "--contact link1:0.8,0,0 --direction " + std::to_string(-std::sin(q) + std::cos(q)) +
-                           "," + std::to_string(std::cos(q) + std::sin(q)) + ",0 --json");
+  const auto oblique = ecpd(base + "--contact link1:0.8,0,0 --direction " +
+                            std::to_string(-std::sin(q) + std::cos(q)) + "," +
+                            std::to_string(std::cos(q) + std::sin(q)) + ",0 --json");
   ASSERT_EQ(oblique.exit_code, 0) << oblique.err;
-  EXPECT_NEAR(nlohmann::json::parse(oblique.out)["effective_mass_kg"].get<double>(), 2 * m_R, 1e-5 * m_R);
+  EXPECT_NEAR(nlohmann::json::parse(oblique.out)["effective_mass_kg"].get<double>(), 2 * m_R,
+              1e-5 * m_R);
   // Default direction: the point's velocity at --qd (the tangent again).
   const auto moving = ecpd(base + "--qd 1.5 --contact link1:0.8,0,0");
   ASSERT_EQ(moving.exit_code, 0) << moving.err;
@@ -225,7 +245,8 @@ TEST_F(BodyRegions, ModelContactPrintsTheHandComputedMassAndSpeeds) {
            {"--contact link1:1,2 --direction 0,1,0", "the point has 2 values"},
            {"--contact link1 --direction 0,0,0", "zero vector"},
            {"--contact link1 --direction nan,1,0", "--direction: entry 0 ('nan')"},
-           {"--armature=-1 --contact link1 --direction 0,1,0", "--armature: -1 kg·m² for joint 'joint1'"},
+           {"--armature=-1 --contact link1 --direction 0,1,0",
+            "--armature: -1 kg·m² for joint 'joint1'"},
            {"--contact link1 --direction 0,1,0 --body-model " + urdf, "one_link.urdf: "},
        }) {
     const auto r = ecpd((args.rfind("--armature", 0) == 0 ? bare : base) + args);
@@ -249,15 +270,20 @@ TEST_F(BodyRegions, ContactEnergyInACampaignAndItsReportPanel) {
     duration: 0.6
     integrator: {method: cvode-adams}
 )";
-  write("campaign.yaml", "name: contacts\nscenarios:\n"
-                         "  - name: hand\n    contacts: [{link: arm_right_7_link, point: [0, 0, -0.1], body_region: hand_finger, contact: transient}]" +
-                             common +
-                             "  - name: face\n    expect: {contact_energy: {status: fail, why: \"a quasi-static face contact at this speed is over its limit\"}}\n"
-                             "    contacts: [{link: arm_right_7_link, point: [0, 0, -0.1], body_region: face, contact: quasi_static}]" +
-                             common);
+  write("campaign.yaml",
+        "name: contacts\nscenarios:\n"
+        "  - name: hand\n    contacts: [{link: arm_right_7_link, point: [0, 0, -0.1], body_region: "
+        "hand_finger, contact: transient}]" +
+            common +
+            "  - name: face\n    expect: {contact_energy: {status: fail, why: \"a quasi-static "
+            "face contact at this speed is over its limit\"}}\n"
+            "    contacts: [{link: arm_right_7_link, point: [0, 0, -0.1], body_region: face, "
+            "contact: quasi_static}]" +
+            common);
   const std::string out = (dir_ / "verify").string();
   const auto run = ecpd("verify " + (dir_ / "campaign.yaml").string() + " --out " + out);
-  ASSERT_TRUE(run.exit_code == 0 || run.exit_code == 1) << run.out << run.err;  // the verdict is not what is tested here
+  ASSERT_TRUE(run.exit_code == 0 || run.exit_code == 1)
+      << run.out << run.err;  // the verdict is not what is tested here
   std::ifstream in(out + "/verification.json");
   const auto v = nlohmann::json::parse(in);
   std::map<std::string, nlohmann::json> found;
@@ -270,7 +296,8 @@ TEST_F(BodyRegions, ContactEnergyInACampaignAndItsReportPanel) {
   // Same motion, same m_R: the ratio scales with μ / L_max between the two regions.
   const double mu_hand_over_face_bound = 0.6 / 4.4;  // μ_hand/μ_face ≥ this (m_H ratio, m_R alike)
   const double L_ratio = (78400.0 / 150000.0) / (65.0 * 65.0 / 150000.0);
-  EXPECT_GT(found["face"]["value"].get<double>(), found["hand"]["value"].get<double>() * L_ratio * mu_hand_over_face_bound);
+  EXPECT_GT(found["face"]["value"].get<double>(),
+            found["hand"]["value"].get<double>() * L_ratio * mu_hand_over_face_bound);
   std::ifstream summary_in(out + "/hand/summary.json");
   const auto summary = nlohmann::json::parse(summary_in);
   EXPECT_EQ(summary["energy_limit_source"], "body_region:hand_finger:transient");

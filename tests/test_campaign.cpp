@@ -32,9 +32,10 @@ const char* kScenario = R"(
     settle: {joint: arm_right_2_joint, band: 0.1, relative_to: deflection}
 )";
 
-std::string campaign(const std::string& expect, const std::string& role = "subject", const std::string& extra = "") {
-  return std::string("name: probe\nscenarios:\n  - name: gentle\n    role: ") + role + "\n    expect: " + expect + "\n" +
-         extra + kScenario;
+std::string campaign(const std::string& expect, const std::string& role = "subject",
+                     const std::string& extra = "") {
+  return std::string("name: probe\nscenarios:\n  - name: gentle\n    role: ") + role +
+         "\n    expect: " + expect + "\n" + extra + kScenario;
 }
 
 const char* kFailWhy = "{energy_bound: {status: fail, why: \"recorded\"}}";
@@ -47,11 +48,14 @@ TEST(Campaign, TheVerdictPassesWhenEverySubjectPropertyIsAsExpected) {
   EXPECT_EQ(ok.verdict, Verdict::Pass);
   EXPECT_EQ(ok.requirements, RequirementsVerdict::Held);
   // Negative twin: the same run against an expectation it does not meet.
-  const CampaignOutcome wrong = runCampaign(loadCampaign(writeCampaign("wrong.yaml", campaign(kFailWhy))));
+  const CampaignOutcome wrong =
+      runCampaign(loadCampaign(writeCampaign("wrong.yaml", campaign(kFailWhy))));
   EXPECT_EQ(wrong.verdict, Verdict::Fail);
-  EXPECT_EQ(wrong.requirements, RequirementsVerdict::Held);  // the run itself kept every requirement
+  EXPECT_EQ(wrong.requirements,
+            RequirementsVerdict::Held);  // the run itself kept every requirement
   // A baseline never decides the verdict.
-  const CampaignOutcome baseline = runCampaign(loadCampaign(writeCampaign("base.yaml", campaign(kFailWhy, "baseline"))));
+  const CampaignOutcome baseline =
+      runCampaign(loadCampaign(writeCampaign("base.yaml", campaign(kFailWhy, "baseline"))));
   EXPECT_EQ(baseline.verdict, Verdict::Pass);
 }
 
@@ -62,16 +66,19 @@ TEST(Campaign, TheRequirementsVerdictIgnoresWhatIsRecordedAndBaselines) {
   const std::string low = "    why: \"L_lim set below the push's energy on purpose\"\n";
   auto run = [&](const std::string& name, const std::string& role) {
     std::string text = campaign("{energy_bound: fail, convergence: fail}", role, low);
-    text.replace(text.find("torque_limits: none}"), 20, "torque_limits: none, energy_limit: 1.0e-4, beta: 5.0e-5}");
+    text.replace(text.find("torque_limits: none}"), 20,
+                 "torque_limits: none, energy_limit: 1.0e-4, beta: 5.0e-5}");
     return runCampaign(loadCampaign(writeCampaign(name + ".yaml", text)));
   };
   const CampaignOutcome subject = run("low", "subject");
   ASSERT_FALSE(subject.scenarios[0].properties[0].pass);  // energy_bound
   for (const auto& p : subject.scenarios[0].properties)
-    EXPECT_TRUE(p.pass || p.id == "energy_bound" || p.id == "convergence") << p.id << ": " << p.detail;
+    EXPECT_TRUE(p.pass || p.id == "energy_bound" || p.id == "convergence")
+        << p.id << ": " << p.detail;
   EXPECT_EQ(subject.verdict, Verdict::Pass);
   EXPECT_EQ(subject.requirements, RequirementsVerdict::Violated);
-  EXPECT_EQ(subject.scenarios[0].expected[0].why, "L_lim set below the push's energy on purpose");  // the top-level why
+  EXPECT_EQ(subject.scenarios[0].expected[0].why,
+            "L_lim set below the push's energy on purpose");  // the top-level why
   // The same run as a baseline decides neither verdict.
   const CampaignOutcome baseline = run("low-baseline", "baseline");
   EXPECT_EQ(baseline.requirements, RequirementsVerdict::Held);
@@ -81,7 +88,8 @@ TEST(Campaign, TheRequirementsVerdictIgnoresWhatIsRecordedAndBaselines) {
 
 TEST(Campaign, AsExpectedComparesTheOutcomeWithTheRecord) {
   PropertyResult p{"energy_bound", "s", true, 0.0, 1.0, ""};
-  simulation::Expect pass{simulation::Expectation::Pass, ""}, fail{simulation::Expectation::Fail, "why"};
+  simulation::Expect pass{simulation::Expectation::Pass, ""},
+      fail{simulation::Expectation::Fail, "why"};
   EXPECT_TRUE(asExpected(p, pass));
   EXPECT_FALSE(asExpected(p, fail));
   p.pass = false;
@@ -99,21 +107,34 @@ TEST(Campaign, RefusesBadFilesNamingTheField) {
     return std::string();
   };
   EXPECT_NE(why("name: x\n").find("scenarios: expected a non-empty list"), std::string::npos);
-  EXPECT_NE(why("name: x\nscenarios: [absent.yaml]\n").find("absent.yaml: cannot open the scenario file"), std::string::npos);
-  EXPECT_NE(why("name: x\ncolour: red\nscenarios: [a.yaml]\n").find("colour: unknown key"), std::string::npos);
-  EXPECT_NE(why(campaign("{energy_bounds: fail}")).find("expect.energy_bounds: unknown property"), std::string::npos);
+  EXPECT_NE(
+      why("name: x\nscenarios: [absent.yaml]\n").find("absent.yaml: cannot open the scenario file"),
+      std::string::npos);
+  EXPECT_NE(why("name: x\ncolour: red\nscenarios: [a.yaml]\n").find("colour: unknown key"),
+            std::string::npos);
+  EXPECT_NE(why(campaign("{energy_bounds: fail}")).find("expect.energy_bounds: unknown property"),
+            std::string::npos);
   // Every expectation carries its reason: the long form's why, or a top-level why for the one-word form.
   EXPECT_EQ(why(campaign(kFailWhy)), "");
-  EXPECT_EQ(why(campaign("{energy_bound: fail}", "subject", "    why: \"the push is too strong\"\n")), "");
-  EXPECT_NE(why(campaign("{energy_bound: fail}")).find("expect.energy_bound: scenario 'gentle', property energy_bound: no reason recorded"),
-            std::string::npos)
+  EXPECT_EQ(
+      why(campaign("{energy_bound: fail}", "subject", "    why: \"the push is too strong\"\n")),
+      "");
+  EXPECT_NE(
+      why(campaign("{energy_bound: fail}"))
+          .find(
+              "expect.energy_bound: scenario 'gentle', property energy_bound: no reason recorded"),
+      std::string::npos)
       << why(campaign("{energy_bound: fail}"));
-  EXPECT_NE(why(campaign("{convergence: {status: pass}}")).find("scenario 'gentle', property convergence: no reason"),
+  EXPECT_NE(why(campaign("{convergence: {status: pass}}"))
+                .find("scenario 'gentle', property convergence: no reason"),
             std::string::npos);
-  EXPECT_NE(why(campaign("{convergence: {status: fail, why: \"  \"}}")).find("property convergence: no reason"),
+  EXPECT_NE(why(campaign("{convergence: {status: fail, why: \"  \"}}"))
+                .find("property convergence: no reason"),
             std::string::npos);
-  EXPECT_NE(why(campaign("{convergence: {why: \"x\"}}")).find("expect.convergence.status: missing"), std::string::npos);
-  EXPECT_NE(why(campaign("{convergence: {status: fail, why: x, because: y}}")).find("expect.convergence.because: unknown key"),
+  EXPECT_NE(why(campaign("{convergence: {why: \"x\"}}")).find("expect.convergence.status: missing"),
+            std::string::npos);
+  EXPECT_NE(why(campaign("{convergence: {status: fail, why: x, because: y}}"))
+                .find("expect.convergence.because: unknown key"),
             std::string::npos);
 }
 
@@ -136,13 +157,15 @@ TEST(Report, HasOnePlotPerPanelAndTheVerdictTablesNumbersAreVerificationJsons) {
   const fs::path dir = fs::temp_directory_path() / ("ecpd_report_" + std::to_string(::getpid()));
   reports::writeVerification(dir.string(), c, outcome);
   std::ifstream html_in(dir / "report.html"), json_in(dir / "verification.json");
-  const std::string html((std::istreambuf_iterator<char>(html_in)), std::istreambuf_iterator<char>());
+  const std::string html((std::istreambuf_iterator<char>(html_in)),
+                         std::istreambuf_iterator<char>());
   const nlohmann::json v = nlohmann::json::parse(json_in);
   // Six panels per scenario (energies, gains, position, torque, budget, V), each an SVG.
   std::size_t svgs = 0;
-  for (std::size_t at = html.find("<svg"); at != std::string::npos; at = html.find("<svg", at + 1)) ++svgs;
+  for (std::size_t at = html.find("<svg"); at != std::string::npos; at = html.find("<svg", at + 1))
+    ++svgs;
   EXPECT_EQ(svgs, 6u * outcome.scenarios.size());
-  EXPECT_EQ(std::count(html.begin(), html.end(), '<') , std::count(html.begin(), html.end(), '>'));
+  EXPECT_EQ(std::count(html.begin(), html.end(), '<'), std::count(html.begin(), html.end(), '>'));
   EXPECT_NE(html.find("</html>"), std::string::npos);
   // Every row of the verdict table carries the status, value and limit of verification.json.
   EXPECT_EQ(testing_support::verdictRowsMatching(html, v), v["properties"].size());

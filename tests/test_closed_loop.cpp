@@ -27,8 +27,8 @@ double maxJointDifference(const RunResult& a, const RunResult& b) {
 // chatter amplifies differences of 1e-10 between methods into centiradians (measured: 0.017
 // rad between cvode-bdf and cvode-adams over 2 s), which says nothing about the integrators.
 TEST(ClosedLoop, ErrorControlledMethodsAgreeOnTheThesis30NScenario) {
-  const std::vector<std::string> common{"duration=2.0", "integrator.rtol=1e-10", "integrator.atol=1e-12",
-                                        "controller.rate_hz=0"};
+  const std::vector<std::string> common{"duration=2.0", "integrator.rtol=1e-10",
+                                        "integrator.atol=1e-12", "controller.rate_hz=0"};
   auto run = [&](const std::string& method) {
     auto o = common;
     o.push_back("integrator.method=" + method);
@@ -46,7 +46,9 @@ TEST(ClosedLoop, ErrorControlledMethodsAgreeOnTheThesis30NScenario) {
   loose[1] = "integrator.rtol=1e-3";
   loose[2] = "integrator.atol=1e-3";
   loose.push_back("integrator.method=cvode-bdf");  // measured: 4.5e-4 rad off
-  EXPECT_GT(maxJointDifference(bdf, runScenario(loadScenario(bundled("scenarios/sim-elbow-adaptive-30N.yaml"), loose))), 1e-6);
+  EXPECT_GT(maxJointDifference(bdf, runScenario(loadScenario(
+                                        bundled("scenarios/sim-elbow-adaptive-30N.yaml"), loose))),
+            1e-6);
 }
 
 // Kinetic energy of a free arm (τ = G(q) exactly, no friction, no stops): constant.
@@ -72,12 +74,14 @@ TEST(ClosedLoop, ExactGravityCompensationConservesKineticEnergy) {
   ASSERT_GT(run.trace.front().T, 0.01);
   EXPECT_LT(relativeKineticEnergyDrift(run), 1e-8);
   // Negative twin: the same compensation sampled at 1 kHz (held over each tick) is not exact.
-  const RunResult sampled = runScenario(parseScenario(kFreeArm, "free-arm.yaml", {"controller.rate_hz=1000"}));
+  const RunResult sampled =
+      runScenario(parseScenario(kFreeArm, "free-arm.yaml", {"controller.rate_hz=1000"}));
   EXPECT_GT(relativeKineticEnergyDrift(sampled), 1e-6);
 }
 
 TEST(ClosedLoop, OneRowPerTickAndTheTorqueIsHeldOverTheTick) {
-  const RunResult run = runScenario(loadScenario(bundled("scenarios/sim-elbow-pd-15N.yaml"), {"duration=0.05"}));
+  const RunResult run =
+      runScenario(loadScenario(bundled("scenarios/sim-elbow-pd-15N.yaml"), {"duration=0.05"}));
   ASSERT_EQ(run.trace.size(), 51u);  // t = 0, 1, ..., 50 ms
   EXPECT_DOUBLE_EQ(run.trace[10].t, 0.010);
   EXPECT_GE(run.summary.integrator.restarts, 50);
@@ -85,7 +89,8 @@ TEST(ClosedLoop, OneRowPerTickAndTheTorqueIsHeldOverTheTick) {
 
 TEST(ClosedLoop, EnergyCrossingsOfThePdBaselineAreLocated) {
   // PD at 30 N at the link-5 point: the thesis reports it crossing 0.8 J.
-  const RunResult run = runScenario(loadScenario(bundled("scenarios/sim-pd-30N.yaml"), {"duration=3.0"}));
+  const RunResult run =
+      runScenario(loadScenario(bundled("scenarios/sim-pd-30N.yaml"), {"duration=3.0"}));
   ASSERT_TRUE(run.summary.failure.empty()) << run.summary.failure;
   ASSERT_TRUE(run.summary.first_limit_crossing_s.has_value());
   const double tc = *run.summary.first_limit_crossing_s;
@@ -117,33 +122,36 @@ TEST(ClosedLoop, MassMismatchShowsAsAGravityModelError) {
   const RunResult exact = runScenario(parseScenario(kHold, "hold.yaml", {"controller.rate_hz=0"}));
   EXPECT_LT(exact.summary.max_abs_error_rad.maxCoeff(), 1e-6);  // nothing to correct
   // A plant 10 % heavier than the controller's model sags until K_p q_e makes up 0.1 G(q).
-  const RunResult heavy = runScenario(parseScenario(kHold, "hold.yaml", {"controller.rate_hz=0", "model.mass_scale=1.1"}));
+  const RunResult heavy = runScenario(
+      parseScenario(kHold, "hold.yaml", {"controller.rate_hz=0", "model.mass_scale=1.1"}));
   EXPECT_GT(heavy.summary.max_abs_error_rad[1], 0.1);
 }
 
 TEST(ClosedLoop, JointStopsHoldTheLimitAndKeepTheirEnergyApart) {
   // 150 N at the elbow drives arm_right_2_joint (upper limit 0) from −1 rad to 0.54 rad
   // without stops (measured); the stop holds it to 0.066 rad, against a 40 N·m push.
-  const std::vector<std::string> o{"duration=2.5", "controller.rate_hz=0", "controller.torque_limits=none",
-                                   "disturbances.0.magnitude=150"};
+  const std::vector<std::string> o{"duration=2.5", "controller.rate_hz=0",
+                                   "controller.torque_limits=none", "disturbances.0.magnitude=150"};
   const RunResult with = runScenario(loadScenario(bundled("scenarios/sim-elbow-pd-30N.yaml"), o));
   double q2_max = -10.0;
   for (const auto& row : with.trace) q2_max = std::max(q2_max, row.q[1]);
-  EXPECT_GT(q2_max, 0.0);     // it reaches the stop...
-  EXPECT_LT(q2_max, 0.1);     // ...which holds it within a few centiradians
+  EXPECT_GT(q2_max, 0.0);  // it reaches the stop...
+  EXPECT_LT(q2_max, 0.1);  // ...which holds it within a few centiradians
   EXPECT_GT(with.summary.peak_stop_energy_J, 0.0);
   auto without_stops = o;
   without_stops.push_back("model.joint_stops=none");
-  const RunResult without = runScenario(loadScenario(bundled("scenarios/sim-elbow-pd-30N.yaml"), without_stops));
+  const RunResult without =
+      runScenario(loadScenario(bundled("scenarios/sim-elbow-pd-30N.yaml"), without_stops));
   double q2_free = -10.0;
   for (const auto& row : without.trace) q2_free = std::max(q2_free, row.q[1]);
-  EXPECT_GT(q2_free, 0.2);    // negative twin: nothing stops the joint
+  EXPECT_GT(q2_free, 0.2);  // negative twin: nothing stops the joint
   EXPECT_EQ(without.summary.peak_stop_energy_J, 0.0);
 }
 
 TEST(ClosedLoop, UrdfFrictionDissipatesTheFreeArmsEnergy) {
   const RunResult free = runScenario(parseScenario(kFreeArm, "free-arm.yaml", {"duration=1.0"}));
-  const RunResult damped = runScenario(parseScenario(kFreeArm, "free-arm.yaml", {"duration=1.0", "model.joint_friction=urdf"}));
+  const RunResult damped = runScenario(
+      parseScenario(kFreeArm, "free-arm.yaml", {"duration=1.0", "model.joint_friction=urdf"}));
   EXPECT_NEAR(free.trace.back().T, free.trace.front().T, 1e-6 * free.trace.front().T);
   EXPECT_LT(damped.trace.back().T, 0.5 * damped.trace.front().T);
 }
@@ -155,12 +163,15 @@ namespace ecpd::simulation {
 namespace {
 
 TEST(ClosedLoop, AReferenceStepMovesTheReferenceAndTheArmFollows) {
-  const RunResult run = runScenario(parseScenario(kHold, "hold.yaml",
-      {"controller.rate_hz=0", "reference.steps=[{t: 0.5, q: [0.2, -0.6, 0.3, -1.0, 0.2, 0.1, 0.0]}]"}));
+  const RunResult run = runScenario(
+      parseScenario(kHold, "hold.yaml",
+                    {"controller.rate_hz=0",
+                     "reference.steps=[{t: 0.5, q: [0.2, -0.6, 0.3, -1.0, 0.2, 0.1, 0.0]}]"}));
   ASSERT_TRUE(run.summary.failure.empty()) << run.summary.failure;
   EXPECT_DOUBLE_EQ(run.trace[499].q_ref[1], -0.8);
   EXPECT_DOUBLE_EQ(run.trace[500].q_ref[1], -0.6);
-  EXPECT_NEAR(run.trace.back().q[1], -0.6, 0.05);  // near the new reference (kd0 = 1: still ringing)
+  EXPECT_NEAR(run.trace.back().q[1], -0.6,
+              0.05);  // near the new reference (kd0 = 1: still ringing)
   EXPECT_GT(run.trace.back().q[1] - run.trace[499].q[1], 0.15);
 }
 
@@ -169,10 +180,11 @@ TEST(ClosedLoop, AWorldDirectionForceDoesWorkAlongItsDirection) {
   // the arm gives way, and the reverse push the other way round.
   auto power = [](double sign) {
     const std::string f = std::to_string(sign * 20.0);
-    const RunResult run = runScenario(parseScenario(kHold, "hold.yaml",
+    const RunResult run = runScenario(parseScenario(
+        kHold, "hold.yaml",
         {"controller.rate_hz=0", "duration=1.0",
-         "disturbances=[{type: force, link: arm_right_4_link, direction: [0, 0, -1], magnitude: " + f +
-             ", start: 0.2, end: 0.6}]"}));
+         "disturbances=[{type: force, link: arm_right_4_link, direction: [0, 0, -1], magnitude: " +
+             f + ", start: 0.2, end: 0.6}]"}));
     double work = 0.0;
     for (const auto& row : run.trace) work += row.P_ext * 1e-3;
     return work;
@@ -180,7 +192,8 @@ TEST(ClosedLoop, AWorldDirectionForceDoesWorkAlongItsDirection) {
   EXPECT_GT(power(+1.0), 1e-3);
   EXPECT_GT(power(-1.0), 1e-3);  // either way, the push does work on an arm that yields to it
   // Negative twin: no push, no work.
-  const RunResult still = runScenario(parseScenario(kHold, "hold.yaml", {"controller.rate_hz=0", "duration=0.5"}));
+  const RunResult still =
+      runScenario(parseScenario(kHold, "hold.yaml", {"controller.rate_hz=0", "duration=0.5"}));
   for (const auto& row : still.trace) EXPECT_EQ(row.P_ext, 0.0);
 }
 
@@ -205,13 +218,16 @@ TEST(ClosedLoop, ThePowerBudgetLeavesTheMotionWithinTheIntegrationError) {
   const RunResult with = runScenario(sc), without = runScenario(sc, {}, false);
   ASSERT_TRUE(with.budgeted);
   ASSERT_FALSE(without.budgeted);
-  const RunResult tight = runScenario(
-      loadScenario(bundled(file), {"duration=3.0", "integrator.rtol=1e-11", "integrator.atol=1e-13"}), {}, false);
+  const RunResult tight =
+      runScenario(loadScenario(bundled(file),
+                               {"duration=3.0", "integrator.rtol=1e-11", "integrator.atol=1e-13"}),
+                  {}, false);
   const double bound = 10 * sc.tolerances.rtol;
   EXPECT_LT(maxJointDifference(with, tight), bound);
   EXPECT_LT(maxJointDifference(without, tight), bound);
   // The twin: a run at rtol 1e-6 is not that close, so the bound can fail.
-  const RunResult loose = runScenario(loadScenario(bundled(file), {"duration=3.0", "integrator.rtol=1e-6"}), {}, false);
+  const RunResult loose =
+      runScenario(loadScenario(bundled(file), {"duration=3.0", "integrator.rtol=1e-6"}), {}, false);
   EXPECT_GT(maxJointDifference(loose, tight), bound);
 }
 

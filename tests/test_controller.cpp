@@ -128,7 +128,12 @@ TEST(Algorithm1, AsWrittenRaisesTheGainWhenTheLawLowersIt) {
 // equality); as s K_pc + (1 − s) K_pp the two products of size 1e17 cancel and leave rounding.
 TEST(Algorithm1, AHugeSFromARoundingLevelBStillGivesBEqualToA) {
   const double kp = 10.0, one_ulp_less = std::nextafter(kp, 0.0);
-  StabilityInput in{v2(one_ulp_less, one_ulp_less), v2(kp, kp), v2(6.0, 6.0), v2(-1e-3, 2e-3), v2(0.02, -0.01), 0.001};
+  StabilityInput in{v2(one_ulp_less, one_ulp_less),
+                    v2(kp, kp),
+                    v2(6.0, 6.0),
+                    v2(-1e-3, 2e-3),
+                    v2(0.02, -0.01),
+                    0.001};
   const StabilityOutcome out = enforceAlgorithm1(in, 1.0);
   ASSERT_LT(out.s, -1e12);  // the audit's regime
   auto appliedB = [&](const Eigen::VectorXd& k) {
@@ -143,8 +148,8 @@ TEST(Algorithm1, AHugeSFromARoundingLevelBStillGivesBEqualToA) {
 
 TEST(Algorithm1, WithNoMotionAndNoChangeNeitherBranchApplies) {
   StabilityInput in = handStability();
-  in.kpp = in.kpc;               // b = 0
-  in.qe_dot = v2(0.0, 0.0);      // a = 0: s = 0/0 = NaN
+  in.kpp = in.kpc;           // b = 0
+  in.qe_dot = v2(0.0, 0.0);  // a = 0: s = 0/0 = NaN
   const StabilityOutcome out = enforceAlgorithm1(in, 0.5);
   EXPECT_TRUE(std::isnan(out.s));
   EXPECT_FALSE(out.modified);
@@ -179,7 +184,9 @@ TEST(NoEnforcement, AppliesTheLawsGainAndStillReportsABS) {
 class ToyDynamics : public model::Dynamics {
  public:
   int dof() const override { return 2; }
-  Eigen::MatrixXd massMatrix(const Eigen::VectorXd&) const override { return v2(2, 3).asDiagonal(); }
+  Eigen::MatrixXd massMatrix(const Eigen::VectorXd&) const override {
+    return v2(2, 3).asDiagonal();
+  }
   Eigen::VectorXd gravity(const Eigen::VectorXd&) const override { return v2(1, -2); }
   double kineticEnergy(const Eigen::VectorXd&, const Eigen::VectorXd& qd) const override {
     return 0.5 * (2 * qd[0] * qd[0] + 3 * qd[1] * qd[1]);
@@ -216,13 +223,14 @@ TEST(ControllerTick, EffortLimitsSaturateAndTheReferenceIsClampedToTheJointLimit
   c.upper = v2(0.2, 1.0);
   Controller pd(c, plant);
   const ControlUpdate u = pd.tick(v2(0.5, -1.0), v2(1.0, 2.0), v2(0.7, 0));
-  EXPECT_DOUBLE_EQ(u.q_ref[0], 0.2);          // 0.7 clamped to the upper limit
+  EXPECT_DOUBLE_EQ(u.q_ref[0], 0.2);  // 0.7 clamped to the upper limit
   EXPECT_NEAR(u.qe[0], 0.3, 1e-15);
   EXPECT_NEAR(u.tau_cmd[0], -3 - 6 + 1, 1e-14);  // −10·0.3 − 6·1 + 1 = −8
-  EXPECT_DOUBLE_EQ(u.tau[0], -3.0);          // saturated
-  EXPECT_NEAR(u.tau[1], 10.0, 1e-14);        // not
+  EXPECT_DOUBLE_EQ(u.tau[0], -3.0);              // saturated
+  EXPECT_NEAR(u.tau[1], 10.0, 1e-14);            // not
   c.torque_limits = false;
-  EXPECT_NEAR(Controller(c, plant).tick(v2(0.5, -1.0), v2(1.0, 2.0), v2(0.7, 0)).tau[0], -8.0, 1e-14);
+  EXPECT_NEAR(Controller(c, plant).tick(v2(0.5, -1.0), v2(1.0, 2.0), v2(0.7, 0)).tau[0], -8.0,
+              1e-14);
 }
 
 TEST(ControllerTick, PreviousEnergyFeedbackUsesTheLastTicksGains) {

@@ -21,7 +21,9 @@ namespace {
 long double binomialCdf(std::size_t k, std::size_t n, long double p) {
   long double sum = 0.0L, log_choose = 0.0L;
   for (std::size_t i = 0; i <= k; ++i) {
-    if (i > 0) log_choose += std::log(static_cast<long double>(n - i + 1)) - std::log(static_cast<long double>(i));
+    if (i > 0)
+      log_choose +=
+          std::log(static_cast<long double>(n - i + 1)) - std::log(static_cast<long double>(i));
     sum += std::exp(log_choose + i * std::log(p) + (n - i) * std::log1p(-p));
   }
   return sum;
@@ -32,7 +34,8 @@ TEST(ClopperPearson, NoViolationMatchesTheClosedForm) {
   // the "rule of three" 3/n is its approximation).
   for (std::size_t n : {1u, 10u, 100u, 1000u, 100000u})
     for (double c : {0.9, 0.95, 0.99})
-      EXPECT_NEAR(clopperPearsonUpper(0, n, c), 1.0 - std::pow(1.0 - c, 1.0 / n), 1e-12) << n << " " << c;
+      EXPECT_NEAR(clopperPearsonUpper(0, n, c), 1.0 - std::pow(1.0 - c, 1.0 / n), 1e-12)
+          << n << " " << c;
   EXPECT_NEAR(clopperPearsonUpper(0, 100, 0.95), 0.0295, 5e-5);
 }
 
@@ -68,7 +71,8 @@ bool latin(const std::vector<std::vector<double>>& pts) {
 
 TEST(Design, PointsInTheUnitCubeAndSeeded) {
   for (const std::string d : {"sobol", "lhs", "uniform"}) {
-    const auto a = designPoints(d, 64, 5, 7), b = designPoints(d, 64, 5, 7), c = designPoints(d, 64, 5, 8);
+    const auto a = designPoints(d, 64, 5, 7), b = designPoints(d, 64, 5, 7),
+               c = designPoints(d, 64, 5, 8);
     EXPECT_EQ(a, b) << d;
     EXPECT_NE(a, c) << d;
     for (const auto& p : a)
@@ -110,17 +114,26 @@ class Spec : public ::testing::Test {
            ("ecpd_falsify_spec_" + std::to_string(::getpid()) + "_" +
             ::testing::UnitTest::GetInstance()->current_test_info()->name());
     std::filesystem::create_directories(dir_);
-    std::ofstream(dir_ / "base.yaml") << "controller: {type: adaptive, rate_hz: 0, energy_limit: 0.8, beta: 0.6}\n"
-                                          "initial: {q: [0, -1, 0, -0.5, 0, 0, 0]}\n"
-                                          "expect: {energy_bound: {status: pass, why: \"the test base holds the limit\"}}\nduration: 1.0\n";
+    std::ofstream(dir_ / "base.yaml")
+        << "controller: {type: adaptive, rate_hz: 0, energy_limit: 0.8, beta: 0.6}\n"
+           "initial: {q: [0, -1, 0, -0.5, 0, 0, 0]}\n"
+           "expect: {energy_bound: {status: pass, why: \"the test base holds the "
+           "limit\"}}\nduration: 1.0\n";
   }
   void TearDown() override { std::filesystem::remove_all(dir_); }
   // A valid spec with `line` replacing the line that starts with the same key (or appended).
   std::string spec(const std::string& replace_key = "", const std::string& line = "") const {
-    std::vector<std::string> lines{"name: t", "base: base.yaml", "class:", "  magnitude: [5, 20]", "  onset: [0.1, 0.3]",
-                                   "  duration: [0.1, 0.5]", "  link: [arm_right_4_link, arm_right_5_link]",
-                                   "  direction: {tangent_of: [arm_right_2_joint]}", "requirements: [energy]",
-                                   "sampling: {design: sobol, runs: 8, seed: 1}", "search: {evaluations: 4}",
+    std::vector<std::string> lines{"name: t",
+                                   "base: base.yaml",
+                                   "class:",
+                                   "  magnitude: [5, 20]",
+                                   "  onset: [0.1, 0.3]",
+                                   "  duration: [0.1, 0.5]",
+                                   "  link: [arm_right_4_link, arm_right_5_link]",
+                                   "  direction: {tangent_of: [arm_right_2_joint]}",
+                                   "requirements: [energy]",
+                                   "sampling: {design: sobol, runs: 8, seed: 1}",
+                                   "search: {evaluations: 4}",
                                    "confidence: 0.95"};
     bool replaced = false;
     for (auto& l : lines)
@@ -133,7 +146,9 @@ class Spec : public ::testing::Test {
     for (const auto& l : lines) text += l + "\n";
     return text;
   }
-  FalsifySpec parse(const std::string& text) const { return parseFalsifySpec(text, (dir_ / "spec.yaml").string()); }
+  FalsifySpec parse(const std::string& text) const {
+    return parseFalsifySpec(text, (dir_ / "spec.yaml").string());
+  }
   // The message of the InputError parsing `text` throws ("" if none).
   std::string error(const std::string& text) const {
     try {
@@ -160,20 +175,29 @@ TEST_F(Spec, EveryBadFieldIsNamed) {
       {"  magnitude", "  magnitude: [20, 5]", "class.magnitude: reversed range"},
       {"  magnitude", "  magnitude: []", "class.magnitude: empty range"},
       {"  duration", "  duration: [0, 1]", "class.duration"},
-      {"  link", "  link: [arm_right_4_link, forearm]", "class.link[1]: 'forearm' is not a moving link"},
-      {"  direction", "  direction: {tangent_of: [elbow]}", "class.direction.tangent_of[0]: 'elbow' is not a joint"},
-      {"  direction", "  direction: {cone: {axis: [0, 0, 1], half_angle_deg: 0}}", "class.direction.cone.half_angle_deg"},
-      {"  direction", "  direction: {cone: {axis: [0, 0, 1], half_angle_deg: 181}}", "class.direction.cone.half_angle_deg"},
+      {"  link", "  link: [arm_right_4_link, forearm]",
+       "class.link[1]: 'forearm' is not a moving link"},
+      {"  direction", "  direction: {tangent_of: [elbow]}",
+       "class.direction.tangent_of[0]: 'elbow' is not a joint"},
+      {"  direction", "  direction: {cone: {axis: [0, 0, 1], half_angle_deg: 0}}",
+       "class.direction.cone.half_angle_deg"},
+      {"  direction", "  direction: {cone: {axis: [0, 0, 1], half_angle_deg: 181}}",
+       "class.direction.cone.half_angle_deg"},
       {"", "class.initial_q: x", "unknown key"},
       {"sampling", "sampling: {runs: 0}", "sampling.runs"},
-      {"requirements", "requirements: [energy, contact_energy]", "requirements[1]: contact_energy needs contact points"},
+      {"requirements", "requirements: [energy, contact_energy]",
+       "requirements[1]: contact_energy needs contact points"},
       {"requirements", "requirements: [energy, contact_enrgy]", "requirements[1]: 'contact_enrgy'"},
       {"search", "search: {evaluations: 4, budget: 3}", "search.budget: unknown key"},
       {"confidence", "confidence: 1.5", "confidence"},
-      {"  onset", "  onset: [0.1, 0.3]\n  initial_q: {min: [0, -1, 0, -0.5, 0, 0, 0], max: [0, -1, 0, 0.5, 0, 0, 0]}",
+      {"  onset",
+       "  onset: [0.1, 0.3]\n  initial_q: {min: [0, -1, 0, -0.5, 0, 0, 0], max: [0, -1, 0, 0.5, 0, "
+       "0, 0]}",
        "class.initial_q.max[3]: 0.5 rad is above arm_right_4_joint's upper limit"},
-      {"  onset", "  onset: [0.1, 0.3]\n  parameters: {controller.beta: [0.5, 0.9]}", "class.parameters.controller.beta"},
-      {"  onset", "  onset: [0.1, 0.3]\n  rise: [0, 0.1]\n  profile: pulse", "class.rise: only a step"},
+      {"  onset", "  onset: [0.1, 0.3]\n  parameters: {controller.beta: [0.5, 0.9]}",
+       "class.parameters.controller.beta"},
+      {"  onset", "  onset: [0.1, 0.3]\n  rise: [0, 0.1]\n  profile: pulse",
+       "class.rise: only a step"},
   };
   EXPECT_EQ(error(spec()), "");  // the spec they edit is valid
   for (const auto& [key, line, expected] : cases) {
@@ -184,9 +208,11 @@ TEST_F(Spec, EveryBadFieldIsNamed) {
 }
 
 TEST_F(Spec, TheDrawnScenarioHoldsTheDrawnNumbersExactly) {
-  const FalsifySpec s = parse(spec("  onset", "  onset: [0.1, 0.3]\n  point: {min: [0, 0, 0], max: [0.05, 0.05, 0.05]}\n"
-                                              "  initial_q: {min: [0, -1.1, 0, -0.6, 0, 0, 0], max: [0.1, -0.9, 0, -0.4, 0, 0, 0]}\n"
-                                              "  parameters: {model.mass_scale: [0.9, 1.1]}"));
+  const FalsifySpec s = parse(
+      spec("  onset",
+           "  onset: [0.1, 0.3]\n  point: {min: [0, 0, 0], max: [0.05, 0.05, 0.05]}\n"
+           "  initial_q: {min: [0, -1.1, 0, -0.6, 0, 0, 0], max: [0.1, -0.9, 0, -0.4, 0, 0, 0]}\n"
+           "  parameters: {model.mass_scale: [0.9, 1.1]}"));
   const std::vector<double> u = designPoints("sobol", 3, s.drawnDims().size(), 5).back();
   const Member m = memberAt(s, u);
   const DrawnScenario d = buildScenario(s, m, "member");
@@ -206,12 +232,15 @@ TEST_F(Spec, TheDrawnScenarioHoldsTheDrawnNumbersExactly) {
 }
 
 TEST_F(Spec, ConeDirectionsStayInTheCone) {
-  const FalsifySpec s = parse(spec("  direction", "  direction: {cone: {axis: [0, 1, 1], half_angle_deg: 30}}"));
+  const FalsifySpec s =
+      parse(spec("  direction", "  direction: {cone: {axis: [0, 1, 1], half_angle_deg: 30}}"));
   const Eigen::Vector3d axis = Eigen::Vector3d(0, 1, 1).normalized();
   double widest = 0.0;
   for (const auto& u : designPoints("sobol", 64, s.drawnDims().size(), 2)) {
     const DrawnScenario d = buildScenario(s, memberAt(s, u), "cone");
-    widest = std::max(widest, std::acos(std::clamp(d.scenario.disturbances[0].world_direction.dot(axis), -1.0, 1.0)));
+    widest = std::max(
+        widest,
+        std::acos(std::clamp(d.scenario.disturbances[0].world_direction.dot(axis), -1.0, 1.0)));
   }
   EXPECT_LE(widest * 180 / M_PI, 30.0 + 1e-9);
   EXPECT_GT(widest * 180 / M_PI, 25.0);  // and fill it

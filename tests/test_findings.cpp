@@ -31,7 +31,8 @@ ScenarioOutcome outcomeOf(const std::string& file, const std::vector<std::string
 // rising (as line 8 makes it) or falling (as the law asked).
 ScenarioOutcome algorithm1Trace(double kp_after) {
   ScenarioOutcome o;
-  o.scenario = simulation::loadScenario(bundled("scenarios/sim-elbow-adaptive-30N-algorithm1.yaml"));
+  o.scenario =
+      simulation::loadScenario(bundled("scenarios/sim-elbow-adaptive-30N-algorithm1.yaml"));
   simulation::TraceRow a, b;
   a.t = 0.0, b.t = 0.001;
   a.q = b.q = Eigen::VectorXd::Constant(7, 0.1);
@@ -68,7 +69,8 @@ TEST(Findings, LctrlDepartsFromLAfterAReferenceStepOnlyWithPreviousFeedback) {
   const auto previous = with("controller.energy_feedback=previous");
   const Finding* p = find(previous, "lctrl_departure_after_reference_step");
   ASSERT_NE(p, nullptr);
-  EXPECT_GT(*p->value, 0.1);  // J: the step puts ½·10·(0.4² + 0.4²) = 1.6 J into U with the old gains
+  EXPECT_GT(*p->value,
+            0.1);  // J: the step puts ½·10·(0.4² + 0.4²) = 1.6 J into U with the old gains
   const auto consistent = with("controller.energy_feedback=consistent");
   const Finding* c = find(consistent, "lctrl_departure_after_reference_step");
   ASSERT_NE(c, nullptr);
@@ -77,7 +79,8 @@ TEST(Findings, LctrlDepartsFromLAfterAReferenceStepOnlyWithPreviousFeedback) {
 
 ScenarioOutcome recoveryTrace(double L_after_push) {
   ScenarioOutcome o;
-  o.scenario = simulation::loadScenario(bundled("scenarios/sim-elbow-adaptive-30N.yaml"));  // push ends at 3 s, 0.8 J
+  o.scenario = simulation::loadScenario(
+      bundled("scenarios/sim-elbow-adaptive-30N.yaml"));  // push ends at 3 s, 0.8 J
   for (double t : {2.9, 3.0, 3.1, 3.2, 3.3}) {
     simulation::TraceRow r;
     r.t = t;
@@ -91,13 +94,15 @@ TEST(Findings, ReportsACrossingWhileTheGainsRecover) {
   const Finding* over = find(computeFindings({recoveryTrace(0.9)}), "energy_while_gains_recover");
   ASSERT_NE(over, nullptr);
   EXPECT_DOUBLE_EQ(*over->value, 0.9);
-  EXPECT_NE(over->text.find("crosses the limit upward at t = 3.200"), std::string::npos) << over->text;
+  EXPECT_NE(over->text.find("crosses the limit upward at t = 3.200"), std::string::npos)
+      << over->text;
   // Over the limit when the push ends, then falling: said so, not "does not cross".
   ScenarioOutcome falling = recoveryTrace(0.7);
   falling.run.trace[1].L = 0.9;
   const Finding* at_end = find(computeFindings({falling}), "energy_while_gains_recover");
   ASSERT_NE(at_end, nullptr);
-  EXPECT_NE(at_end->text.find("over the limit when the push ends"), std::string::npos) << at_end->text;
+  EXPECT_NE(at_end->text.find("over the limit when the push ends"), std::string::npos)
+      << at_end->text;
   const Finding* under = find(computeFindings({recoveryTrace(0.7)}), "energy_while_gains_recover");
   ASSERT_NE(under, nullptr);
   EXPECT_NE(under->text.find("does not cross"), std::string::npos) << under->text;
@@ -108,10 +113,11 @@ TEST(Claims, HoldOrNotAsTheMeasuredQuantitySays) {
   o.run.summary.peak_energy_J = 1.2;
   o.run.summary.settle_time_s.reset();
   const std::string name = o.scenario.name;
-  const std::vector<ClaimSpec> claims{{"crosses", name, "peak_energy_J", "above", 0.8, 0, 1.417, ""},
-                                      {"stays under", name, "peak_energy_J", "below", 0, 0.8, {}, "why"},
-                                      {"settles", name, "settle_time_s", "within", 0, 5, 3.31, ""},
-                                      {"elsewhere", "no-such", "peak_energy_J", "above", 0, 0, {}, ""}};
+  const std::vector<ClaimSpec> claims{
+      {"crosses", name, "peak_energy_J", "above", 0.8, 0, 1.417, ""},
+      {"stays under", name, "peak_energy_J", "below", 0, 0.8, {}, "why"},
+      {"settles", name, "settle_time_s", "within", 0, 5, 3.31, ""},
+      {"elsewhere", "no-such", "peak_energy_J", "above", 0, 0, {}, ""}};
   const auto checked = checkClaims(claims, {o});
   EXPECT_TRUE(checked[0].holds);
   EXPECT_EQ(*checked[0].ecpd, 1.2);
@@ -128,13 +134,20 @@ std::string writeFile(const std::string& name, const std::string& text) {
 }
 
 TEST(Claims, BadClaimEntriesNameTheField) {
-  const std::string head = "name: c\nscenarios: [" + bundled("scenarios/sim-elbow-pd-30N.yaml") + "]\nclaims:\n";
+  const std::string head =
+      "name: c\nscenarios: [" + bundled("scenarios/sim-elbow-pd-30N.yaml") + "]\nclaims:\n";
   const std::vector<std::pair<std::string, std::string>> cases{
-      {"  - {claim: x, scenario: sim-elbow-pd-30N, quantity: peak_energy_J}\n", "claims[0]: expected exactly one of"},
-      {"  - {claim: x, scenario: sim-elbow-pd-30N, quantity: energy, above: 1}\n", "claims[0].quantity"},
-      {"  - {claim: x, scenario: nowhere, quantity: peak_energy_J, above: 1}\n", "claims[0].scenario"},
-      {"  - {claim: x, scenario: sim-elbow-pd-30N, quantity: peak_energy_J, within: [2, 1]}\n", "claims[0].within"},
-      {"  - {claim: x, scenario: sim-elbow-pd-30N, quantity: peak_energy_J, above: 1, colour: red}\n", "claims[0].colour"}};
+      {"  - {claim: x, scenario: sim-elbow-pd-30N, quantity: peak_energy_J}\n",
+       "claims[0]: expected exactly one of"},
+      {"  - {claim: x, scenario: sim-elbow-pd-30N, quantity: energy, above: 1}\n",
+       "claims[0].quantity"},
+      {"  - {claim: x, scenario: nowhere, quantity: peak_energy_J, above: 1}\n",
+       "claims[0].scenario"},
+      {"  - {claim: x, scenario: sim-elbow-pd-30N, quantity: peak_energy_J, within: [2, 1]}\n",
+       "claims[0].within"},
+      {"  - {claim: x, scenario: sim-elbow-pd-30N, quantity: peak_energy_J, above: 1, colour: "
+       "red}\n",
+       "claims[0].colour"}};
   for (const auto& [entry, expected] : cases) {
     try {
       loadCampaign(writeFile("claims.yaml", head + entry));
@@ -143,8 +156,9 @@ TEST(Claims, BadClaimEntriesNameTheField) {
       EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
     }
   }
-  EXPECT_NO_THROW(loadCampaign(writeFile(
-      "claims.yaml", head + "  - {claim: x, scenario: sim-elbow-pd-30N, quantity: peak_energy_J, above: 0.8, thesis: 1.417}\n")));
+  EXPECT_NO_THROW(loadCampaign(
+      writeFile("claims.yaml", head + "  - {claim: x, scenario: sim-elbow-pd-30N, quantity: "
+                                      "peak_energy_J, above: 0.8, thesis: 1.417}\n")));
 }
 
 }  // namespace

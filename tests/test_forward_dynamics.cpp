@@ -54,16 +54,20 @@ void expectAgreement(model::RobotModel& robot, std::mt19937& rng, int states) {
     }
     const Eigen::VectorXd qdd = robot.forwardDynamics(q, qd, tau);
     EXPECT_LT(relativeDifference(qdd, full.accelerations(q, qd, tau)), 1e-11) << "state " << s;
-    const Eigen::VectorXd lhs = robot.massMatrix(q) * qdd + robot.coriolis(q, qd) + robot.gravity(q);
+    const Eigen::VectorXd lhs =
+        robot.massMatrix(q) * qdd + robot.coriolis(q, qd) + robot.gravity(q);
     EXPECT_LT(relativeDifference(lhs, tau), 1e-10) << "state " << s;
     // Negative twin: the accelerations of another torque do not satisfy this equation.
     const Eigen::VectorXd other = robot.forwardDynamics(q, qd, tau + Eigen::VectorXd::Ones(n));
-    EXPECT_GT(relativeDifference(robot.massMatrix(q) * other + robot.coriolis(q, qd) + robot.gravity(q), tau), 1e-3);
+    EXPECT_GT(relativeDifference(
+                  robot.massMatrix(q) * other + robot.coriolis(q, qd) + robot.gravity(q), tau),
+              1e-3);
   }
 }
 
 TEST(ForwardDynamics, AgreesWithSimbodysFullRealizationOnTalos) {
-  model::RobotModel robot(model::loadUrdfChain(std::string(ECPD_SOURCE_DIR) + "/model/talos/talos_right_arm.urdf", {}));
+  model::RobotModel robot(
+      model::loadUrdfChain(std::string(ECPD_SOURCE_DIR) + "/model/talos/talos_right_arm.urdf", {}));
   std::mt19937 rng(3);
   expectAgreement(robot, rng, 100);
 }
@@ -89,25 +93,35 @@ namespace ecpd {
 namespace {
 
 TEST(PointForces, AreWorthJTransposeFAndEnterTheDynamicsAsSuch) {
-  model::RobotModel robot(model::loadUrdfChain(std::string(ECPD_SOURCE_DIR) + "/model/talos/talos_right_arm.urdf", {}));
+  model::RobotModel robot(
+      model::loadUrdfChain(std::string(ECPD_SOURCE_DIR) + "/model/talos/talos_right_arm.urdf", {}));
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> angle(-1.5, 1.5), unit(-1, 1);
   for (int s = 0; s < 20; ++s) {
     Eigen::VectorXd q(7), qd(7);
-    for (int i = 0; i < 7; ++i) { q[i] = angle(rng); qd[i] = unit(rng); }
-    const Eigen::Vector3d point(0.02, -0.03, 0.1), force(30 * unit(rng), 30 * unit(rng), 30 * unit(rng));
-    for (const std::string link : {"arm_right_5_link", "gripper_right_fingertip_1_link", "arm_right_2_link"}) {
+    for (int i = 0; i < 7; ++i) {
+      q[i] = angle(rng);
+      qd[i] = unit(rng);
+    }
+    const Eigen::Vector3d point(0.02, -0.03, 0.1),
+        force(30 * unit(rng), 30 * unit(rng), 30 * unit(rng));
+    for (const std::string link :
+         {"arm_right_5_link", "gripper_right_fingertip_1_link", "arm_right_2_link"}) {
       model::PointForce f = robot.pointOnBody(link, point);
       f.force_world = force;
       // Independent: Simbody's station Jacobian.
       const Eigen::VectorXd expected = robot.pointJacobian(q, link, point).transpose() * force;
-      EXPECT_LT(verification::relativeDifference(robot.generalizedForce(q, {f}), expected), 1e-12) << link;
+      EXPECT_LT(verification::relativeDifference(robot.generalizedForce(q, {f}), expected), 1e-12)
+          << link;
       const Eigen::VectorXd tau = Eigen::VectorXd::Constant(7, 0.5);
       EXPECT_LT(verification::relativeDifference(robot.forwardDynamics(q, qd, tau, {f}),
-                                                 robot.forwardDynamics(q, qd, tau + expected)), 1e-11);
+                                                 robot.forwardDynamics(q, qd, tau + expected)),
+                1e-11);
       // Negative twin: the same force at the link's origin is worth other torques.
-      EXPECT_GT(verification::relativeDifference(
-                    robot.pointJacobian(q, link, Eigen::Vector3d::Zero()).transpose() * force, expected), 1e-4);
+      EXPECT_GT(
+          verification::relativeDifference(
+              robot.pointJacobian(q, link, Eigen::Vector3d::Zero()).transpose() * force, expected),
+          1e-4);
     }
   }
 }

@@ -43,7 +43,9 @@ std::vector<std::string> dictionary() {
 }
 
 std::string mutate(std::string s, std::mt19937_64& rng, const std::vector<std::string>& tokens) {
-  auto pick = [&](std::size_t n) { return n == 0 ? std::size_t{0} : static_cast<std::size_t>(rng() % n); };
+  auto pick = [&](std::size_t n) {
+    return n == 0 ? std::size_t{0} : static_cast<std::size_t>(rng() % n);
+  };
   const int edits = 1 + static_cast<int>(rng() % 4);
   for (int e = 0; e < edits; ++e) {
     const std::size_t at = pick(s.size() + 1);
@@ -92,8 +94,9 @@ TEST_P(FuzzCorpus, EveryInputIsAcceptedOrRefusedAsBadInput) {
       try {
         refused += target.parse(mutant) ? 0 : 1;
       } catch (const std::exception& e) {
-        ADD_FAILURE() << name << ": mutant " << m << " of " << seed.filename() << " threw " << e.what()
-                      << "\n--- input ---\n" << mutant.substr(0, 2000);
+        ADD_FAILURE() << name << ": mutant " << m << " of " << seed.filename() << " threw "
+                      << e.what() << "\n--- input ---\n"
+                      << mutant.substr(0, 2000);
         return;
       }
     }
@@ -104,14 +107,16 @@ TEST_P(FuzzCorpus, EveryInputIsAcceptedOrRefusedAsBadInput) {
 
 INSTANTIATE_TEST_SUITE_P(Parsers, FuzzCorpus,
                          ::testing::Values(std::pair{"scenario", 1500}, std::pair{"campaign", 600},
-                                           std::pair{"tuning", 400}, std::pair{"urdf", 3000}, std::pair{"csv", 5000},
+                                           std::pair{"tuning", 400}, std::pair{"urdf", 3000},
+                                           std::pair{"csv", 5000},
                                            std::pair{"verification_json", 5000}),
                          [](const auto& info) { return std::string(info.param.first); });
 
 // The harness itself can fail: a parser that lets another exception through is caught.
 TEST(FuzzHarness, ALeakedExceptionIsAFailure) {
   const Target leaky{"leaky", [](const std::string& s) {
-                       if (s.find('!') != std::string::npos) throw std::runtime_error("not an InputError");
+                       if (s.find('!') != std::string::npos)
+                         throw std::runtime_error("not an InputError");
                        return true;
                      }};
   EXPECT_TRUE(leaky.parse("fine"));

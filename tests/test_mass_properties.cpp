@@ -43,9 +43,12 @@ TEST(MassProperties, ExpressingInAnotherFrameRotatesAndMoves) {
 
 TEST(InertiaValidity, AcceptsPhysicalAndPointMassInertias) {
   EXPECT_TRUE(checkCentralInertia(Eigen::Matrix3d::Zero()).valid);
-  EXPECT_TRUE(checkCentralInertia(Eigen::Vector3d(1, 1, 2).asDiagonal()).valid);  // flat disc: equality
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
-  EXPECT_TRUE(checkCentralInertia(R * Eigen::Vector3d(1, 2, 2.5).asDiagonal() * R.transpose()).valid);
+  EXPECT_TRUE(
+      checkCentralInertia(Eigen::Vector3d(1, 1, 2).asDiagonal()).valid);  // flat disc: equality
+  const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  EXPECT_TRUE(
+      checkCentralInertia(R * Eigen::Vector3d(1, 2, 2.5).asDiagonal() * R.transpose()).valid);
 }
 
 TEST(InertiaValidity, RejectsTriangleViolationNegativeMomentAndAsymmetry) {
@@ -71,7 +74,8 @@ TEST(InertiaValidity, TheTalosGripperLinkAsPublishedIsInvalid) {
 }
 
 TEST(InertiaValidity, RepairLeavesAPhysicalInertiaUnchanged) {
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(1.1, Eigen::Vector3d(0, 1, 1).normalized()).toRotationMatrix();
+  const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(1.1, Eigen::Vector3d(0, 1, 1).normalized()).toRotationMatrix();
   const Eigen::Matrix3d I = R * Eigen::Vector3d(0.3, 0.4, 0.5).asDiagonal() * R.transpose();
   EXPECT_LT((repairCentralInertia(I) - I).norm(), 1e-14 * I.norm());
 }

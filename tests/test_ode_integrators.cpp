@@ -16,11 +16,11 @@
 #include <string>
 #include <vector>
 
+#include "common/errors.h"
 #include "integrators/integrator.h"
 #include "integrators/simbody_integrator.h"
-#include "model/urdf_chain.h"
-#include "common/errors.h"
 #include "model/simbody_guard.h"
+#include "model/urdf_chain.h"
 
 namespace {
 
@@ -158,8 +158,10 @@ std::vector<double> advanceWithRestarts(Integrator& integ, double t_end, double 
     if (through_float) {
       for (double& v : y) v = static_cast<float>(v);
     }
-    if (how == Restart::Cold) integ.reset(k * dt, y);
-    else integ.restartAfterJump(k * dt, y);
+    if (how == Restart::Cold)
+      integ.reset(k * dt, y);
+    else
+      integ.restartAfterJump(k * dt, y);
   }
   return y;
 }
@@ -203,7 +205,8 @@ TEST_P(AnyMethod, RestartsAfterAJumpEvery1msGiveTheSameSolutionAsOneAdvance) {
   auto many = make(GetParam(), b, kRestartRtol, kRestartAtol);
   one->reset(0.0, kY0);
   const std::vector<double> y_one = one->advanceTo(0.5, nullptr);
-  const std::vector<double> y_many = advanceWithRestarts(*many, 0.5, 1e-3, false, Restart::AfterJump);
+  const std::vector<double> y_many =
+      advanceWithRestarts(*many, 0.5, 1e-3, false, Restart::AfterJump);
   EXPECT_LE(maxAbsDiff(y_one, y_many), kRestartBound);
   EXPECT_EQ(many->statistics().restarts, 501);
 }
@@ -218,33 +221,37 @@ TEST(RestartAfterJump, KeepsTheOneStepMethodsStepSizeAndNotTheMultistepMethods) 
     advanceWithRestarts(*integ, 0.5, 1e-3, false, how);
     return static_cast<double>(integ->statistics().steps);
   };
-  EXPECT_LT(steps(Method::ArkodeErk, Restart::AfterJump), 0.6 * steps(Method::ArkodeErk, Restart::Cold));
+  EXPECT_LT(steps(Method::ArkodeErk, Restart::AfterJump),
+            0.6 * steps(Method::ArkodeErk, Restart::Cold));
   EXPECT_EQ(steps(Method::CvodeBdf, Restart::AfterJump), steps(Method::CvodeBdf, Restart::Cold));
-  EXPECT_EQ(steps(Method::CvodeAdams, Restart::AfterJump), steps(Method::CvodeAdams, Restart::Cold));
+  EXPECT_EQ(steps(Method::CvodeAdams, Restart::AfterJump),
+            steps(Method::CvodeAdams, Restart::Cold));
 }
 
 // The interface checks its arguments for every method: no implementation can skip them.
 TEST_P(AnyMethod, TheInterfaceRefusesMisuse) {
   Oscillator osc(kOmega, kZeta);
   auto integ = make(GetParam(), osc, 1e-8, 1e-10);
-  EXPECT_THROW(integ->advanceTo(1.0, nullptr), std::logic_error);             // before reset
-  EXPECT_THROW(integ->reset(0.0, {1.0}), std::invalid_argument);              // wrong size
-  EXPECT_THROW(integ->reset(std::nan(""), kY0), std::invalid_argument);       // no time
+  EXPECT_THROW(integ->advanceTo(1.0, nullptr), std::logic_error);        // before reset
+  EXPECT_THROW(integ->reset(0.0, {1.0}), std::invalid_argument);         // wrong size
+  EXPECT_THROW(integ->reset(std::nan(""), kY0), std::invalid_argument);  // no time
   integ->reset(1.0, kY0);
-  EXPECT_THROW(integ->advanceTo(0.5, nullptr), std::invalid_argument);        // backwards
+  EXPECT_THROW(integ->advanceTo(0.5, nullptr), std::invalid_argument);  // backwards
   EXPECT_THROW(integ->advanceTo(std::nan(""), nullptr), std::invalid_argument);
-  EXPECT_EQ(integ->advanceTo(1.0, nullptr), kY0);                             // no time passes
+  EXPECT_EQ(integ->advanceTo(1.0, nullptr), kY0);  // no time passes
   EXPECT_NO_THROW(integ->advanceTo(1.001, nullptr));
   EXPECT_EQ(integ->statistics().restarts, 1);
 }
 
 // Simbody's integrators drive the plant's own system, and go through the same checks.
 TEST(SimbodyMethods, TheInterfaceRefusesMisuse) {
-  const ecpd::model::RobotModel plant(
-      ecpd::model::loadUrdfChain(std::string(ECPD_SOURCE_DIR) + "/model/talos/talos_right_arm.urdf", {}));
+  const ecpd::model::RobotModel plant(ecpd::model::loadUrdfChain(
+      std::string(ECPD_SOURCE_DIR) + "/model/talos/talos_right_arm.urdf", {}));
   struct Still : OdeSystem {
     int size() const override { return 14; }
-    void derivative(double, const double*, double* ydot) override { std::fill(ydot, ydot + 14, 0.0); }
+    void derivative(double, const double*, double* ydot) override {
+      std::fill(ydot, ydot + 14, 0.0);
+    }
   } events;
   for (Method m : {Method::SimbodyRkm, Method::SimbodyCpodes}) {
     SCOPED_TRACE(toString(m));
@@ -411,8 +418,8 @@ TEST_P(AnyMethod, AdvanceToLandsExactlyOnTEndAndNeverEvaluatesBeyond) {
   integ->reset(t0, {0.0, t0});
   const std::vector<double> y = integ->advanceTo(t_end, nullptr);
   EXPECT_LE(system.max_t, t_end + 1e-12);
-  EXPECT_NEAR(y[1], t_end, 1e-13);         // the clock says the integration ended at t_end
-  EXPECT_NEAR(y[0], t_end - t0, 1e-10);    // nothing of the jump leaked in
+  EXPECT_NEAR(y[1], t_end, 1e-13);       // the clock says the integration ended at t_end
+  EXPECT_NEAR(y[0], t_end - t0, 1e-10);  // nothing of the jump leaked in
 }
 
 TEST(AdvanceTo, TheBeyondCheckCatchesAnIntegratorThatStepsPastAndInterpolates) {
@@ -435,7 +442,7 @@ TEST(AdvanceTo, TheBeyondCheckCatchesAnIntegratorThatStepsPastAndInterpolates) {
   std::vector<double> y_end = {y_before[0] + w * (y[0] - y_before[0]),
                                y_before[1] + w * (y[1] - y_before[1])};
   EXPECT_GT(system.max_t, t_end + 1e-12);
-  EXPECT_NEAR(y_end[1], t_end, 1e-13);          // the clock alone does not show it
+  EXPECT_NEAR(y_end[1], t_end, 1e-13);                  // the clock alone does not show it
   EXPECT_GT(std::abs(y_end[0] - (t_end - t0)), 1e-10);  // the jump does
 }
 
@@ -560,8 +567,8 @@ TEST(Names, ABadNameIsAnInputErrorListingTheValidNames) {
   } catch (const ecpd::InputError& e) {
     const std::string what = e.what();
     EXPECT_NE(what.find("'cvode'"), std::string::npos) << what;
-    for (const char* name : {"cvode-bdf", "cvode-adams", "arkode-erk", "simbody-rkm",
-                             "simbody-cpodes", "rk4"}) {
+    for (const char* name :
+         {"cvode-bdf", "cvode-adams", "arkode-erk", "simbody-rkm", "simbody-cpodes", "rk4"}) {
       EXPECT_NE(what.find(name), std::string::npos) << name << " missing in: " << what;
     }
   }

@@ -20,7 +20,8 @@ TEST(ParallelFor, EveryJobOnceInItsSlotWhateverTheThreads) {
       ++calls;
     });
     EXPECT_EQ(calls.load(), 50);
-    for (std::size_t i = 0; i < slot.size(); ++i) EXPECT_EQ(slot[i], static_cast<int>(i * i)) << threads;
+    for (std::size_t i = 0; i < slot.size(); ++i)
+      EXPECT_EQ(slot[i], static_cast<int>(i * i)) << threads;
   }
 }
 

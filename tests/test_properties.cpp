@@ -16,11 +16,14 @@ simulation::Scenario scenario(const std::string& file, const std::vector<std::st
 }
 
 TEST(EnergyBound, HoldsForTheAdaptiveLawAndFailsForThePdBaseline) {
-  const simulation::Scenario held = scenario("sim-elbow-adaptive-15N.yaml", {"controller.rate_hz=0", "controller.torque_limits=none", "duration=4"});
+  const simulation::Scenario held =
+      scenario("sim-elbow-adaptive-15N.yaml",
+               {"controller.rate_hz=0", "controller.torque_limits=none", "duration=4"});
   const PropertyResult ok = energyBound(held, simulation::runScenario(held));
   EXPECT_TRUE(ok.pass) << ok.detail;
   EXPECT_LT(ok.value, ok.limit);
-  const simulation::Scenario pd = scenario("sim-pd-30N.yaml", {"controller.rate_hz=0", "controller.torque_limits=none", "duration=3"});
+  const simulation::Scenario pd = scenario(
+      "sim-pd-30N.yaml", {"controller.rate_hz=0", "controller.torque_limits=none", "duration=3"});
   const PropertyResult broken = energyBound(pd, simulation::runScenario(pd));
   EXPECT_FALSE(broken.pass) << broken.detail;
   EXPECT_GT(broken.value, broken.limit);
@@ -49,7 +52,7 @@ TEST(StabilityCondition, FlagsATickWhoseGainRisesFasterThanTheDampingAllows) {
   simulation::Scenario sc;
   sc.name = "hand";
   sc.controller.rate_hz = 1000;
-  EXPECT_TRUE(stabilityCondition(sc, twoTicks(0.1, 0.6)).pass);   // b = 0.5 < a = 0.6
+  EXPECT_TRUE(stabilityCondition(sc, twoTicks(0.1, 0.6)).pass);              // b = 0.5 < a = 0.6
   const PropertyResult broken = stabilityCondition(sc, twoTicks(0.2, 0.6));  // b = 1.0 > a
   EXPECT_FALSE(broken.pass);
   EXPECT_EQ(broken.value, 1.0);
@@ -68,7 +71,8 @@ TEST(StabilityCondition, ItsEvidenceNamesTheDampingTermItUsed) {
   const PropertyResult ros = stabilityCondition(sc, twoTicks(0.1, 0.6));
   EXPECT_TRUE(ros.pass) << ros.detail;
   EXPECT_NE(ros.detail.find("finite difference"), std::string::npos) << ros.detail;
-  EXPECT_NE(ros.detail.find("against eq. 4.14's q̇ᵀK_d q̇ instead: 1 ticks"), std::string::npos) << ros.detail;
+  EXPECT_NE(ros.detail.find("against eq. 4.14's q̇ᵀK_d q̇ instead: 1 ticks"), std::string::npos)
+      << ros.detail;
   sc.controller.stability = controller::Stability::Thesis;
   const PropertyResult thesis = stabilityCondition(sc, twoTicks(0.1, 0.6));
   EXPECT_NE(thesis.detail.find("q̇ᵀK_d q̇ of eq. 4.14"), std::string::npos) << thesis.detail;
@@ -103,8 +107,9 @@ TEST(StabilityCondition, AContinuousJointsErrorWrapsAsTheControllersDoes) {
 TEST(StabilityCondition, Algorithm1HoldsItWhereNoEnforcementDoesNot) {
   // kd0 = 1 keeps the 1 kHz loop stable (kd·dt·λmax(M⁻¹) ≈ 0.5); kd_max = 3 lets the push
   // drive the gains through their rise.
-  const std::vector<std::string> o{"duration=2.5", "controller.torque_limits=none", "controller.kd0=1",
-                                   "controller.kd_max=3", "integrator.method=rk4"};
+  const std::vector<std::string> o{"duration=2.5", "controller.torque_limits=none",
+                                   "controller.kd0=1", "controller.kd_max=3",
+                                   "integrator.method=rk4"};
   auto with = [&](const std::string& stability) {
     auto oo = o;
     oo.push_back("controller.stability=" + stability);
@@ -132,7 +137,8 @@ TEST(GainPositivity, ReportsTheSmallestGainAndFailsAtZero) {
 }
 
 TEST(Convergence, PassesWhenTheJointSettlesAndFailsWhenItNeverDoes) {
-  const simulation::Scenario settles = scenario("sim-elbow-adaptive-15N.yaml", {"controller.rate_hz=0", "controller.torque_limits=none"});
+  const simulation::Scenario settles = scenario(
+      "sim-elbow-adaptive-15N.yaml", {"controller.rate_hz=0", "controller.torque_limits=none"});
   const PropertyResult ok = convergence(settles, simulation::runScenario(settles));
   EXPECT_TRUE(ok.pass) << ok.detail;
   EXPECT_GT(ok.value, 0.5);
@@ -151,8 +157,11 @@ TEST(StructuralChecks, HoldOnTalosAndFailForAWrongC) {
   EXPECT_TRUE(ok.coriolis_consistency.pass) << ok.coriolis_consistency.detail;
   EXPECT_TRUE(ok.mass_matrix_pd.pass) << ok.mass_matrix_pd.detail;
   // Negative twin: C without the ½ of the Christoffel symbols.
-  const StructuralChecks broken = structuralChecks(sc, run, robot, 50, 40,
-      [&robot](const Eigen::VectorXd& q, const Eigen::VectorXd& qd) -> Eigen::MatrixXd { return 2.0 * robot.coriolisMatrix(q, qd); });
+  const StructuralChecks broken = structuralChecks(
+      sc, run, robot, 50, 40,
+      [&robot](const Eigen::VectorXd& q, const Eigen::VectorXd& qd) -> Eigen::MatrixXd {
+        return 2.0 * robot.coriolisMatrix(q, qd);
+      });
   EXPECT_FALSE(broken.skew_symmetry.pass);
   EXPECT_FALSE(broken.coriolis_consistency.pass);
 }
@@ -165,8 +174,10 @@ namespace {
 
 TEST(LyapunovIdentity, TheBudgetClosesTheProofsFormulaOnARealRun) {
   // A push, effort limits, friction and a 5 % heavier plant: every term of the budget is at work.
-  const simulation::Scenario sc = scenario("sim-elbow-adaptive-30N.yaml", {"duration=2.0", "controller.kd0=1", "model.joint_friction=urdf",
-                                                               "model.mass_scale=1.05", "integrator.method=cvode-adams"});
+  const simulation::Scenario sc =
+      scenario("sim-elbow-adaptive-30N.yaml",
+               {"duration=2.0", "controller.kd0=1", "model.joint_friction=urdf",
+                "model.mass_scale=1.05", "integrator.method=cvode-adams"});
   const simulation::RunResult run = simulation::runScenario(sc);
   const PropertyResult p = lyapunovIdentity(sc, run);
   EXPECT_TRUE(p.pass) << p.detail;
@@ -192,8 +203,9 @@ namespace {
 // quadratures past the end of Simbody's state (a segfault, or garbage budgets); now the run
 // integrates no budget and lyapunov_identity says it was not evaluated.
 TEST(LyapunovIdentity, IsNotEvaluatedWhereTheIntegratorCarriesNoBudget) {
-  const simulation::Scenario sc = scenario("sim-elbow-adaptive-30N.yaml", {"duration=0.3", "integrator.method=simbody-rkm",
-                                                               "integrator.rtol=1e-6", "integrator.atol=1e-8"});
+  const simulation::Scenario sc =
+      scenario("sim-elbow-adaptive-30N.yaml", {"duration=0.3", "integrator.method=simbody-rkm",
+                                               "integrator.rtol=1e-6", "integrator.atol=1e-8"});
   const simulation::RunResult run = simulation::runScenario(sc);
   ASSERT_TRUE(run.summary.failure.empty()) << run.summary.failure;
   EXPECT_FALSE(run.budgeted);
@@ -223,21 +235,27 @@ double total(simulation::RunResult run, const Term& term) {
 
 // lyapunov_identity on the run with `term` set to 0 in every row: the negative twin of a run
 // whose identity closes only with that term.
-PropertyResult lyapunovIdentityWithout(const simulation::Scenario& sc, simulation::RunResult run, const Term& term) {
+PropertyResult lyapunovIdentityWithout(const simulation::Scenario& sc, simulation::RunResult run,
+                                       const Term& term) {
   for (auto row : run.trace) term(row) = 0.0;
   return lyapunovIdentity(sc, run);
 }
 
-const Term kReferenceJump = [](simulation::MutableTraceView& row) -> double& { return row.dV_reference; };
-const Term kGainRate = [](simulation::MutableTraceView& row) -> double& { return row.budget[simulation::kGainRate]; };
+const Term kReferenceJump = [](simulation::MutableTraceView& row) -> double& {
+  return row.dV_reference;
+};
+const Term kGainRate = [](simulation::MutableTraceView& row) -> double& {
+  return row.budget[simulation::kGainRate];
+};
 
 // A reference step moves q_e, and V with it, while q, q̇ and the held gains stay: a jump the
 // budget's powers cannot account for. On a tick boundary it belongs to the next tick (as the
 // gain change does); strictly inside a tick it is the tick's dV_reference.
 TEST(LyapunovIdentity, AccountsForReferenceStepsOnAndBetweenTicks) {
   for (const char* at : {"1.0", "1.0004"}) {
-    const simulation::Scenario sc = scenario("sim-adaptive-reference-step.yaml",
-                                 {"duration=1.3", std::string("reference.steps.0.t=") + at});
+    const simulation::Scenario sc =
+        scenario("sim-adaptive-reference-step.yaml",
+                 {"duration=1.3", std::string("reference.steps.0.t=") + at});
     const simulation::RunResult run = simulation::runScenario(sc);
     const PropertyResult p = lyapunovIdentity(sc, run);
     EXPECT_TRUE(p.pass) << at << ": " << p.detail;

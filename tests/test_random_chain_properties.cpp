@@ -44,7 +44,8 @@ class RandomChains : public ::testing::Test {
           x.q[i] = angle(rng);
           x.qd[i] = rate(rng);
         }
-        SCOPED_TRACE(::testing::Message() << "chain " << c << " (" << dof << " joints), state " << s);
+        SCOPED_TRACE(::testing::Message()
+                     << "chain " << c << " (" << dof << " joints), state " << s);
         check(robot, x);
       }
     }
@@ -52,7 +53,8 @@ class RandomChains : public ::testing::Test {
 };
 
 // Deliberately wrong Coriolis matrices, built from the same (correct) partials ∂M/∂q.
-Eigen::MatrixXd christoffelWithoutHalf(const std::vector<Eigen::MatrixXd>& dM, const Eigen::VectorXd& qd) {
+Eigen::MatrixXd christoffelWithoutHalf(const std::vector<Eigen::MatrixXd>& dM,
+                                       const Eigen::VectorXd& qd) {
   return 2.0 * model::christoffelCoriolisMatrix(dM, qd);
 }
 Eigen::MatrixXd firstTermOnly(const std::vector<Eigen::MatrixXd>& dM, const Eigen::VectorXd& qd) {
@@ -135,12 +137,15 @@ TEST_F(RandomChains, PointJacobianIsTheDerivativeOfThePointsPosition) {
     const std::string link = robot.chain().tip;
     const Eigen::Vector3d p(0.05, -0.1, 0.2);
     const double h = 1e-6;
-    const Eigen::Vector3d v_fd =
-        (robot.pointPosition(x.q + h * x.qd, link, p) - robot.pointPosition(x.q - h * x.qd, link, p)) / (2 * h);
+    const Eigen::Vector3d v_fd = (robot.pointPosition(x.q + h * x.qd, link, p) -
+                                  robot.pointPosition(x.q - h * x.qd, link, p)) /
+                                 (2 * h);
     const Eigen::MatrixXd J = robot.pointJacobian(x.q, link, p);
     EXPECT_LT(relativeDifference(J * x.qd, v_fd), 1e-7);
     // Negative twin: the Jacobian of the link's origin is not that of the point.
-    EXPECT_GT(relativeDifference(robot.pointJacobian(x.q, link, Eigen::Vector3d::Zero()) * x.qd, v_fd), 1e-4);
+    EXPECT_GT(
+        relativeDifference(robot.pointJacobian(x.q, link, Eigen::Vector3d::Zero()) * x.qd, v_fd),
+        1e-4);
   });
 }
 

@@ -19,10 +19,10 @@
 #include "reports/numeric_csv.h"
 #include "reports/plots.h"
 #include "reports/simulation_output.h"
-#include "tests/browser_check.h"
-#include "tests/cli_fixture.h"
 #include "reports/verification_output.h"
 #include "reports/verification_report.h"
+#include "tests/browser_check.h"
+#include "tests/cli_fixture.h"
 #include "verification/campaign.h"
 
 namespace ecpd::reports {
@@ -32,20 +32,24 @@ namespace fs = std::filesystem;
 
 using testing::slurp;
 
-void spit(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
+void spit(const fs::path& p, const std::string& text) {
+  std::ofstream(p, std::ios::binary) << text;
+}
 
 int ecpdReport(const fs::path& dir, const std::string& flags = "") {
-  const std::string cmd = fmt::format("{} report {} {} >/dev/null 2>&1", ECPD_BINARY, dir.string(), flags);
+  const std::string cmd =
+      fmt::format("{} report {} {} >/dev/null 2>&1", ECPD_BINARY, dir.string(), flags);
   const int status = std::system(cmd.c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
 }
 
 // Two short scenarios (a sampled adaptive subject with its own integrator, a PD baseline with
 // per-joint gains), each with one push.
-const std::string kCampaign = "name: report-probe\nscenarios:\n" +
-                              testing::shortPushEntry("adaptive", "0.3",
-                                                      "    integrator: {method: cvode-adams, rtol: 1.0e-7, atol: 1.0e-9}\n") +
-                              R"(  - name: pd-baseline
+const std::string kCampaign =
+    "name: report-probe\nscenarios:\n" +
+    testing::shortPushEntry("adaptive", "0.3",
+                            "    integrator: {method: cvode-adams, rtol: 1.0e-7, atol: 1.0e-9}\n") +
+    R"(  - name: pd-baseline
     role: baseline
     controller: {type: pd, rate_hz: 500, kp0: [10, 11, 12, 13, 14, 15, 16], kd0: 4}
     initial: {q: [0.2, -0.8, 0.3, -1.0, 0.2, 0.1, 0.0]}
@@ -77,11 +81,13 @@ std::string unbalancedTags(const std::string& html) {
     if (tag[0] == '!' || tag[0] == '?') continue;  // doctype, XML prolog
     const bool closing = tag[0] == '/';
     const std::size_t name_end = tag.find_first_of(" \t\n/", closing ? 1 : 0);
-    const std::string name = tag.substr(closing ? 1 : 0, name_end == std::string::npos ? std::string::npos
-                                                                                      : name_end - (closing ? 1 : 0));
+    const std::string name =
+        tag.substr(closing ? 1 : 0, name_end == std::string::npos ? std::string::npos
+                                                                  : name_end - (closing ? 1 : 0));
     if (closing) {
       if (open.empty() || open.back() != name)
-        return fmt::format("</{}> at {} closes <{}>", name, at, open.empty() ? "nothing" : open.back());
+        return fmt::format("</{}> at {} closes <{}>", name, at,
+                           open.empty() ? "nothing" : open.back());
       open.pop_back();
     } else if (tag.back() != '/' && !kVoid.count(name)) {
       open.push_back(name);
@@ -101,7 +107,8 @@ class ReportFromFiles : public ::testing::Test {
     root_ = fs::temp_directory_path() / ("ecpd_report_test_" + std::to_string(::getpid()));
     fs::create_directories(root_);
     spit(root_ / "campaign.yaml", kCampaign);
-    campaign_ = new verification::Campaign(verification::loadCampaign((root_ / "campaign.yaml").string()));
+    campaign_ =
+        new verification::Campaign(verification::loadCampaign((root_ / "campaign.yaml").string()));
     outcome_ = new verification::CampaignOutcome(verification::runCampaign(*campaign_));
     dir_ = root_ / "out";
     writeVerification(dir_.string(), *campaign_, *outcome_);
@@ -137,14 +144,17 @@ TEST_F(ReportFromFiles, EcpdReportRebuildsTheSameBytes) {
   const fs::path dir = copyOfOutput("rebuild");
   fs::remove(dir / "report.html");
   ASSERT_EQ(ecpdReport(dir), 0);
-  EXPECT_TRUE(slurp(dir / "report.html") == html_) << "ecpd report differs from what ecpd verify wrote";
+  EXPECT_TRUE(slurp(dir / "report.html") == html_)
+      << "ecpd report differs from what ecpd verify wrote";
   // Negative twin: one number of one trace changed (T, drawn in the energies panel), and the
   // rebuilt report differs.
   const fs::path trace = dir / "adaptive" / "trace.csv";
   std::string text = slurp(trace);
   const std::string header = text.substr(0, text.find('\n'));
-  const auto column = std::count(header.begin(), header.begin() + header.find(",T,") + 1, ',');  // T's index
-  std::size_t at = text.find('\n', text.find('\n', text.find('\n') + 1) + 1) + 1;  // the third data row
+  const auto column =
+      std::count(header.begin(), header.begin() + header.find(",T,") + 1, ',');  // T's index
+  std::size_t at =
+      text.find('\n', text.find('\n', text.find('\n') + 1) + 1) + 1;  // the third data row
   for (int k = 0; k < column; ++k) at = text.find(',', at) + 1;
   text.replace(at, text.find(',', at) - at, "0.987654321");
   spit(trace, text);
@@ -157,14 +167,18 @@ TEST_F(ReportFromFiles, IsWellFormedWithSixSvgPanelsPerScenario) {
   EXPECT_NE(unbalancedTags(html_ + "<div>"), "");  // the checker can fail
   EXPECT_NE(unbalancedTags("<p><b>x</p></b>"), "");
   std::size_t svgs = 0;
-  for (std::size_t at = html_.find("<svg"); at != std::string::npos; at = html_.find("<svg", at + 1)) ++svgs;
+  for (std::size_t at = html_.find("<svg"); at != std::string::npos;
+       at = html_.find("<svg", at + 1))
+    ++svgs;
   EXPECT_EQ(svgs, 6u * outcome_->scenarios.size());
-  for (const auto& s : json_["scenarios"]) {  // each scenario's heading, and its six panels after it
+  for (const auto& s :
+       json_["scenarios"]) {  // each scenario's heading, and its six panels after it
     const std::size_t at = html_.find(fmt::format("<h2 id=\"{}\">", s["name"].get<std::string>()));
     ASSERT_NE(at, std::string::npos) << s["name"];
     const std::string joint = s["figure_joint"];
-    for (const std::string& title : std::vector<std::string>{"Energies", "Gains of " + joint, "Position of " + joint, "Torque of " + joint,
-                                    "Power budget of V, integrated", "Lyapunov function V (eq. 4.7)"})
+    for (const std::string& title : std::vector<std::string>{
+             "Energies", "Gains of " + joint, "Position of " + joint, "Torque of " + joint,
+             "Power budget of V, integrated", "Lyapunov function V (eq. 4.7)"})
       EXPECT_NE(html_.find(title, at), std::string::npos) << title;
   }
 }
@@ -179,7 +193,8 @@ TEST_F(ReportFromFiles, VerificationJsonCarriesWhatTheFiguresNeedAndTheProvenanc
   ASSERT_EQ(json_["scenarios"].size(), 2u);
   const auto& a = json_["scenarios"][0];
   const auto& pd = json_["scenarios"][1];
-  EXPECT_EQ(a["integrator"], nlohmann::json({{"method", "cvode-adams"}, {"rtol", 1e-7}, {"atol", 1e-9}}));
+  EXPECT_EQ(a["integrator"],
+            nlohmann::json({{"method", "cvode-adams"}, {"rtol", 1e-7}, {"atol", 1e-9}}));
   EXPECT_EQ(pd["integrator"]["method"], "arkode-erk");  // the default for a sampled law
   EXPECT_EQ(pd["integrator"]["rtol"], 1e-8);
   EXPECT_EQ(a["disturbance_intervals_s"], nlohmann::json::parse("[[0.1, 0.2]]"));
@@ -196,13 +211,16 @@ TEST_F(ReportFromFiles, VerificationJsonCarriesWhatTheFiguresNeedAndTheProvenanc
   EXPECT_EQ(pd["controller"]["kp0"], nlohmann::json::parse("[10, 11, 12, 13, 14, 15, 16]"));
   EXPECT_EQ(pd["controller"]["kd0"].size(), 7u);
   const auto& joints = outcome_->scenarios[0].run.joints;
-  EXPECT_NE(std::find(joints.begin(), joints.end(), a["figure_joint"].get<std::string>()), joints.end());
+  EXPECT_NE(std::find(joints.begin(), joints.end(), a["figure_joint"].get<std::string>()),
+            joints.end());
   EXPECT_TRUE(json_["findings"].is_array());
   EXPECT_TRUE(json_["claims"].is_array());
   // The provenance table of the report shows the integrator and its tolerances.
-  EXPECT_NE(html_.find("<tr><td>adaptive</td><td>cvode-adams</td><td>1e-07</td><td>1e-09</td><td>1000</td><td>adaptive</td>"),
+  EXPECT_NE(html_.find("<tr><td>adaptive</td><td>cvode-adams</td><td>1e-07</td><td>1e-09</"
+                       "td><td>1000</td><td>adaptive</td>"),
             std::string::npos);
-  EXPECT_NE(html_.find("<tr><td>pd-baseline</td><td>arkode-erk</td><td>1e-08</td><td>1e-10</td><td>500</td><td>pd</td><td>10, 11, 12, 13, 14, 15, 16</td><td>4</td>"),
+  EXPECT_NE(html_.find("<tr><td>pd-baseline</td><td>arkode-erk</td><td>1e-08</td><td>1e-10</"
+                       "td><td>500</td><td>pd</td><td>10, 11, 12, 13, 14, 15, 16</td><td>4</td>"),
             std::string::npos);
 }
 
@@ -213,14 +231,19 @@ TEST_F(ReportFromFiles, TheFilesHoldTheNumbersOfTheRunInMemory) {
   ASSERT_EQ(trace.rows(), run.trace.size());
   ASSERT_EQ(budget.rows(), run.trace.size());
   const std::string j = json_["scenarios"][0]["figure_joint"];
-  const int k = static_cast<int>(std::find(run.joints.begin(), run.joints.end(), j) - run.joints.begin());
-  auto close = [](double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(b)); };
+  const int k =
+      static_cast<int>(std::find(run.joints.begin(), run.joints.end(), j) - run.joints.begin());
+  auto close = [](double a, double b) {
+    return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(b));
+  };
   std::size_t bad = 0;
   for (std::size_t i = 0; i < run.trace.size(); ++i) {
     const auto& r = run.trace[i];
-    bad += !close(trace.column("T")[i], r.T) + !close(trace.column("L")[i], r.L) + !close(trace.column("V")[i], r.V) +
-           !close(trace.column("kp_" + j)[i], r.kp[k]) + !close(trace.column("tau_" + j)[i], r.tau[k]) +
-           !close(budget.column("tau_cmd_" + j)[i], r.tau_cmd[k]) + !close(budget.column("dV_gain")[i], r.dV_gain) +
+    bad += !close(trace.column("T")[i], r.T) + !close(trace.column("L")[i], r.L) +
+           !close(trace.column("V")[i], r.V) + !close(trace.column("kp_" + j)[i], r.kp[k]) +
+           !close(trace.column("tau_" + j)[i], r.tau[k]) +
+           !close(budget.column("tau_cmd_" + j)[i], r.tau_cmd[k]) +
+           !close(budget.column("dV_gain")[i], r.dV_gain) +
            !close(budget.column("external")[i], r.budget[simulation::kExternal]);
   }
   EXPECT_EQ(bad, 0u);
@@ -256,10 +279,12 @@ TEST_F(ReportFromFiles, FindingsAndClaimsAreRenderedEscapedAfterTheVerdictTable)
   EXPECT_NE(html.find("L_ctrl &lt;departs&gt; from L"), std::string::npos);
   EXPECT_NE(html.find("after the step, &quot;L_ctrl&quot; &amp; L differ"), std::string::npos);
   EXPECT_NE(html.find("<td>0.125 J</td>"), std::string::npos);
-  EXPECT_NE(html.find("<td>peak energy &lt;stays&gt; under L_lim</td><td>pd-baseline</td><td>peak_energy_J</td>"
-                      "<td>&lt; 0.8</td><td>—</td><td>0.93</td><td>does not hold here</td>"
-                      "<td>the baseline&#39;s gains &amp; the push</td>"),
-            std::string::npos)
+  EXPECT_NE(
+      html.find(
+          "<td>peak energy &lt;stays&gt; under L_lim</td><td>pd-baseline</td><td>peak_energy_J</td>"
+          "<td>&lt; 0.8</td><td>—</td><td>0.93</td><td>does not hold here</td>"
+          "<td>the baseline&#39;s gains &amp; the push</td>"),
+      std::string::npos)
       << html;
   EXPECT_EQ(html.find("<departs>"), std::string::npos);
   EXPECT_EQ(html.find("<stays>"), std::string::npos);
@@ -291,9 +316,9 @@ TEST_F(ReportFromFiles, AMissingOrMistypedFieldIsNamed) {
   EXPECT_EQ(why(v), "DIR/verification.json: claims[0].holds: is string, expected true or false");
   v = json_;
   v["scenarios"][1]["integrator"].erase("rtol");
-  EXPECT_EQ(why(v), "DIR/verification.json: scenarios[1].integrator.rtol: missing, expected a number");
+  EXPECT_EQ(why(v),
+            "DIR/verification.json: scenarios[1].integrator.rtol: missing, expected a number");
 }
-
 
 // A verification.json in which the first property of the subject scenario fails as recorded
 // (an accepted deviation, with a reason that holds markup) and the second fails unrecorded.
@@ -312,12 +337,18 @@ nlohmann::json withDeviations(nlohmann::json v) {
 }
 
 TEST_F(ReportFromFiles, TheFirstScreenAnswersTheReviewerInOrder) {
-  EXPECT_EQ(json_["requirements_verdict"], outcome_->requirements == verification::RequirementsVerdict::Held ? "held" : "violated");
+  EXPECT_EQ(
+      json_["requirements_verdict"],
+      outcome_->requirements == verification::RequirementsVerdict::Held ? "held" : "violated");
   const std::string html = verdictHtml(withDeviations(json_), "");
-  const std::vector<std::string> order{"Requirements: <b>violated</b>", "<h2>Requirements per subject scenario</h2>",
-                                       "<h2>Accepted deviations</h2>", "<h2>Regression verdict: <span class=\"fail\">fail</span></h2>",
-                                       "<h2>Scenario × property</h2>", "<h2>Evidence: every property of every scenario</h2>",
-                                       "<h2>Provenance</h2>"};
+  const std::vector<std::string> order{
+      "Requirements: <b>violated</b>",
+      "<h2>Requirements per subject scenario</h2>",
+      "<h2>Accepted deviations</h2>",
+      "<h2>Regression verdict: <span class=\"fail\">fail</span></h2>",
+      "<h2>Scenario × property</h2>",
+      "<h2>Evidence: every property of every scenario</h2>",
+      "<h2>Provenance</h2>"};
   std::size_t last = 0;
   for (const auto& marker : order) {
     const std::size_t at = html.find(marker);
@@ -326,21 +357,27 @@ TEST_F(ReportFromFiles, TheFirstScreenAnswersTheReviewerInOrder) {
     last = at;
   }
   // The accepted deviation with its reason, escaped; the unrecorded failure listed as such.
-  EXPECT_NE(html.find("<tr class=\"accepted\"><td>adaptive</td><td>energy_bound</td>"), std::string::npos);
+  EXPECT_NE(html.find("<tr class=\"accepted\"><td>adaptive</td><td>energy_bound</td>"),
+            std::string::npos);
   EXPECT_NE(html.find("the &lt;push&gt; is too strong &amp; recorded"), std::string::npos);
   EXPECT_EQ(html.find("<push>"), std::string::npos);
-  EXPECT_NE(html.find("<li>adaptive <code>convergence</code> is fail where pass is recorded</li>"), std::string::npos);
+  EXPECT_NE(html.find("<li>adaptive <code>convergence</code> is fail where pass is recorded</li>"),
+            std::string::npos);
   // Only subject scenarios have a requirements row; the energy cell compares peak L with L_lim.
-  const std::size_t table = html.find("<table class=\"requirements\">"), end = html.find("</table>", table);
+  const std::size_t table = html.find("<table class=\"requirements\">"),
+                    end = html.find("</table>", table);
   const std::string requirements = html.substr(table, end - table);
   EXPECT_NE(requirements.find("<tr><td>adaptive</td>"), std::string::npos);
   EXPECT_EQ(requirements.find("pd-baseline"), std::string::npos);
   const auto& energy = json_["properties"][0];
   ASSERT_EQ(energy["id"], "energy_bound");
   const double peak = energy["value"].get<double>(), limit = energy["limit"].get<double>();
-  EXPECT_NE(requirements.find(fmt::format("{:.4g} J {} {:.4g} J", peak, peak <= limit ? "≤" : "&gt;", limit)), std::string::npos)
+  EXPECT_NE(requirements.find(
+                fmt::format("{:.4g} J {} {:.4g} J", peak, peak <= limit ? "≤" : "&gt;", limit)),
+            std::string::npos)
       << requirements;
-  EXPECT_NE(requirements.find(fmt::format("<td class=\"num\">{:+.4f}</td>", limit - peak)), std::string::npos);  // the margin
+  EXPECT_NE(requirements.find(fmt::format("<td class=\"num\">{:+.4f}</td>", limit - peak)),
+            std::string::npos);  // the margin
   EXPECT_NE(requirements.find("(recorded: accepted deviation)"), std::string::npos);
   // The matrix colours each cell by its outcome.
   EXPECT_NE(html.find("<td class=\"accepted\">fail*</td>"), std::string::npos);
@@ -348,7 +385,8 @@ TEST_F(ReportFromFiles, TheFirstScreenAnswersTheReviewerInOrder) {
   EXPECT_NE(html.find("<td class=\"baseline\">"), std::string::npos);
   EXPECT_EQ(unbalancedTags(html), "");
   // Negative twin: the run as it is has no recorded failure and says so.
-  EXPECT_NE(html_.find("<p>None: no property of a subject scenario is recorded as failing.</p>"), std::string::npos);
+  EXPECT_NE(html_.find("<p>None: no property of a subject scenario is recorded as failing.</p>"),
+            std::string::npos);
   EXPECT_EQ(html.find("<p>None: no property"), std::string::npos);
 }
 
@@ -364,28 +402,36 @@ TEST_F(ReportFromFiles, LinksTheFullResolutionFilesOfEachScenario) {
 
 TEST_F(ReportFromFiles, EveryPanelHasABoxInChromiumThatScalesWithThePage) {
   std::string error;
-  const std::vector<testing_support::Box> wide = testing_support::renderedPanelBoxes(dir_ / "report.html", &error, 1400);
+  const std::vector<testing_support::Box> wide =
+      testing_support::renderedPanelBoxes(dir_ / "report.html", &error, 1400);
   ASSERT_EQ(wide.size(), 6u * outcome_->scenarios.size()) << error;
   EXPECT_EQ(testing_support::emptyBoxes(wide), 0u);
   // One panel a row on a narrow page: the panel follows the page's width, keeping its aspect.
-  const std::vector<testing_support::Box> narrow = testing_support::renderedPanelBoxes(dir_ / "report.html", &error, 700);
-  const std::vector<testing_support::Box> medium = testing_support::renderedPanelBoxes(dir_ / "report.html", &error, 850);
+  const std::vector<testing_support::Box> narrow =
+      testing_support::renderedPanelBoxes(dir_ / "report.html", &error, 700);
+  const std::vector<testing_support::Box> medium =
+      testing_support::renderedPanelBoxes(dir_ / "report.html", &error, 850);
   ASSERT_EQ(narrow.size(), wide.size()) << error;
   ASSERT_EQ(medium.size(), wide.size()) << error;
   EXPECT_EQ(testing_support::emptyBoxes(narrow), 0u);
   EXPECT_GT(medium[0].width - narrow[0].width, 100.0);  // 150 px more page, as much more panel
   EXPECT_NEAR(narrow[0].height / narrow[0].width, 300.0 / 640.0, 0.02);
   EXPECT_NEAR(wide[0].height / wide[0].width, 300.0 / 640.0, 0.02);
-  EXPECT_TRUE(testing_support::screenshot(dir_ / "report.html", testing_support::artefactDir() / "verification-report.png"));
+  EXPECT_TRUE(testing_support::screenshot(
+      dir_ / "report.html", testing_support::artefactDir() / "verification-report.png"));
   // Negative twin: main's layout (a viewBox-only SVG in a flex item that shrinks to its
   // content) renders at 0 × 0, and the check says so.
   const fs::path old = root_ / "old-layout.html";
-  spit(old, "<!DOCTYPE html><html><head><style>.panels{display:flex;flex-wrap:wrap} .panel{margin:4px}</style></head>"
-            "<body><div class=\"panels\"><div class=\"panel\"><svg viewBox=\"0 0 640 300\"><rect width=\"640\" "
-            "height=\"300\" fill=\"red\"/></svg></div></div></body></html>");
+  spit(old,
+       "<!DOCTYPE html><html><head><style>.panels{display:flex;flex-wrap:wrap} "
+       ".panel{margin:4px}</style></head>"
+       "<body><div class=\"panels\"><div class=\"panel\"><svg viewBox=\"0 0 640 300\"><rect "
+       "width=\"640\" "
+       "height=\"300\" fill=\"red\"/></svg></div></div></body></html>");
   const std::vector<testing_support::Box> broken = testing_support::renderedPanelBoxes(old, &error);
   ASSERT_EQ(broken.size(), 1u) << error;
-  EXPECT_EQ(testing_support::emptyBoxes(broken), 1u) << broken[0].width << " x " << broken[0].height;
+  EXPECT_EQ(testing_support::emptyBoxes(broken), 1u)
+      << broken[0].width << " x " << broken[0].height;
 }
 
 TEST_F(ReportFromFiles, PdfFirstPageCarriesTheVerdicts) {
@@ -393,12 +439,14 @@ TEST_F(ReportFromFiles, PdfFirstPageCarriesTheVerdicts) {
   ASSERT_EQ(ecpdReport(dir, "--pdf"), 0);
   ASSERT_TRUE(fs::exists(dir / "report.pdf"));
   EXPECT_EQ(slurp(dir / "report.html"), html_);  // the page is the same with or without --pdf
-  const double ink = testing_support::inkOnFirstPage(dir / "report.pdf", testing_support::artefactDir() / "verification-report-page1.png");
+  const double ink = testing_support::inkOnFirstPage(
+      dir / "report.pdf", testing_support::artefactDir() / "verification-report-page1.png");
   EXPECT_GT(ink, 0.005);
   const std::string text = testing_support::textOfFirstPage(dir / "report.pdf");
   EXPECT_NE(text.find("Requirements:"), std::string::npos) << text;
   EXPECT_NE(text.find("Regression verdict"), std::string::npos) << text;
-  EXPECT_EQ(text.find("Evidence: every property"), std::string::npos);  // the evidence starts a later page
+  EXPECT_EQ(text.find("Evidence: every property"),
+            std::string::npos);  // the evidence starts a later page
   // Negative twin: a blank page's PDF has no ink.
   spit(dir / "blank.html", "<!DOCTYPE html><html><body></body></html>");
   printToPdf((dir / "blank.html").string(), (dir / "blank.pdf").string());
@@ -407,9 +455,10 @@ TEST_F(ReportFromFiles, PdfFirstPageCarriesTheVerdicts) {
 
 TEST_F(ReportFromFiles, VerifyShowsProgressOnStderrOnlyAndQuietSilencesIt) {
   auto verify = [&](const std::string& flags, std::string& out, std::string& err) {
-    const std::string cmd = fmt::format("{} verify {} --out {} {} >{} 2>{}", ECPD_BINARY, (root_ / "campaign.yaml").string(),
-                                        (root_ / "progress").string(), flags, (root_ / "stdout").string(),
-                                        (root_ / "stderr").string());
+    const std::string cmd =
+        fmt::format("{} verify {} --out {} {} >{} 2>{}", ECPD_BINARY,
+                    (root_ / "campaign.yaml").string(), (root_ / "progress").string(), flags,
+                    (root_ / "stdout").string(), (root_ / "stderr").string());
     const int status = std::system(cmd.c_str());
     out = slurp(root_ / "stdout");
     err = slurp(root_ / "stderr");
@@ -434,7 +483,8 @@ TEST(DrawnSamples, KeepEveryColumnsExtremesAndFarFewerSamples) {
   for (std::size_t i = 0; i < n; ++i) {
     x[i] = 1e-3 * static_cast<double>(i);
     state = state * 6364136223846793005ULL + 1442695040888963407ULL;
-    y[i] = std::sin(x[i]) + 0.01 * static_cast<double>(state >> 40) / static_cast<double>(1ULL << 24);
+    y[i] =
+        std::sin(x[i]) + 0.01 * static_cast<double>(state >> 40) / static_cast<double>(1ULL << 24);
   }
   y[7777] = 3.0;   // a one-sample spike
   y[2222] = -2.0;  // and a dip
@@ -444,9 +494,12 @@ TEST(DrawnSamples, KeepEveryColumnsExtremesAndFarFewerSamples) {
     std::set<std::size_t> kept(drawn.begin(), drawn.end());
     std::size_t absent = 0;
     for (std::size_t i = 0; i < n;) {
-      const long c = static_cast<long>(std::min<double>(columns - 1, std::floor(x[i] / x.back() * columns)));
+      const long c =
+          static_cast<long>(std::min<double>(columns - 1, std::floor(x[i] / x.back() * columns)));
       std::size_t first = i, lo = i, hi = i, last = i;
-      for (; i < n && static_cast<long>(std::min<double>(columns - 1, std::floor(x[i] / x.back() * columns))) == c; ++i) {
+      for (; i < n && static_cast<long>(std::min<double>(
+                          columns - 1, std::floor(x[i] / x.back() * columns))) == c;
+           ++i) {
         if (y[i] < y[lo]) lo = i;
         if (y[i] > y[hi]) hi = i;
         last = i;
@@ -493,10 +546,12 @@ TEST(NumericCsv, ReadsColumnsByNameAndNamesTheLineOfAMalformedRow) {
     return std::string();
   };
   EXPECT_EQ(why("t,x\n0,1\n1,2\n"), "");
-  EXPECT_EQ(why("t,x\n0,1\n1,2,3\n"), "f.csv: line 3: 3 fields, expected 2 (one per header column)");
+  EXPECT_EQ(why("t,x\n0,1\n1,2,3\n"),
+            "f.csv: line 3: 3 fields, expected 2 (one per header column)");
   EXPECT_EQ(why("t,x\n0,1\n1,abc\n"), "f.csv: line 3: column 'x' is 'abc', expected a number");
   EXPECT_EQ(why("t,x\n0,1\n1,\n"), "f.csv: line 3: column 'x' is '', expected a number");
-  EXPECT_EQ(why("t,x\n0,1\n\n1,2\n"), "f.csv: line 3: 1 fields, expected 2 (one per header column)");
+  EXPECT_EQ(why("t,x\n0,1\n\n1,2\n"),
+            "f.csv: line 3: 1 fields, expected 2 (one per header column)");
   EXPECT_EQ(why("t,x\n0,1x\n"), "f.csv: line 2: column 'x' is '1x', expected a number");
   EXPECT_EQ(why("", "t"), "f.csv: line 1: no header row (expected comma-separated column names)");
   EXPECT_EQ(why("t,x\n0,1\n", "y"), "f.csv: no column 'y' in the header (expected it there)");

@@ -42,12 +42,16 @@ std::string withLine(const std::string& from, const std::string& to) {
 // Without integrator.method the law's kind picks it (simulation/scenario.h defaultMethod); a
 // method written in the file always wins.
 TEST(Scenario, TheDefaultMethodFollowsTheLawsKindAndAWrittenOneWins) {
-  const auto method = [](const std::string& text) { return parseScenario(text, "probe.yaml").method; };
+  const auto method = [](const std::string& text) {
+    return parseScenario(text, "probe.yaml").method;
+  };
   EXPECT_EQ(method(kGood), integrators::Method::ArkodeErk);
   const std::string continuous = withLine("type: adaptive", "type: adaptive, rate_hz: 0");
   EXPECT_EQ(method(continuous), integrators::Method::CvodeBdf);
-  EXPECT_EQ(method(continuous + "integrator: {method: cvode-adams}\n"), integrators::Method::CvodeAdams);
-  EXPECT_EQ(method(std::string(kGood) + "integrator: {method: cvode-bdf}\n"), integrators::Method::CvodeBdf);
+  EXPECT_EQ(method(continuous + "integrator: {method: cvode-adams}\n"),
+            integrators::Method::CvodeAdams);
+  EXPECT_EQ(method(std::string(kGood) + "integrator: {method: cvode-bdf}\n"),
+            integrators::Method::CvodeBdf);
 }
 
 TEST(Scenario, TheGoodOneParsesWithItsDefaults) {
@@ -69,55 +73,71 @@ TEST(Scenario, MarksTheContinuousJointsOfItsChain) {
   const auto dir = std::filesystem::temp_directory_path() / "ecpd-test-scenario-wraps";
   std::filesystem::create_directories(dir);
   testing::UrdfWriter urdf;
-  urdf.link({"base"}).link({"upper", 1.0, {0, 0, 0.1}, {0, 0, 0}, Eigen::Matrix3d::Identity() * 0.01});
+  urdf.link({"base"}).link(
+      {"upper", 1.0, {0, 0, 0.1}, {0, 0, 0}, Eigen::Matrix3d::Identity() * 0.01});
   urdf.link({"lower", 1.0, {0, 0, 0.1}, {0, 0, 0}, Eigen::Matrix3d::Identity() * 0.01});
   testing::TestJoint shoulder{"shoulder", "revolute", "base", "upper"};
   testing::TestJoint wrist{"wrist", "continuous", "upper", "lower"};
   wrist.xyz = {0, 0, 0.2};
   urdf.joint(shoulder).joint(wrist);
   std::ofstream((dir / "two.urdf").string()) << urdf.str();
-  const std::string yaml = "model: {urdf: two.urdf, base: base, tip: lower}\ncontroller: {type: pd}\nduration: 0.01\n";
+  const std::string yaml =
+      "model: {urdf: two.urdf, base: base, tip: lower}\ncontroller: {type: pd}\nduration: 0.01\n";
   const Scenario sc = parseScenario(yaml, (dir / "two.yaml").string());
   EXPECT_EQ(sc.wraps, (std::vector<bool>{false, true}));
-  const Scenario talos = parseScenario(kGood, "probe.yaml");  // the bundled arm: revolute joints only
+  const Scenario talos =
+      parseScenario(kGood, "probe.yaml");  // the bundled arm: revolute joints only
   EXPECT_EQ(talos.wraps, std::vector<bool>(7, false));
 }
 
 TEST(Scenario, RefusesEachBadFieldNamingIt) {
   const std::pair<std::string, std::string> cases[] = {
       {withLine("duration: 8.0", "duration: 8.0\ncolour: red"), "probe.yaml: colour: unknown key"},
-      {withLine("alpha: 10", "alpha: ten"), "probe.yaml: controller.alpha: expected a number, got 'ten'"},
-      {withLine("kp0: 10", "kp0: [1, 2, 3]"), "controller.kp0: 3 values, expected 7 (one per joint)"},
+      {withLine("alpha: 10", "alpha: ten"),
+       "probe.yaml: controller.alpha: expected a number, got 'ten'"},
+      {withLine("kp0: 10", "kp0: [1, 2, 3]"),
+       "controller.kp0: 3 values, expected 7 (one per joint)"},
       {withLine("alpha: 10", "alpha: 1"), "controller.alpha: 1, expected α > 1"},
-      {withLine("beta: 0.6", "beta: 0.8"), "controller.beta: 0.8, expected 0 < β < energy_limit = 0.8"},
+      {withLine("beta: 0.6", "beta: 0.8"),
+       "controller.beta: 0.8, expected 0 < β < energy_limit = 0.8"},
       {withLine("beta: 0.6}", "beta: 0.6, eta: 1.5}"), "controller.eta: 1.5, expected 0 < η ≤ 1"},
       {withLine("beta: 0.6}", "beta: 0.6, eta: 0}"), "controller.eta: 0, expected 0 < η ≤ 1"},
       {withLine("kd0: 6", "kd0: -6"), "controller.kd0: -6 for arm_right_1_joint is negative"},
-      {withLine("link: arm_right_5_link", "link: arm_right_9_link"), "disturbances[0].link: 'arm_right_9_link' is not a moving link"},
-      {withLine("tangent_of: arm_right_2_joint", "tangent_of: elbow"), "disturbances[0].direction.tangent_of: 'elbow' is not a joint"},
+      {withLine("link: arm_right_5_link", "link: arm_right_9_link"),
+       "disturbances[0].link: 'arm_right_9_link' is not a moving link"},
+      {withLine("tangent_of: arm_right_2_joint", "tangent_of: elbow"),
+       "disturbances[0].direction.tangent_of: 'elbow' is not a joint"},
       {withLine("end: 3.0", "end: 0.5"), "disturbances[0].end: 0.5 s ends before it starts (1 s)"},
-      {withLine("profile: step", "profile: square"), "disturbances[0].profile: 'square', expected step | ramp | pulse"},
-      {withLine("joint: arm_right_2_joint", "joint: wrist"), "settle.joint: 'wrist' is not a joint"},
+      {withLine("profile: step", "profile: square"),
+       "disturbances[0].profile: 'square', expected step | ramp | pulse"},
+      {withLine("joint: arm_right_2_joint", "joint: wrist"),
+       "settle.joint: 'wrist' is not a joint"},
       {withLine("type: adaptive", "type: lqr"), "controller.type: 'lqr', expected adaptive | pd"},
       {withLine("duration: 8.0", "duration: -1"), "duration: expected > 0 s"},
       {withLine("duration: 8.0", ""), "duration: missing"},
       {withLine("duration: 8.0", "duration: 8.0\nintegrator: {method: euler}"), "cvode-bdf"},
-      {withLine("beta: 0.6}", "beta: 0.6, rate_hz: 0, stability: ros}"), "needs a sampled controller"},
+      {withLine("beta: 0.6}", "beta: 0.6, rate_hz: 0, stability: ros}"),
+       "needs a sampled controller"},
       {"controller: [1, 2", "probe.yaml: line"},
   };
   for (const auto& [yaml, expected] : cases) {
     const std::string why = rejection(yaml);
-    EXPECT_NE(why.find(expected), std::string::npos) << "expected '" << expected << "' in '" << why << "'";
+    EXPECT_NE(why.find(expected), std::string::npos)
+        << "expected '" << expected << "' in '" << why << "'";
     EXPECT_EQ(why.rfind("probe.yaml", 0) == 0 || why.find("--set") == 0, true) << why;
   }
 }
 
 TEST(Scenario, SetOverridesApplyBeforeValidation) {
-  const Scenario sc = parseScenario(kGood, "probe.yaml", {"controller.kd_max=30", "disturbances.0.magnitude=50"});
+  const Scenario sc =
+      parseScenario(kGood, "probe.yaml", {"controller.kd_max=30", "disturbances.0.magnitude=50"});
   EXPECT_DOUBLE_EQ(sc.controller.law.kd_max[3], 30.0);
   EXPECT_DOUBLE_EQ(sc.disturbances[0].magnitude, 50.0);
-  EXPECT_NE(rejection(kGood, {"controller.alpha=0.5"}).find("controller.alpha: 0.5, expected α > 1"), std::string::npos);
-  EXPECT_NE(rejection(kGood, {"disturbances.3.magnitude=1"}).find("index 3 out of range"), std::string::npos);
+  EXPECT_NE(
+      rejection(kGood, {"controller.alpha=0.5"}).find("controller.alpha: 0.5, expected α > 1"),
+      std::string::npos);
+  EXPECT_NE(rejection(kGood, {"disturbances.3.magnitude=1"}).find("index 3 out of range"),
+            std::string::npos);
   EXPECT_NE(rejection(kGood, {"controller.kd_max"}).find("expected KEY=VALUE"), std::string::npos);
 }
 

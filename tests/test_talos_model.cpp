@@ -65,7 +65,8 @@ Eigen::VectorXd gravityFromFacts(const Eigen::VectorXd& q) {
   Eigen::VectorXd G = Eigen::VectorXd::Zero(7);
   for (const auto& l : f["links"]) {
     const Eigen::Vector3d c = X.at(l["name"]) * vec(l["com_xyz_m"]);
-    for (int i : moved_by[l["name"]]) G[i] -= double(l["mass_kg"]) * g.dot(axis[i].cross(c - origin[i]));
+    for (int i : moved_by[l["name"]])
+      G[i] -= double(l["mass_kg"]) * g.dot(axis[i].cross(c - origin[i]));
   }
   return G;
 }

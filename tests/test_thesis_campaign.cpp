@@ -2,8 +2,8 @@
 // entries record, writes a report with six panels per scenario, the computed findings and the
 // thesis's claims, and `ecpd report` rebuilds it byte for byte. About a minute on 2 cores.
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 #include <sys/wait.h>
+#include <nlohmann/json.hpp>
 
 #include <filesystem>
 #include <fstream>
@@ -18,7 +18,8 @@ namespace fs = std::filesystem;
 using ecpd::testing::slurp;
 
 int run(const std::string& args) {
-  const int status = std::system((std::string(ECPD_BINARY) + " " + args + " >/dev/null 2>&1").c_str());
+  const int status =
+      std::system((std::string(ECPD_BINARY) + " " + args + " >/dev/null 2>&1").c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
@@ -29,7 +30,8 @@ std::size_t count(const std::string& text, const std::string& what) {
 }
 
 TEST(ThesisCampaign, PassesAsRecordedAndReportsFindingsAndClaims) {
-  const fs::path out = fs::temp_directory_path() / ("ecpd_thesis_campaign_" + std::to_string(::getpid()));
+  const fs::path out =
+      fs::temp_directory_path() / ("ecpd_thesis_campaign_" + std::to_string(::getpid()));
   ASSERT_EQ(run("verify --out " + out.string()), 0);
   const nlohmann::json v = nlohmann::json::parse(slurp(out / "verification.json"));
   EXPECT_EQ(v["verdict"], "pass");
@@ -55,15 +57,16 @@ TEST(ThesisCampaign, PassesAsRecordedAndReportsFindingsAndClaims) {
   const auto boxes = ecpd::testing_support::renderedPanelBoxes(out / "report.html", &error);
   EXPECT_EQ(boxes.size(), 6 * scenarios) << error;
   EXPECT_EQ(ecpd::testing_support::emptyBoxes(boxes), 0u);
-  EXPECT_TRUE(ecpd::testing_support::screenshot(out / "report.html",
-                                                ecpd::testing_support::artefactDir() / "thesis-campaign-report.png"));
+  EXPECT_TRUE(ecpd::testing_support::screenshot(
+      out / "report.html", ecpd::testing_support::artefactDir() / "thesis-campaign-report.png"));
 
   // The findings are computed: Algorithm 1 with s < 0 raises the gains on the probe scenario,
   // and L_ctrl departs from L at the reference step (with energy_feedback: previous).
   bool algorithm1 = false, lctrl = false;
   for (const auto& f : v["findings"]) {
     if (f["id"] == "algorithm1_negative_s" && f["scenario"] == "sim-elbow-adaptive-30N-algorithm1")
-      algorithm1 = f["value"].get<double>() > 0 && f["text"].get<std::string>().find("rose on 0 ") == std::string::npos;
+      algorithm1 = f["value"].get<double>() > 0 &&
+                   f["text"].get<std::string>().find("rose on 0 ") == std::string::npos;
     if (f["id"] == "lctrl_departure_after_reference_step") lctrl = f["value"].get<double>() > 0.1;
   }
   EXPECT_TRUE(algorithm1);

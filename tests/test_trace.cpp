@@ -1,7 +1,7 @@
 // The trace store (simulation/trace.h): rows in an unnamed temporary file, read back exactly,
 // at a memory cost that does not grow with the trace, and a full disk as one clean error.
-#include <gtest/gtest.h>
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <sys/mman.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -35,9 +35,25 @@ TraceRow randomRow(int n, std::mt19937_64& rng) {
   };
   TraceRow r;
   r.t = u(rng);
-  r.q = vec(), r.qd = vec(), r.q_ref = vec(), r.tau = vec(), r.kp = vec(), r.kd = vec(), r.tau_cmd = vec();
-  double* scalars[] = {&r.T, &r.U, &r.L, &r.L_ctrl, &r.r, &r.r_T, &r.a, &r.b, &r.s, &r.V, &r.Vdot_formula,
-                       &r.Vdot_measured, &r.P_ext, &r.stop_energy, &r.dV_flow, &r.dV_gain, &r.dV_reference};
+  r.q = vec(), r.qd = vec(), r.q_ref = vec(), r.tau = vec(), r.kp = vec(), r.kd = vec(),
+  r.tau_cmd = vec();
+  double* scalars[] = {&r.T,
+                       &r.U,
+                       &r.L,
+                       &r.L_ctrl,
+                       &r.r,
+                       &r.r_T,
+                       &r.a,
+                       &r.b,
+                       &r.s,
+                       &r.V,
+                       &r.Vdot_formula,
+                       &r.Vdot_measured,
+                       &r.P_ext,
+                       &r.stop_energy,
+                       &r.dV_flow,
+                       &r.dV_gain,
+                       &r.dV_reference};
   for (double* x : scalars) *x = u(rng);
   for (double& x : r.budget) x = u(rng);
   r.s = std::nan("");
@@ -53,20 +69,37 @@ bool same(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 template <class View>
 std::string difference(const View& v, const TraceRow& r) {
   const std::pair<const char*, std::pair<Eigen::VectorXd, Eigen::VectorXd>> vectors[] = {
-      {"q", {v.q, r.q}}, {"qd", {v.qd, r.qd}}, {"q_ref", {v.q_ref, r.q_ref}}, {"tau", {v.tau, r.tau}},
-      {"kp", {v.kp, r.kp}}, {"kd", {v.kd, r.kd}}, {"tau_cmd", {v.tau_cmd, r.tau_cmd}}};
+      {"q", {v.q, r.q}},
+      {"qd", {v.qd, r.qd}},
+      {"q_ref", {v.q_ref, r.q_ref}},
+      {"tau", {v.tau, r.tau}},
+      {"kp", {v.kp, r.kp}},
+      {"kd", {v.kd, r.kd}},
+      {"tau_cmd", {v.tau_cmd, r.tau_cmd}}};
   for (const auto& [name, pair] : vectors) {
     if (pair.first.size() != pair.second.size()) return name;
     for (Eigen::Index i = 0; i < pair.first.size(); ++i)
       if (!same(pair.first[i], pair.second[i])) return name;
   }
   const std::pair<const char*, std::pair<double, double>> scalars[] = {
-      {"t", {v.t, r.t}}, {"T", {v.T, r.T}}, {"U", {v.U, r.U}}, {"L", {v.L, r.L}}, {"L_ctrl", {v.L_ctrl, r.L_ctrl}},
-      {"r", {v.r, r.r}}, {"r_T", {v.r_T, r.r_T}}, {"a", {v.a, r.a}}, {"b", {v.b, r.b}}, {"s", {v.s, r.s}},
-      {"V", {v.V, r.V}}, {"Vdot_formula", {v.Vdot_formula, r.Vdot_formula}},
-      {"Vdot_measured", {v.Vdot_measured, r.Vdot_measured}}, {"P_ext", {v.P_ext, r.P_ext}},
-      {"stop_energy", {v.stop_energy, r.stop_energy}}, {"dV_flow", {v.dV_flow, r.dV_flow}},
-      {"dV_gain", {v.dV_gain, r.dV_gain}}, {"dV_reference", {v.dV_reference, r.dV_reference}}};
+      {"t", {v.t, r.t}},
+      {"T", {v.T, r.T}},
+      {"U", {v.U, r.U}},
+      {"L", {v.L, r.L}},
+      {"L_ctrl", {v.L_ctrl, r.L_ctrl}},
+      {"r", {v.r, r.r}},
+      {"r_T", {v.r_T, r.r_T}},
+      {"a", {v.a, r.a}},
+      {"b", {v.b, r.b}},
+      {"s", {v.s, r.s}},
+      {"V", {v.V, r.V}},
+      {"Vdot_formula", {v.Vdot_formula, r.Vdot_formula}},
+      {"Vdot_measured", {v.Vdot_measured, r.Vdot_measured}},
+      {"P_ext", {v.P_ext, r.P_ext}},
+      {"stop_energy", {v.stop_energy, r.stop_energy}},
+      {"dV_flow", {v.dV_flow, r.dV_flow}},
+      {"dV_gain", {v.dV_gain, r.dV_gain}},
+      {"dV_reference", {v.dV_reference, r.dV_reference}}};
   for (const auto& [name, pair] : scalars)
     if (!same(pair.first, pair.second)) return name;
   for (int b = 0; b < kBudgetTerms; ++b)
@@ -80,7 +113,8 @@ TEST(Trace, GivesBackEveryFieldBitForBitAndSeesAChangedBit) {
   Trace trace;
   for (int k = 0; k < 3000; ++k) rows.push_back(randomRow(7, rng)), trace.push_back(rows.back());
   ASSERT_EQ(trace.size(), rows.size());
-  for (std::size_t k = 0; k < rows.size(); ++k) ASSERT_EQ(difference(trace[k], rows[k]), "") << "row " << k;
+  for (std::size_t k = 0; k < rows.size(); ++k)
+    ASSERT_EQ(difference(trace[k], rows[k]), "") << "row " << k;
   std::size_t k = 0;
   for (const auto& row : trace) ASSERT_EQ(difference(row, rows[k++]), "");
   EXPECT_EQ(k, rows.size());
@@ -103,9 +137,11 @@ TEST(Trace, VectorsStartWhereEigensOwnDoSoReductionsAgreeBitForBit) {
   for (int k = 0; k < 50; ++k) rows.push_back(randomRow(7, rng)), trace.push_back(rows.back());
   for (std::size_t k = 0; k < rows.size(); ++k) {
     const TraceView v = trace[k];
-    for (const double* p : {v.q.data(), v.qd.data(), v.q_ref.data(), v.tau.data(), v.kp.data(), v.kd.data()})
+    for (const double* p :
+         {v.q.data(), v.qd.data(), v.q_ref.data(), v.tau.data(), v.kp.data(), v.kd.data()})
       ASSERT_EQ(reinterpret_cast<std::uintptr_t>(p) % 64, 0u);
-    EXPECT_TRUE(same(v.qd.dot(v.kd.cwiseProduct(v.qd)), rows[k].qd.dot(rows[k].kd.cwiseProduct(rows[k].qd))));
+    EXPECT_TRUE(same(v.qd.dot(v.kd.cwiseProduct(v.qd)),
+                     rows[k].qd.dot(rows[k].kd.cwiseProduct(rows[k].qd))));
     EXPECT_TRUE(same((v.q - v.q_ref).squaredNorm(), (rows[k].q - rows[k].q_ref).squaredNorm()));
   }
   EXPECT_EQ(trace.rowBytes() % 64, 0u);
@@ -176,8 +212,10 @@ class TemporaryFolder {
     ::setenv("TMPDIR", dir.c_str(), 1);
   }
   ~TemporaryFolder() {
-    if (had_) ::setenv("TMPDIR", old_.c_str(), 1);
-    else ::unsetenv("TMPDIR");
+    if (had_)
+      ::setenv("TMPDIR", old_.c_str(), 1);
+    else
+      ::unsetenv("TMPDIR");
   }
 
  private:
@@ -209,7 +247,8 @@ TEST(Trace, TheFileHasNoNameInTheTemporaryFolder) {
 }
 
 TEST(Trace, AFolderItCannotWriteInIsAResourceErrorNamingIt) {
-  const fs::path missing = fs::temp_directory_path() / ("ecpd_trace_missing_" + std::to_string(::getpid()));
+  const fs::path missing =
+      fs::temp_directory_path() / ("ecpd_trace_missing_" + std::to_string(::getpid()));
   TemporaryFolder tmp(missing);
   std::mt19937_64 rng(14);
   Trace trace;
@@ -238,7 +277,8 @@ TEST(Trace, AFullDiskIsAResourceErrorAndTheRowsWrittenStay) {
   bool failed = false;
   std::string message;
   try {
-    for (int k = 0; k < 100000; ++k) rows.push_back(randomRow(7, rng)), trace.push_back(rows.back());
+    for (int k = 0; k < 100000; ++k)
+      rows.push_back(randomRow(7, rng)), trace.push_back(rows.back());
   } catch (const ResourceError& e) {
     failed = true;
     message = e.what();
@@ -298,7 +338,8 @@ TEST(Trace, APassOverALongTraceKeepsAFewMiBMapped) {
   fs::resize_file((std::ofstream(file), file), bytes);
   const int fd = ::open(file.c_str(), O_RDONLY);
   ASSERT_GE(fd, 0);
-  const auto* p = static_cast<const volatile char*>(::mmap(nullptr, bytes, PROT_READ, MAP_SHARED, fd, 0));
+  const auto* p =
+      static_cast<const volatile char*>(::mmap(nullptr, bytes, PROT_READ, MAP_SHARED, fd, 0));
   ASSERT_NE(p, MAP_FAILED);
   const long before_whole = rssFileKiB();
   for (std::size_t at = 0; at < bytes; at += 4096) (void)p[at];
@@ -314,10 +355,12 @@ class TraceCli : public ecpd::testing::CliFixture {
  protected:
   ecpd::testing::ProgramRun simulate(const fs::path& out, const fs::path& tmp, long fsize_limit) {
     const std::string scenario = std::string(ECPD_SOURCE_DIR) + "/scenarios/sim-adaptive-30N.yaml";
-    return run({"simulate", scenario, "--set", "duration=0.4", "--set", "controller.rate_hz=10000", "--out", out.string()},
+    return run({"simulate", scenario, "--set", "duration=0.4", "--set", "controller.rate_hz=10000",
+                "--out", out.string()},
                tmp, fsize_limit);
   }
-  ecpd::testing::ProgramRun run(const std::vector<std::string>& args, const fs::path& tmp, long fsize_limit) {
+  ecpd::testing::ProgramRun run(const std::vector<std::string>& args, const fs::path& tmp,
+                                long fsize_limit) {
     const fs::path so = dir_ / "stdout", se = dir_ / "stderr";
     const pid_t pid = ::fork();
     if (pid == 0) {
@@ -327,7 +370,8 @@ class TraceCli : public ecpd::testing::CliFixture {
         std::signal(SIGXFSZ, SIG_IGN);
       }
       ::setenv("TMPDIR", tmp.c_str(), 1);
-      if (!std::freopen(so.c_str(), "w", stdout) || !std::freopen(se.c_str(), "w", stderr)) ::_exit(126);
+      if (!std::freopen(so.c_str(), "w", stdout) || !std::freopen(se.c_str(), "w", stderr))
+        ::_exit(126);
       std::vector<char*> argv{const_cast<char*>(ECPD_BINARY)};
       for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
       argv.push_back(nullptr);
@@ -370,15 +414,19 @@ TEST_F(TraceCli, AFullDiskDuringARunIsOneLineAndExit3WithNothingLeftBehind) {
 TEST_F(TraceCli, FalsifyAndTuneStopAtTheFirstRunThatCannotWriteItsTrace) {
   const fs::path missing = dir_ / "no-such-folder";
   const std::string src = ECPD_SOURCE_DIR;
-  const auto falsify = run({"falsify", src + "/scenarios/falsify-thesis.yaml", "--runs", "2", "--threads", "1",
-                            "--quiet", "--out", (dir_ / "falsify").string()},
+  const auto falsify = run({"falsify", src + "/scenarios/falsify-thesis.yaml", "--runs", "2",
+                            "--threads", "1", "--quiet", "--out", (dir_ / "falsify").string()},
                            missing, 0);
-  const auto tune = run({"tune", src + "/scenarios/tune-thesis.yaml", "--quiet", "--out", (dir_ / "tune").string()},
-                        missing, 0);
+  const auto tune = run(
+      {"tune", src + "/scenarios/tune-thesis.yaml", "--quiet", "--out", (dir_ / "tune").string()},
+      missing, 0);
   for (const auto* r : {&falsify, &tune}) {
     EXPECT_EQ(r->exit_code, 3) << r->err;
     EXPECT_EQ(std::count(r->err.begin(), r->err.end(), '\n'), 1) << r->err;
-    EXPECT_EQ(r->err.rfind("ecpd: the trace's temporary file in " + missing.string() + ": cannot create it", 0), 0u)
+    EXPECT_EQ(
+        r->err.rfind(
+            "ecpd: the trace's temporary file in " + missing.string() + ": cannot create it", 0),
+        0u)
         << r->err;
   }
 }

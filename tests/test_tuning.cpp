@@ -3,20 +3,20 @@
 // controller block that loads back bit for bit, is deterministic, and an infeasible problem
 // exits 3 with a plain message and still writes what it found.
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 #include <sys/wait.h>
 #include <yaml-cpp/yaml.h>
+#include <nlohmann/json.hpp>
 
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "common/errors.h"
+#include "tests/browser_check.h"
+#include "tests/cli_fixture.h"
 #include "tuning/feasibility.h"
 #include "tuning/scenario_problem.h"
 #include "tuning/tuning_spec.h"
-#include "tests/browser_check.h"
-#include "tests/cli_fixture.h"
 
 namespace ecpd::tuning {
 namespace {
@@ -45,7 +45,8 @@ duration: 5.5
 settle: {joint: arm_right_2_joint, band: 0.05, relative_to: deflection}
 integrator: {method: cvode-bdf, rtol: 1.0e-8, atol: 1.0e-10}
 )");
-    return write("tune.yaml", "name: short\ntraining: [train.yaml]\nparameters:\n" + parameters + extra);
+    return write("tune.yaml",
+                 "name: short\ntraining: [train.yaml]\nparameters:\n" + parameters + extra);
   }
 
   // The exit code; the standard error in *err.
@@ -61,13 +62,17 @@ TEST_F(Tuning, TheTuningFileIsValidatedFieldByField) {
   EXPECT_NO_THROW(loadTuningSpec(shortProblem(ok, "")));
   const std::vector<std::pair<std::string, std::string>> cases{
       {"  alpha: {lower: 1, upper: 20}\n", "parameters.alpha.lower: expected > 1"},
-      {"  beta: {lower: 0.1, upper: 0.8}\n", "parameters.beta.upper: expected below every scenario's energy_limit"},
+      {"  beta: {lower: 0.1, upper: 0.8}\n",
+       "parameters.beta.upper: expected below every scenario's energy_limit"},
       {"  kd_max: {lower: 0, upper: 10}\n", "parameters.kd_max.start: 20 is outside [0, 10]"},
       {"  kd_max: {lower: 5, upper: 1}\n", "parameters.kd_max: lower 5 is above upper 1"},
-      {"  eta: {lower: 0.5, upper: 1}\n", "parameters.eta: scenario 'short-30N' does not use Algorithm 1"},
-      {"  alpha: {lower: 2, upper: 20, per_joint: true}\n", "parameters.alpha.per_joint: only kd_max"},
+      {"  eta: {lower: 0.5, upper: 1}\n",
+       "parameters.eta: scenario 'short-30N' does not use Algorithm 1"},
+      {"  alpha: {lower: 2, upper: 20, per_joint: true}\n",
+       "parameters.alpha.per_joint: only kd_max"},
       {"  gamma: {lower: 2, upper: 20}\n", "parameters.gamma: unknown key"},
-      {"  kd_max: {lower: 0, upper: 60, start: [1, 2]}\n", "parameters.kd_max.start: expected a number"},
+      {"  kd_max: {lower: 0, upper: 60, start: [1, 2]}\n",
+       "parameters.kd_max.start: expected a number"},
   };
   for (const auto& [params, expected] : cases) {
     try {
@@ -80,7 +85,8 @@ TEST_F(Tuning, TheTuningFileIsValidatedFieldByField) {
   }
   for (const auto& [extra, expected] : std::vector<std::pair<std::string, std::string>>{
            {"objective: {settle: -1}\n", "objective.settle: expected a weight ≥ 0"},
-           {"limits: {max_iterations: 2.5}\n", "limits.max_iterations: 2.5, expected a whole number"},
+           {"limits: {max_iterations: 2.5}\n",
+            "limits.max_iterations: 2.5, expected a whole number"},
            {"colour: red\n", "colour: unknown key"}}) {
     try {
       loadTuningSpec(shortProblem(ok, extra));
@@ -91,16 +97,22 @@ TEST_F(Tuning, TheTuningFileIsValidatedFieldByField) {
   }
   // Through the program: exit 2, one line, nothing written.
   std::string err;
-  EXPECT_EQ(ecpd("tune " + shortProblem("  alpha: {lower: 1, upper: 20}\n", "") + " --out " + (dir_ / "o").string(), &err), 2);
+  EXPECT_EQ(ecpd("tune " + shortProblem("  alpha: {lower: 1, upper: 20}\n", "") + " --out " +
+                     (dir_ / "o").string(),
+                 &err),
+            2);
   EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
   EXPECT_FALSE(fs::exists(dir_ / "o" / "tuning.json"));
 }
 
 // kd_max per joint: one parameter per joint, set back into the scenario's vector in order.
 TEST_F(Tuning, KdMaxPerJointIsOneParameterPerJoint) {
-  const TuningSpec spec = loadTuningSpec(shortProblem("  kd_max: {lower: 0, upper: 60, per_joint: true}\n  beta: {lower: 0.1, upper: 0.7}\n", ""));
+  const TuningSpec spec = loadTuningSpec(shortProblem(
+      "  kd_max: {lower: 0, upper: 60, per_joint: true}\n  beta: {lower: 0.1, upper: 0.7}\n", ""));
   const std::vector<Parameter> p = parametersOf(spec);
-  ASSERT_EQ(p.size(), 8u);  // beta is read after kd_max in the file, but tuned in the fixed order alpha, beta, kd_max
+  ASSERT_EQ(
+      p.size(),
+      8u);  // beta is read after kd_max in the file, but tuned in the fixed order alpha, beta, kd_max
   EXPECT_EQ(p[0].name, "beta");
   EXPECT_EQ(p[1].name, "kd_max[arm_right_1_joint]");
   EXPECT_EQ(p[7].name, "kd_max[arm_right_7_joint]");
@@ -116,7 +128,8 @@ TEST_F(Tuning, KdMaxPerJointIsOneParameterPerJoint) {
 // The issue's example: 50 N at arm_right_5_link's origin puts ≈ 27 N·m on arm_right_2_joint
 // (limit 22.3 N·m) at the thesis's start pose, where gravity needs another 23 N·m.
 TEST_F(Tuning, TheFeasibilityCheckFindsAPushBeyondTheEffortLimits) {
-  const Feasibility far = checkFeasibility(simulation::loadScenario(bundled("scenarios/sim-adaptive-50N.yaml")));
+  const Feasibility far =
+      checkFeasibility(simulation::loadScenario(bundled("scenarios/sim-adaptive-50N.yaml")));
   EXPECT_FALSE(far.reachable);
   EXPECT_EQ(far.worst.joint, "arm_right_2_joint");
   EXPECT_NEAR(far.worst.external_Nm, 27.0, 1.0);
@@ -125,19 +138,23 @@ TEST_F(Tuning, TheFeasibilityCheckFindsAPushBeyondTheEffortLimits) {
   // Twins: the same push without effort limits, and the tuning example's 50 N at the elbow
   // from a pose gravity loads less, are reachable.
   EXPECT_TRUE(checkFeasibility(simulation::loadScenario(bundled("scenarios/sim-adaptive-50N.yaml"),
-                                                          {"controller.torque_limits=none"})).reachable);
-  const Feasibility near = checkFeasibility(simulation::loadScenario(bundled("scenarios/tune/train-50N.yaml")));
+                                                        {"controller.torque_limits=none"}))
+                  .reachable);
+  const Feasibility near =
+      checkFeasibility(simulation::loadScenario(bundled("scenarios/tune/train-50N.yaml")));
   EXPECT_TRUE(near.reachable) << near.message;
   EXPECT_GT(near.worst.margin_Nm, 0.0);
 }
 
 // β alone (measured: Ipopt succeeds after 17 iterations at β ≈ 0.08 J, 58 simulations).
 TEST_F(Tuning, TunesBetaUnderTheLimitAndWritesAControllerBlockThatLoadsBack) {
-  const std::string file = shortProblem("  beta: {lower: 0.05, upper: 0.76}\n", "limits: {max_iterations: 30}\n");
+  const std::string file =
+      shortProblem("  beta: {lower: 0.05, upper: 0.76}\n", "limits: {max_iterations: 30}\n");
   const std::string out = (dir_ / "out").string();
   std::string err;
   const int rc = ecpd("tune " + file + " --out " + out + " --pdf", &err);
-  ASSERT_TRUE(rc == 0 || rc == 1) << rc << ": " << err;  // Ipopt succeeded; the verdict decides 0 or 1
+  ASSERT_TRUE(rc == 0 || rc == 1) << rc << ": "
+                                  << err;  // Ipopt succeeded; the verdict decides 0 or 1
   // Progress went to stderr, one line per step (not a terminal); --quiet silences it (below).
   EXPECT_NE(err.find("[tune "), std::string::npos) << err;
   EXPECT_NE(err.find("Ipopt iteration 0"), std::string::npos) << err;
@@ -145,7 +162,7 @@ TEST_F(Tuning, TunesBetaUnderTheLimitAndWritesAControllerBlockThatLoadsBack) {
   const nlohmann::json j = nlohmann::json::parse(slurp(out + "/tuning.json"));
   EXPECT_TRUE(j["ipopt"]["success"].get<bool>()) << j["ipopt"].dump();
   const auto& c = j["constraints"][0];
-  EXPECT_GT(c["start"].get<double>(), 0.8);   // the start point exceeds 0.8 J
+  EXPECT_GT(c["start"].get<double>(), 0.8);         // the start point exceeds 0.8 J
   EXPECT_LE(c["tuned"].get<double>(), 0.8 + 1e-3);  // the tuned one holds it (smooth max ≥ max L)
   const auto& s = j["scenarios"][0];
   EXPECT_LT(s["after"]["excess_J"].get<double>(), s["before"]["excess_J"].get<double>());
@@ -175,10 +192,13 @@ TEST_F(Tuning, TunesBetaUnderTheLimitAndWritesAControllerBlockThatLoadsBack) {
   // The page renders: every panel has a box in Chromium; its PDF's first page is not blank.
   std::string error;
   const auto boxes = testing_support::renderedPanelBoxes(out + "/report.html", &error);
-  EXPECT_EQ(boxes.size(), 2u + 2u * j["scenarios"].size()) << error;  // convergence (2), then 2 per scenario
+  EXPECT_EQ(boxes.size(), 2u + 2u * j["scenarios"].size())
+      << error;  // convergence (2), then 2 per scenario
   EXPECT_EQ(testing_support::emptyBoxes(boxes), 0u);
-  EXPECT_TRUE(testing_support::screenshot(out + "/report.html", testing_support::artefactDir() / "tuning-report.png"));
-  EXPECT_GT(testing_support::inkOnFirstPage(out + "/report.pdf", testing_support::artefactDir() / "tuning-report-page1.png"),
+  EXPECT_TRUE(testing_support::screenshot(out + "/report.html",
+                                          testing_support::artefactDir() / "tuning-report.png"));
+  EXPECT_GT(testing_support::inkOnFirstPage(
+                out + "/report.pdf", testing_support::artefactDir() / "tuning-report-page1.png"),
             0.005);
   EXPECT_TRUE(fs::exists(out + "/verification/report.pdf"));
   fs::remove(out + "/report.html");
@@ -203,7 +223,8 @@ TEST_F(Tuning, TunesBetaUnderTheLimitAndWritesAControllerBlockThatLoadsBack) {
 // No kd_max in [0, 0.5] with β held at 0.6 keeps a 30 N push under 0.8 J: Ipopt cannot meet the
 // constraint. The program says so, exits 3, and still writes the best point it found.
 TEST_F(Tuning, AnInfeasibleProblemExitsThreeAndStillWritesWhatItFound) {
-  const std::string file = shortProblem("  kd_max: {lower: 0, upper: 0.5, start: 0.2}\n", "limits: {max_iterations: 20}\n");
+  const std::string file = shortProblem("  kd_max: {lower: 0, upper: 0.5, start: 0.2}\n",
+                                        "limits: {max_iterations: 20}\n");
   const std::string out = (dir_ / "out").string();
   std::string err;
   EXPECT_EQ(ecpd("tune " + file + " --out " + out, &err), 3) << err;
@@ -223,15 +244,17 @@ TEST(SettleSurrogate, IsIndependentOfTheDeflectionsSize) {
   auto surrogate = [](double deflection, double tau = 0.4) {
     simulation::Scenario sc = simulation::loadScenario(bundled("scenarios/tune/train-30N.yaml"));
     simulation::RunResult run;
-    run.joints = {"arm_right_1_joint", "arm_right_2_joint", "arm_right_3_joint", "arm_right_4_joint",
-                  "arm_right_5_joint", "arm_right_6_joint", "arm_right_7_joint"};
+    run.joints = {"arm_right_1_joint", "arm_right_2_joint", "arm_right_3_joint",
+                  "arm_right_4_joint", "arm_right_5_joint", "arm_right_6_joint",
+                  "arm_right_7_joint"};
     const double t_end = sc.lastDisturbanceEnd();
     for (int k = 0; k <= 10000; ++k) {
       simulation::TraceRow r;
       r.t = k * 1e-3;
       r.q_ref = sc.q_ref;
       r.q = sc.q_ref;
-      r.q[1] += r.t < t_end ? (r.t >= 1.0 ? deflection : 0.0) : deflection * std::exp(-(r.t - t_end) / tau);
+      r.q[1] += r.t < t_end ? (r.t >= 1.0 ? deflection : 0.0)
+                            : deflection * std::exp(-(r.t - t_end) / tau);
       r.tau = Eigen::VectorXd::Zero(7);
       run.trace.push_back(r);
     }

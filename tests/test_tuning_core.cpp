@@ -35,14 +35,14 @@ class LambdaProblem : public BlackBoxProblem {
   using CaseFn = std::function<Vec(const Vec&, std::size_t)>;
   LambdaProblem(std::size_t cases, CaseFn fn) : cases_(cases), fn_(std::move(fn)) {}
 
-  std::function<double(const Vec&, const Measures&)> objective_fn = [](const Vec&, const Measures& m) {
+  std::function<double(const Vec&, const Measures&)> objective_fn = [](const Vec&,
+                                                                       const Measures& m) {
     double f = 0;
     for (const Vec& v : m) f += v.at(0);
     return f;
   };
-  std::function<Vec(const Vec&, const Measures&)> constraints_fn = [](const Vec&, const Measures& m) {
-    return Vec(m.at(0).begin() + 1, m.at(0).end());
-  };
+  std::function<Vec(const Vec&, const Measures&)> constraints_fn =
+      [](const Vec&, const Measures& m) { return Vec(m.at(0).begin() + 1, m.at(0).end()); };
   std::chrono::microseconds delay{0};  // makes jobs long enough to spread over threads
 
   std::size_t caseCount() const override { return cases_; }
@@ -79,7 +79,9 @@ double sq(double v) { return v * v; }
 
 // min (x-3)^2 + (y-2)^2 s.t. x + y <= upper, one case.
 LambdaProblem constrainedQuadratic() {
-  return LambdaProblem(1, [](const Vec& x, std::size_t) { return Vec{sq(x[0] - 3) + sq(x[1] - 2), x[0] + x[1]}; });
+  return LambdaProblem(1, [](const Vec& x, std::size_t) {
+    return Vec{sq(x[0] - 3) + sq(x[1] - 2), x[0] + x[1]};
+  });
 }
 const std::vector<Parameter> kTwoParams = {{"x", -10, 10, 0}, {"y", -10, 10, 0}};
 
@@ -90,7 +92,8 @@ bool bitEqual(const Vec& a, const Vec& b) {
     if (!bitEqual(a[i], b[i])) return false;
   return true;
 }
-bool sameEvaluations(const std::vector<EvaluationRecord>& a, const std::vector<EvaluationRecord>& b) {
+bool sameEvaluations(const std::vector<EvaluationRecord>& a,
+                     const std::vector<EvaluationRecord>& b) {
   if (a.size() != b.size()) return false;
   for (std::size_t i = 0; i < a.size(); ++i)
     if (!bitEqual(a[i].x, b[i].x) || !bitEqual(a[i].objective, b[i].objective) ||
@@ -102,7 +105,9 @@ bool sameEvaluations(const std::vector<EvaluationRecord>& a, const std::vector<E
 
 // 1. Unconstrained, split into one case per term: the objective must combine both.
 TEST(TuningCore, UnconstrainedQuadraticOverTwoCases) {
-  LambdaProblem p(2, [](const Vec& x, std::size_t k) { return k == 0 ? Vec{sq(x[0] - 3)} : Vec{10 * sq(x[1] + 1)}; });
+  LambdaProblem p(2, [](const Vec& x, std::size_t k) {
+    return k == 0 ? Vec{sq(x[0] - 3)} : Vec{10 * sq(x[1] + 1)};
+  });
   const TuningResult r = ecpd::tuning::tune(p, kTwoParams, {});
   EXPECT_TRUE(r.success) << r.status << ": " << r.message;
   EXPECT_EQ(r.status, "Solve_Succeeded");
@@ -159,7 +164,8 @@ TEST(TuningCore, BoundActiveOptimumStencilStaysInBox) {
   EXPECT_GT(highest, 2 - 1e-6);  // the stencil did reach the bound
 
   // Negative twin: an unshifted stencil around the result would have left the box.
-  const double h = ecpd::tuning::centralDifferenceStep(param, r.x_final[0], options.function_relative_error);
+  const double h =
+      ecpd::tuning::centralDifferenceStep(param, r.x_final[0], options.function_relative_error);
   EXPECT_GT(r.x_final[0] + h, 2.0);
 }
 
@@ -209,8 +215,9 @@ TEST(TuningCore, DeterministicAcrossThreadCounts) {
   auto make = [] {
     auto p = std::make_unique<LambdaProblem>(3, [](const Vec& x, std::size_t k) {
       const double w = 1.0 + static_cast<double>(k);
-      return Vec{w * sq(x[0] - 1 - 0.1 * static_cast<double>(k)) + std::exp(0.3 * x[1]) + sq(x[1] - 2) / w,
-                 std::sin(x[0]) + x[1] * x[1]};
+      return Vec{
+          w * sq(x[0] - 1 - 0.1 * static_cast<double>(k)) + std::exp(0.3 * x[1]) + sq(x[1] - 2) / w,
+          std::sin(x[0]) + x[1] * x[1]};
     });
     p->constraints_fn = [](const Vec&, const Measures& m) {
       double worst = 0;
@@ -354,11 +361,15 @@ TEST(TuningCore, BadInputsThrow) {
     o.max_iterations = 0;
     return [&p, &cons, params, o] { ecpd::tuning::tune(p, params, cons, o); };
   };
-  EXPECT_THROW(withParams({{"x", -10, 10, 11}, {"y", -10, 10, 0}})(), std::invalid_argument);  // start outside
-  EXPECT_THROW(withParams({{"x", 1, -1, 0}, {"y", -10, 10, 0}})(), std::invalid_argument);     // lower > upper
-  EXPECT_THROW(withParams({{"x", -10, 10, std::nan("")}, {"y", -10, 10, 0}})(), std::invalid_argument);
+  EXPECT_THROW(withParams({{"x", -10, 10, 11}, {"y", -10, 10, 0}})(),
+               std::invalid_argument);  // start outside
+  EXPECT_THROW(withParams({{"x", 1, -1, 0}, {"y", -10, 10, 0}})(),
+               std::invalid_argument);  // lower > upper
+  EXPECT_THROW(withParams({{"x", -10, 10, std::nan("")}, {"y", -10, 10, 0}})(),
+               std::invalid_argument);
   EXPECT_THROW(withParams({})(), std::invalid_argument);  // no parameters
-  EXPECT_THROW(ecpd::tuning::tune(p, kTwoParams, {}), std::invalid_argument);  // problem gives 1 constraint
+  EXPECT_THROW(ecpd::tuning::tune(p, kTwoParams, {}),
+               std::invalid_argument);  // problem gives 1 constraint
   try {
     withParams({{"x", 1, -1, 0}, {"y", -10, 10, 0}})();
   } catch (const std::invalid_argument& e) {

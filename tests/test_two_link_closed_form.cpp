@@ -92,8 +92,10 @@ std::string plainTwoLink(const Planar& p) {
   TestJoint j2{"joint2", "revolute", "link1", "link2", Eigen::Vector3d(p.l1, 0, 0)};
   return UrdfWriter()
       .link({"world"})
-      .link({"link1", p.m1, Eigen::Vector3d(p.lc1, 0, 0), Eigen::Vector3d::Zero(), inertiaWithZz(p.I1)})
-      .link({"link2", p.m2, Eigen::Vector3d(p.lc2, 0, 0), Eigen::Vector3d::Zero(), inertiaWithZz(p.I2)})
+      .link({"link1", p.m1, Eigen::Vector3d(p.lc1, 0, 0), Eigen::Vector3d::Zero(),
+             inertiaWithZz(p.I1)})
+      .link({"link2", p.m2, Eigen::Vector3d(p.lc2, 0, 0), Eigen::Vector3d::Zero(),
+             inertiaWithZz(p.I2)})
       .joint(j1)
       .joint(j2)
       .str();
@@ -108,9 +110,9 @@ struct Mixed {
 Mixed mixedArm() {
   const double m0 = 2.0;
   const double m1 = 1.3, lc1 = 0.25, I1 = 0.05, l1 = 0.6;
-  const double ms = 0.2, xs = 0.45, Is = 0.001;         // sensor, off the chain on link 1
-  const double m2a = 0.6, lc2a = 0.2, I2a = 0.02;        // link 2, the tip
-  const double m2b = 0.3, d = 0.45, I2b = 0.005;         // tool, fixed below the tip
+  const double ms = 0.2, xs = 0.45, Is = 0.001;    // sensor, off the chain on link 1
+  const double m2a = 0.6, lc2a = 0.2, I2a = 0.02;  // link 2, the tip
+  const double m2b = 0.3, d = 0.45, I2b = 0.005;   // tool, fixed below the tip
   TestJoint mount{"mount", "fixed", "world", "plate", Eigen::Vector3d(0.1, 0.2, 0.3)};
   TestJoint slide{"slide", "prismatic", "plate", "cart"};
   slide.axis = Eigen::Vector3d(1, 0, 0);
@@ -118,18 +120,29 @@ Mixed mixedArm() {
   TestJoint sensor{"sensor_joint", "revolute", "link1", "sensor", Eigen::Vector3d(0.4, 0, 0)};
   sensor.axis = Eigen::Vector3d(0, 1, 0);
   TestJoint j2{"joint2", "revolute", "link1", "link2", Eigen::Vector3d(l1, 0, 0)};
-  TestJoint tool{"tool_joint", "fixed", "link2", "tool", Eigen::Vector3d(d, 0, 0), Eigen::Vector3d(0, 0, 0.7)};
+  TestJoint tool{
+      "tool_joint", "fixed", "link2", "tool", Eigen::Vector3d(d, 0, 0), Eigen::Vector3d(0, 0, 0.7)};
   Mixed out;
-  out.urdf = UrdfWriter()
-                 .link({"world"})
-                 .link({"plate"})
-                 .link({"cart", m0, Eigen::Vector3d(0.05, -0.02, 0.01), Eigen::Vector3d::Zero(), inertiaWithZz(0.1)})
-                 .link({"link1", m1, Eigen::Vector3d(lc1, 0, 0), Eigen::Vector3d::Zero(), inertiaWithZz(I1)})
-                 .link({"sensor", ms, Eigen::Vector3d(0.05, 0, 0), Eigen::Vector3d::Zero(), inertiaWithZz(Is)})
-                 .link({"link2", m2a, Eigen::Vector3d(lc2a, 0, 0), Eigen::Vector3d::Zero(), inertiaWithZz(I2a)})
-                 .link({"tool", m2b, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), inertiaWithZz(I2b)})
-                 .joint(mount).joint(slide).joint(j1).joint(sensor).joint(j2).joint(tool)
-                 .str();
+  out.urdf =
+      UrdfWriter()
+          .link({"world"})
+          .link({"plate"})
+          .link({"cart", m0, Eigen::Vector3d(0.05, -0.02, 0.01), Eigen::Vector3d::Zero(),
+                 inertiaWithZz(0.1)})
+          .link(
+              {"link1", m1, Eigen::Vector3d(lc1, 0, 0), Eigen::Vector3d::Zero(), inertiaWithZz(I1)})
+          .link({"sensor", ms, Eigen::Vector3d(0.05, 0, 0), Eigen::Vector3d::Zero(),
+                 inertiaWithZz(Is)})
+          .link({"link2", m2a, Eigen::Vector3d(lc2a, 0, 0), Eigen::Vector3d::Zero(),
+                 inertiaWithZz(I2a)})
+          .link({"tool", m2b, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), inertiaWithZz(I2b)})
+          .joint(mount)
+          .joint(slide)
+          .joint(j1)
+          .joint(sensor)
+          .joint(j2)
+          .joint(tool)
+          .str();
   Planar& e = out.effective;
   e.m0 = m0;
   e.l1 = l1;
@@ -159,8 +172,7 @@ void expectClosedForm(const model::RobotModel& robot, const Planar& p, bool cart
     EXPECT_LT(relativeDifference(robot.coriolis(q, qd), f.C * qd), 1e-12) << "c at state " << s;
     // For the Christoffel C, Ṁ = C + Cᵀ.
     EXPECT_LT(relativeDifference(robot.massMatrixDerivative(q, qd), f.C + f.C.transpose()), 1e-12);
-    EXPECT_NEAR(robot.kineticEnergy(q, qd), 0.5 * qd.dot(f.M * qd),
-                1e-12 * qd.dot(f.M * qd));
+    EXPECT_NEAR(robot.kineticEnergy(q, qd), 0.5 * qd.dot(f.M * qd), 1e-12 * qd.dot(f.M * qd));
     const Eigen::VectorXd tau = Eigen::VectorXd::LinSpaced(n, -2.0, 3.0);
     const Eigen::VectorXd qdd_expected = f.M.ldlt().solve(tau - f.C * qd - f.G);
     EXPECT_LT(relativeDifference(robot.forwardDynamics(q, qd, tau), qdd_expected), 1e-11);

@@ -47,23 +47,28 @@ TEST(ChainFromUrdf, RejectsANanMass) {
 TEST(ChainFromUrdf, RejectsAnInfiniteInertiaOrCentreOfMass) {
   auto model = talos();
   model->links_.at("arm_right_5_link")->inertial->origin.position.y = INFINITY;
-  EXPECT_EQ(rejection(*model),
-            "talos: link 'arm_right_5_link' <inertial>: origin xyz[1] is inf, expected a finite number");
+  EXPECT_EQ(
+      rejection(*model),
+      "talos: link 'arm_right_5_link' <inertial>: origin xyz[1] is inf, expected a finite number");
   model = talos();
   model->links_.at("gripper_right_base_link")->inertial->iyz = -INFINITY;
-  EXPECT_NE(rejection(*model).find("link 'gripper_right_base_link' <inertial>: iyz is -inf"), std::string::npos);
+  EXPECT_NE(rejection(*model).find("link 'gripper_right_base_link' <inertial>: iyz is -inf"),
+            std::string::npos);
 }
 
 TEST(ChainFromUrdf, RejectsNanJointOriginAxisAndLimits) {
   auto model = talos();
-  model->joints_.at("arm_right_4_joint")->parent_to_joint_origin_transform.rotation.w = std::nan("");
-  EXPECT_NE(rejection(*model).find("joint 'arm_right_4_joint': origin rpy is nan"), std::string::npos);
+  model->joints_.at("arm_right_4_joint")->parent_to_joint_origin_transform.rotation.w =
+      std::nan("");
+  EXPECT_NE(rejection(*model).find("joint 'arm_right_4_joint': origin rpy is nan"),
+            std::string::npos);
   model = talos();
   model->joints_.at("arm_right_2_joint")->axis.z = std::nan("");
   EXPECT_NE(rejection(*model).find("joint 'arm_right_2_joint': axis[2] is nan"), std::string::npos);
   model = talos();
   model->joints_.at("arm_right_6_joint")->limits->velocity = std::nan("");
-  EXPECT_NE(rejection(*model).find("joint 'arm_right_6_joint': limit velocity is nan"), std::string::npos);
+  EXPECT_NE(rejection(*model).find("joint 'arm_right_6_joint': limit velocity is nan"),
+            std::string::npos);
 }
 
 TEST(ChainFromUrdf, RejectsNonFiniteGravityAndNegativeFriction) {
@@ -73,7 +78,8 @@ TEST(ChainFromUrdf, RejectsNonFiniteGravityAndNegativeFriction) {
   EXPECT_EQ(rejection(*model, options), "gravity[1] is nan, expected a finite number");
   auto edited = talos();
   edited->joints_.at("arm_right_1_joint")->dynamics->friction = -1.0;
-  EXPECT_NE(rejection(*edited).find("<dynamics> damping 1 and friction -1 must both be ≥ 0"), std::string::npos);
+  EXPECT_NE(rejection(*edited).find("<dynamics> damping 1 and friction -1 must both be ≥ 0"),
+            std::string::npos);
 }
 
 }  // namespace

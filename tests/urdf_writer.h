@@ -28,8 +28,14 @@ struct TestJoint {
 class UrdfWriter {
  public:
   explicit UrdfWriter(std::string robot = "test_robot") : robot_(std::move(robot)) {}
-  UrdfWriter& link(const TestLink& l) { links_.push_back(l); return *this; }
-  UrdfWriter& joint(const TestJoint& j) { joints_.push_back(j); return *this; }
+  UrdfWriter& link(const TestLink& l) {
+    links_.push_back(l);
+    return *this;
+  }
+  UrdfWriter& joint(const TestJoint& j) {
+    joints_.push_back(j);
+    return *this;
+  }
 
   std::string str() const {
     std::ostringstream s;
@@ -41,8 +47,8 @@ class UrdfWriter {
         const auto& I = l.inertia;
         s << "    <inertial><origin xyz=\"" << v(l.com) << "\" rpy=\"" << v(l.com_rpy)
           << "\"/><mass value=\"" << l.mass << "\"/><inertia ixx=\"" << I(0, 0) << "\" ixy=\""
-          << I(0, 1) << "\" ixz=\"" << I(0, 2) << "\" iyy=\"" << I(1, 1) << "\" iyz=\""
-          << I(1, 2) << "\" izz=\"" << I(2, 2) << "\"/></inertial>\n";
+          << I(0, 1) << "\" ixz=\"" << I(0, 2) << "\" iyy=\"" << I(1, 1) << "\" iyz=\"" << I(1, 2)
+          << "\" izz=\"" << I(2, 2) << "\"/></inertial>\n";
       }
       s << "  </link>\n";
     }

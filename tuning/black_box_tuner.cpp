@@ -59,7 +59,8 @@ class Evaluator {
       for (std::size_t j; (j = next.fetch_add(1)) < jobs;) {
         try {
           measures[j] = problem_.evaluateCase(points[j / cases_], j % cases_);
-        } catch (const ResourceError& e) {  // a full disk is not this point's failure: the tuning stops
+        } catch (
+            const ResourceError& e) {  // a full disk is not this point's failure: the tuning stops
           failed[j] = 1;
           errors[j] = e.what();
           resource[j] = 1;
@@ -95,8 +96,10 @@ class Evaluator {
       std::string error;
       for (std::size_t k = 0; k < cases_ && error.empty(); ++k) {
         const std::size_t j = p * cases_ + k;
-        if (failed[j]) error = "case " + std::to_string(k) + ": " + errors[j];
-        else point_measures[k] = std::move(measures[j]);
+        if (failed[j])
+          error = "case " + std::to_string(k) + ": " + errors[j];
+        else
+          point_measures[k] = std::move(measures[j]);
       }
       if (error.empty()) {
         try {
@@ -145,8 +148,13 @@ class TunerNlp : public Ipopt::TNLP {
   TunerNlp(const BlackBoxProblem& problem, const std::vector<Parameter>& parameters,
            const std::vector<ConstraintSpec>& constraints, const TunerOptions& options,
            unsigned threads, Clock::time_point t0)
-      : parameters_(parameters), constraints_(constraints), options_(options), t0_(t0),
-        n_(parameters.size()), m_(constraints.size()), evaluator_(problem, m_, threads) {}
+      : parameters_(parameters),
+        constraints_(constraints),
+        options_(options),
+        t0_(t0),
+        n_(parameters.size()),
+        m_(constraints.size()),
+        evaluator_(problem, m_, threads) {}
 
   // --- what tune() reads afterwards ---
   std::vector<EvaluationRecord> evaluations;
@@ -154,7 +162,7 @@ class TunerNlp : public Ipopt::TNLP {
   std::vector<double> x_final;
   bool finalized = false;
   bool wall_limit_hit = false;
-  std::string first_error;           // the first failed evaluation's message
+  std::string first_error;  // the first failed evaluation's message
   std::vector<double> first_error_x;
 
   std::size_t caseEvaluations() const { return evaluator_.caseEvaluations(); }
@@ -169,8 +177,8 @@ class TunerNlp : public Ipopt::TNLP {
   }
 
   // --- TNLP ---
-  bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac_g, Ipopt::Index& nnz_h_lag,
-                    IndexStyleEnum& index_style) override {
+  bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac_g,
+                    Ipopt::Index& nnz_h_lag, IndexStyleEnum& index_style) override {
     n = static_cast<Ipopt::Index>(n_);
     m = static_cast<Ipopt::Index>(m_);
     nnz_jac_g = n * m;  // dense: every constraint may depend on every parameter
@@ -195,8 +203,9 @@ class TunerNlp : public Ipopt::TNLP {
   // Ipopt's steps and tolerances are in x's units; parameters of very different magnitudes (α
   // ~10, β ~0.5) would weigh unevenly. Scale each to its box (and each constraint to its bound)
   // so that Ipopt works on O(1) quantities. Bounds stay in x's units.
-  bool get_scaling_parameters(Ipopt::Number& obj_scaling, bool& use_x_scaling, Ipopt::Index, Ipopt::Number* x_scaling,
-                              bool& use_g_scaling, Ipopt::Index, Ipopt::Number* g_scaling) override {
+  bool get_scaling_parameters(Ipopt::Number& obj_scaling, bool& use_x_scaling, Ipopt::Index,
+                              Ipopt::Number* x_scaling, bool& use_g_scaling, Ipopt::Index,
+                              Ipopt::Number* g_scaling) override {
     obj_scaling = 1.0;
     use_x_scaling = true;
     for (std::size_t i = 0; i < n_; ++i) {
@@ -271,9 +280,10 @@ class TunerNlp : public Ipopt::TNLP {
     return true;
   }
 
-  void finalize_solution(Ipopt::SolverReturn, Ipopt::Index, const Ipopt::Number* x, const Ipopt::Number*,
-                         const Ipopt::Number*, Ipopt::Index, const Ipopt::Number*, const Ipopt::Number*,
-                         Ipopt::Number, const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+  void finalize_solution(Ipopt::SolverReturn, Ipopt::Index, const Ipopt::Number* x,
+                         const Ipopt::Number*, const Ipopt::Number*, Ipopt::Index,
+                         const Ipopt::Number*, const Ipopt::Number*, Ipopt::Number,
+                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     x_final = toVector(x);
     finalized = true;
   }
@@ -285,12 +295,15 @@ class TunerNlp : public Ipopt::TNLP {
     std::vector<double> jac_g;   // m x n, row-major
   };
 
-  std::vector<double> toVector(const Ipopt::Number* x) const { return std::vector<double>(x, x + n_); }
+  std::vector<double> toVector(const Ipopt::Number* x) const {
+    return std::vector<double>(x, x + n_);
+  }
 
   // Ipopt keeps its iterates inside the bounds (bound_relax_factor = 0); the clamp guarantees
   // the black box is never asked for a point outside its box even if that ever changed.
   std::vector<double> inBox(std::vector<double> x) const {
-    for (std::size_t i = 0; i < n_; ++i) x[i] = std::clamp(x[i], parameters_[i].lower, parameters_[i].upper);
+    for (std::size_t i = 0; i < n_; ++i)
+      x[i] = std::clamp(x[i], parameters_[i].lower, parameters_[i].upper);
     return x;
   }
 
@@ -314,8 +327,10 @@ class TunerNlp : public Ipopt::TNLP {
     std::vector<Stencil> stencils(n_);
     if (need_centre) batch.push_back(centre);
     for (std::size_t i = 0; i < n_; ++i) {
-      stencils[i] = centralDifferenceStencil(parameters_[i], centre[i], options_.function_relative_error);
-      if (stencils[i].plus > stencils[i].minus) {  // a fixed parameter (lower == upper) has no stencil
+      stencils[i] =
+          centralDifferenceStencil(parameters_[i], centre[i], options_.function_relative_error);
+      if (stencils[i].plus >
+          stencils[i].minus) {  // a fixed parameter (lower == upper) has no stencil
         std::vector<double> xm = centre, xp = centre;
         xm[i] = stencils[i].minus;
         xp[i] = stencils[i].plus;
@@ -348,7 +363,8 @@ class TunerNlp : public Ipopt::TNLP {
       }
       const double width = stencils[i].plus - stencils[i].minus;
       d.grad_f[i] = (hi.objective - lo.objective) / width;
-      for (std::size_t k = 0; k < m_; ++k) d.jac_g[k * n_ + i] = (hi.constraints[k] - lo.constraints[k]) / width;
+      for (std::size_t k = 0; k < m_; ++k)
+        d.jac_g[k * n_ + i] = (hi.constraints[k] - lo.constraints[k]) / width;
     }
     return derivatives_.emplace(x, std::move(d)).first->second;
   }
@@ -390,7 +406,8 @@ const char* statusName(Ipopt::ApplicationReturnStatus s) {
   return "Unknown_Status";
 }
 
-std::string describe(Ipopt::ApplicationReturnStatus s, const TuningResult& r, const TunerOptions& o) {
+std::string describe(Ipopt::ApplicationReturnStatus s, const TuningResult& r,
+                     const TunerOptions& o) {
   std::ostringstream m;
   m.precision(3);
   const std::string after = " after " + std::to_string(r.iterations) + " iterations";
@@ -399,7 +416,8 @@ std::string describe(Ipopt::ApplicationReturnStatus s, const TuningResult& r, co
       m << "Ipopt converged to a local optimum within the tolerances" << after << '.';
       break;
     case Ipopt::Solved_To_Acceptable_Level:
-      m << "Ipopt stopped" << after << " at a point that meets only its looser 'acceptable' tolerances.";
+      m << "Ipopt stopped" << after
+        << " at a point that meets only its looser 'acceptable' tolerances.";
       break;
     case Ipopt::Infeasible_Problem_Detected:
       m << "Ipopt found no feasible point: it converged to a point of local infeasibility" << after
@@ -407,26 +425,30 @@ std::string describe(Ipopt::ApplicationReturnStatus s, const TuningResult& r, co
       break;
     case Ipopt::Search_Direction_Becomes_Too_Small:
       m << "Ipopt stopped" << after
-        << " because its search direction became too small, often a sign that the finite-difference "
+        << " because its search direction became too small, often a sign that the "
+           "finite-difference "
            "gradients are dominated by evaluation noise.";
       break;
-    case Ipopt::Diverging_Iterates: m << "Ipopt stopped" << after << " because the iterates diverged."; break;
+    case Ipopt::Diverging_Iterates:
+      m << "Ipopt stopped" << after << " because the iterates diverged.";
+      break;
     case Ipopt::User_Requested_Stop:
-      m << "Stopped" << after << " because the wall-time limit of " << o.max_wall_s << " s was reached.";
+      m << "Stopped" << after << " because the wall-time limit of " << o.max_wall_s
+        << " s was reached.";
       break;
     case Ipopt::Maximum_Iterations_Exceeded:
-      m << "Stopped at the iteration limit (max_iterations = " << o.max_iterations << ") before converging.";
+      m << "Stopped at the iteration limit (max_iterations = " << o.max_iterations
+        << ") before converging.";
       break;
     case Ipopt::Restoration_Failed:
       m << "Ipopt stopped" << after
         << " because its feasibility restoration failed to reduce the constraint violation.";
       break;
     case Ipopt::Invalid_Number_Detected:
-      m << "Ipopt stopped" << after << " because an evaluation failed or returned a non-finite value.";
+      m << "Ipopt stopped" << after
+        << " because an evaluation failed or returned a non-finite value.";
       break;
-    default:
-      m << "Ipopt stopped" << after << " with status " << statusName(s) << '.';
-      break;
+    default: m << "Ipopt stopped" << after << " with status " << statusName(s) << '.'; break;
   }
   return m.str();
 }
@@ -445,11 +467,12 @@ void validate(const BlackBoxProblem& problem, const std::vector<Parameter>& para
     const std::string id = "parameter '" + p.name + "'";
     if (!std::isfinite(p.lower) || !std::isfinite(p.upper) || !std::isfinite(p.start))
       bad(id + " has a non-finite bound or start value");
-    if (p.lower > p.upper) bad(id + " has lower bound " + std::to_string(p.lower) + " > upper bound " +
-                               std::to_string(p.upper));
+    if (p.lower > p.upper)
+      bad(id + " has lower bound " + std::to_string(p.lower) + " > upper bound " +
+          std::to_string(p.upper));
     if (p.start < p.lower || p.start > p.upper)
-      bad(id + " starts at " + std::to_string(p.start) + ", outside its bounds [" + std::to_string(p.lower) +
-          ", " + std::to_string(p.upper) + "]");
+      bad(id + " starts at " + std::to_string(p.start) + ", outside its bounds [" +
+          std::to_string(p.lower) + ", " + std::to_string(p.upper) + "]");
     if (!(p.scale > 0) || !std::isfinite(p.scale)) bad(id + " needs a finite, positive scale");
   }
   for (const ConstraintSpec& c : constraints)
@@ -459,7 +482,8 @@ void validate(const BlackBoxProblem& problem, const std::vector<Parameter>& para
   if (!(o.max_wall_s >= 0)) bad("max_wall_s must be >= 0");
   if (!(o.function_relative_error > 0 && o.function_relative_error < 1))
     bad("function_relative_error must be in (0, 1)");
-  if (!(o.tolerance > 0) || !(o.constraint_tolerance > 0)) bad("tolerance and constraint_tolerance must be > 0");
+  if (!(o.tolerance > 0) || !(o.constraint_tolerance > 0))
+    bad("tolerance and constraint_tolerance must be > 0");
 }
 
 }  // namespace
@@ -509,7 +533,8 @@ TuningResult tune(const BlackBoxProblem& problem, const std::vector<Parameter>& 
     } else {
       r.objective_start = kNaN;
       // A wrong constraint count is the caller's bug, not a numerical failure: say so now.
-      if (start.error.rfind("constraints() returned", 0) == 0) throw std::invalid_argument("tune: " + start.error);
+      if (start.error.rfind("constraints() returned", 0) == 0)
+        throw std::invalid_argument("tune: " + start.error);
     }
   }
 
@@ -521,7 +546,8 @@ TuningResult tune(const BlackBoxProblem& problem, const std::vector<Parameter>& 
   opt.SetIntegerValue("max_iter", options.max_iterations);
   opt.SetNumericValue("tol", options.tolerance);
   opt.SetNumericValue("constr_viol_tol", options.constraint_tolerance);
-  opt.SetStringValue("nlp_scaling_method", options.scale_to_bounds ? "user-scaling" : "gradient-based");
+  opt.SetStringValue("nlp_scaling_method",
+                     options.scale_to_bounds ? "user-scaling" : "gradient-based");
   if (options.acceptable_tolerance > 0.0) {
     opt.SetNumericValue("acceptable_tol", options.acceptable_tolerance);
     opt.SetIntegerValue("acceptable_iter", options.acceptable_iterations);
@@ -536,8 +562,10 @@ TuningResult tune(const BlackBoxProblem& problem, const std::vector<Parameter>& 
 
   r.status = statusName(status);
   r.success = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
-  if (Ipopt::IsValid(app->Statistics())) r.iterations = app->Statistics()->IterationCount();
-  else if (!nlp->history.empty()) r.iterations = nlp->history.back().iteration;
+  if (Ipopt::IsValid(app->Statistics()))
+    r.iterations = app->Statistics()->IterationCount();
+  else if (!nlp->history.empty())
+    r.iterations = nlp->history.back().iteration;
 
   r.x_final = nlp->finalized ? nlp->x_final : r.x_start;
   {
@@ -552,7 +580,9 @@ TuningResult tune(const BlackBoxProblem& problem, const std::vector<Parameter>& 
   bool best_feasible = false;
   double best_violation = 0;
   for (const EvaluationRecord& e : nlp->evaluations) {
-    if (e.purpose != "point" || e.constraints.size() != constraints.size() || !std::isfinite(e.objective)) continue;
+    if (e.purpose != "point" || e.constraints.size() != constraints.size() ||
+        !std::isfinite(e.objective))
+      continue;
     const double v = maxViolation(e.constraints, constraints);
     const bool feasible = v <= options.constraint_tolerance;
     const bool better = best == nullptr || (feasible && !best_feasible) ||
@@ -579,7 +609,8 @@ TuningResult tune(const BlackBoxProblem& problem, const std::vector<Parameter>& 
   if (!r.success) {
     std::ostringstream m;
     m.precision(3);
-    if (!nlp->first_error.empty()) m << "; the first failed evaluation reported: " << nlp->first_error;
+    if (!nlp->first_error.empty())
+      m << "; the first failed evaluation reported: " << nlp->first_error;
     if (best != nullptr && !best_feasible)
       m << "; the least infeasible point found violates a constraint by " << best_violation;
     if (!m.str().empty()) r.message = r.message.substr(0, r.message.size() - 1) + m.str() + '.';

@@ -43,8 +43,8 @@ class BlackBoxProblem {
   // through finite differences. Called on the tuner's thread only.
   virtual double objective(const std::vector<double>& x,
                            const std::vector<std::vector<double>>& measures) const = 0;
-  virtual std::vector<double> constraints(const std::vector<double>& x,
-                                          const std::vector<std::vector<double>>& measures) const = 0;
+  virtual std::vector<double> constraints(
+      const std::vector<double>& x, const std::vector<std::vector<double>>& measures) const = 0;
 };
 
 struct TunerOptions {
@@ -52,13 +52,13 @@ struct TunerOptions {
   // Enforced through Ipopt's intermediate_callback, i.e. checked once per iteration: Ipopt 3.11's
   // max_cpu_time counts CPU time, which with parallel evaluations runs faster than the clock.
   double max_wall_s = 120;
-  unsigned threads = 0;                   // 0 = std::thread::hardware_concurrency()
+  unsigned threads = 0;  // 0 = std::thread::hardware_concurrency()
   // Relative accuracy of one case evaluation (e.g. the integrator's rtol). It sets the
   // finite-difference step; see centralDifferenceStep().
   double function_relative_error = 1e-8;
-  double tolerance = 1e-6;                // Ipopt tol
-  double constraint_tolerance = 1e-6;     // Ipopt constr_viol_tol; also the feasibility test of x_best
-  int print_level = 0;                    // Ipopt print_level (Ipopt's banner is always suppressed)
+  double tolerance = 1e-6;             // Ipopt tol
+  double constraint_tolerance = 1e-6;  // Ipopt constr_viol_tol; also the feasibility test of x_best
+  int print_level = 0;                 // Ipopt print_level (Ipopt's banner is always suppressed)
   // Scale each parameter by its box width and each constraint by its bound (Ipopt's
   // user-scaling), so that parameters of different magnitudes weigh alike.
   bool scale_to_bounds = true;
@@ -77,8 +77,9 @@ struct EvaluationRecord {
   std::vector<double> x;
   double objective;
   std::vector<double> constraints;
-  std::string purpose;  // "point" (a point Ipopt asked for) or "gradient" (a finite-difference stencil point)
-  int iteration;        // the Ipopt iteration being computed: 0 until Ipopt reports iteration 0, then k + 1 after iteration k
+  std::string
+      purpose;  // "point" (a point Ipopt asked for) or "gradient" (a finite-difference stencil point)
+  int iteration;  // the Ipopt iteration being computed: 0 until Ipopt reports iteration 0, then k + 1 after iteration k
 };
 
 struct IterationRecord {

@@ -35,7 +35,8 @@ int settleJoint(const simulation::Scenario& sc, const simulation::RunResult& run
 
 }  // namespace
 
-std::vector<double> measuresOf(const simulation::Scenario& sc, const simulation::RunResult& run, double sharpness) {
+std::vector<double> measuresOf(const simulation::Scenario& sc, const simulation::RunResult& run,
+                               double sharpness) {
   if (!run.summary.failure.empty()) throw NumericalError(sc.name + ": " + run.summary.failure);
   const auto& tr = run.trace;
   const double limit = sc.controller.law.energy_limit;
@@ -57,16 +58,19 @@ std::vector<double> measuresOf(const simulation::Scenario& sc, const simulation:
   m[kSmoothPeakEnergy] = smoothMax(L, sharpness / limit);
   m[kPeakEnergy] = run.summary.peak_energy_J;
   // Sharpness relative to the deflection itself: within log(N)/sharpness of it, relatively.
-  const double top = deflection.empty() ? 0.0 : *std::max_element(deflection.begin(), deflection.end());
+  const double top =
+      deflection.empty() ? 0.0 : *std::max_element(deflection.begin(), deflection.end());
   m[kDeflection] = smoothMax(deflection, sharpness / std::max(top, 1e-9));
   // The settle band is relative (CONTRACT.md): to the deflection, or to |q_ref|. Measure the
   // error in the band's unit, so that a smaller deflection does not pass for a faster settle:
   // for an exponential return e^(−t/τ) the surrogate is τ²/4 whatever the deflection.
   double unit = 1.0;
-  if (sc.settle && sc.settle->relative_to == simulation::SettleRelativeTo::Deflection) unit = m[kDeflection];
-  else if (sc.settle && j >= 0 && std::abs(sc.q_ref[j]) > 0.0) unit = std::abs(sc.q_ref[j]);
+  if (sc.settle && sc.settle->relative_to == simulation::SettleRelativeTo::Deflection)
+    unit = m[kDeflection];
+  else if (sc.settle && j >= 0 && std::abs(sc.q_ref[j]) > 0.0)
+    unit = std::abs(sc.q_ref[j]);
   m[kSettleSurrogate] = settle / (unit * unit);
-  m[kPeakTorque] = smoothMax(torque, 100.0);       // per N·m
+  m[kPeakTorque] = smoothMax(torque, 100.0);  // per N·m
   return m;
 }
 
@@ -84,7 +88,9 @@ std::vector<Parameter> parametersOf(const TuningSpec& spec) {
   for (const auto& p : spec.parameters) {
     for (std::size_t i = 0; i < p.start.size(); ++i) {
       Parameter q;
-      q.name = p.per_joint ? fmt::format("{}[{}]", p.name, i < joints.size() ? joints[i] : std::to_string(i)) : p.name;
+      q.name = p.per_joint ? fmt::format("{}[{}]", p.name,
+                                         i < joints.size() ? joints[i] : std::to_string(i))
+                           : p.name;
       q.lower = p.lower;
       q.upper = p.upper;
       q.start = p.start[i];
@@ -103,17 +109,24 @@ std::vector<double> startOf(const TuningSpec& spec) {
 }
 
 simulation::Scenario withParameters(const simulation::Scenario& sc, const TuningSpec& spec,
-                                      const std::vector<double>& x) {
+                                    const std::vector<double>& x) {
   simulation::Scenario out = sc;
   auto& c = out.controller;
   std::size_t at = 0;
   for (const auto& p : spec.parameters) {
-    if (p.name == "alpha") c.law.alpha = x[at];
-    else if (p.name == "beta") c.law.beta = x[at];
-    else if (p.name == "eta") c.eta = x[at];
-    else if (p.name == "gain_rise_rate") c.gain_rise_rate = x[at];
-    else if (p.per_joint) c.law.kd_max = Eigen::Map<const Eigen::VectorXd>(x.data() + at, static_cast<Eigen::Index>(p.start.size()));
-    else c.law.kd_max = Eigen::VectorXd::Constant(c.law.kd_max.size(), x[at]);
+    if (p.name == "alpha")
+      c.law.alpha = x[at];
+    else if (p.name == "beta")
+      c.law.beta = x[at];
+    else if (p.name == "eta")
+      c.eta = x[at];
+    else if (p.name == "gain_rise_rate")
+      c.gain_rise_rate = x[at];
+    else if (p.per_joint)
+      c.law.kd_max = Eigen::Map<const Eigen::VectorXd>(x.data() + at,
+                                                       static_cast<Eigen::Index>(p.start.size()));
+    else
+      c.law.kd_max = Eigen::VectorXd::Constant(c.law.kd_max.size(), x[at]);
     at += p.start.size();
   }
   return out;
@@ -123,13 +136,15 @@ ScenarioTuningProblem::ScenarioTuningProblem(const TuningSpec& spec, std::vector
                                              std::vector<std::vector<double>> at_start)
     : spec_(spec), reachable_(std::move(reachable)), at_start_(std::move(at_start)) {}
 
-std::vector<double> ScenarioTuningProblem::evaluateCase(const std::vector<double>& x, std::size_t k) const {
+std::vector<double> ScenarioTuningProblem::evaluateCase(const std::vector<double>& x,
+                                                        std::size_t k) const {
   const simulation::Scenario sc = withParameters(spec_.training[k], spec_, x);
   // No power budget: the tuner needs the motion only (the re-verification integrates it).
   return measuresOf(sc, simulation::runScenario(sc, {}, false), spec_.smooth_max_sharpness);
 }
 
-double ScenarioTuningProblem::objective(const std::vector<double>&, const std::vector<std::vector<double>>& m) const {
+double ScenarioTuningProblem::objective(const std::vector<double>&,
+                                        const std::vector<std::vector<double>>& m) const {
   auto normalised = [&](std::size_t k, int measure) {
     const double base = std::abs(at_start_[k][measure]);
     return m[k][measure] / (base > 0.0 ? base : 1.0);
@@ -138,7 +153,8 @@ double ScenarioTuningProblem::objective(const std::vector<double>&, const std::v
   double J = 0.0;
   for (std::size_t k = 0; k < m.size(); ++k) {
     J += (w.settle * normalised(k, kSettleSurrogate) - w.compliance * normalised(k, kDeflection) +
-          w.peak_torque * normalised(k, kPeakTorque)) / static_cast<double>(m.size());
+          w.peak_torque * normalised(k, kPeakTorque)) /
+         static_cast<double>(m.size());
     // Where the limit is not a constraint (out of reach, or constraints.energy off), its excess
     // is a penalty: as small as the gains can make it.
     if (!spec_.energy_constraint || !reachable_[k]) {
@@ -155,13 +171,14 @@ std::vector<ConstraintSpec> ScenarioTuningProblem::constraintSpecs() const {
     const auto& sc = spec_.training[k];
     if (spec_.energy_constraint && reachable_[k])
       out.push_back({"energy:" + sc.name, sc.controller.law.energy_limit});
-    if (spec_.min_compliance_rad) out.push_back({"compliance:" + sc.name, -*spec_.min_compliance_rad});
+    if (spec_.min_compliance_rad)
+      out.push_back({"compliance:" + sc.name, -*spec_.min_compliance_rad});
   }
   return out;
 }
 
-std::vector<double> ScenarioTuningProblem::constraints(const std::vector<double>&,
-                                                       const std::vector<std::vector<double>>& m) const {
+std::vector<double> ScenarioTuningProblem::constraints(
+    const std::vector<double>&, const std::vector<std::vector<double>>& m) const {
   std::vector<double> out;
   for (std::size_t k = 0; k < spec_.training.size(); ++k) {
     if (spec_.energy_constraint && reachable_[k]) out.push_back(m[k][kSmoothPeakEnergy]);

@@ -5,17 +5,18 @@
 #include <algorithm>
 #include <chrono>
 
-#include "tuning/scenario_problem.h"
 #include "common/parallel.h"
+#include "tuning/scenario_problem.h"
 
 namespace ecpd::tuning {
 namespace {
 
 // Runs every scenario (in parallel, results in order): the motion only, no power budget.
-std::vector<simulation::RunResult> runAll(const std::vector<simulation::Scenario>& scenarios, unsigned threads) {
+std::vector<simulation::RunResult> runAll(const std::vector<simulation::Scenario>& scenarios,
+                                          unsigned threads) {
   std::vector<simulation::RunResult> out(scenarios.size());
   parallelFor(out.size(), threads,
-                            [&](std::size_t i) { out[i] = simulation::runScenario(scenarios[i], {}, false); });
+              [&](std::size_t i) { out[i] = simulation::runScenario(scenarios[i], {}, false); });
   return out;
 }
 
@@ -23,10 +24,12 @@ std::vector<simulation::RunResult> runAll(const std::vector<simulation::Scenario
 
 std::size_t progressSteps(const TuningSpec& spec) {
   // The start point, Ipopt's iterations (0 to max_iterations), the re-verification's scenarios.
-  return 1 + static_cast<std::size_t>(spec.max_iterations + 1) + spec.training.size() + spec.validation.size();
+  return 1 + static_cast<std::size_t>(spec.max_iterations + 1) + spec.training.size() +
+         spec.validation.size();
 }
 
-TuneOutcome runTuning(const TuningSpec& spec, unsigned threads, const std::function<void(const std::string&)>& step) {
+TuneOutcome runTuning(const TuningSpec& spec, unsigned threads,
+                      const std::function<void(const std::string&)>& step) {
   const auto wall_start = std::chrono::steady_clock::now();
   TuneOutcome out;
   std::vector<bool> reachable;
@@ -70,7 +73,10 @@ TuneOutcome runTuning(const TuningSpec& spec, unsigned threads, const std::funct
   options.acceptable_tolerance = 1e-2;  // the gradients' noise floor (see function_relative_error)
   options.acceptable_iterations = 4;
   options.constraint_tolerance = 1e-4 * spec.training.front().controller.law.energy_limit;
-  if (step) options.on_iteration = [&](int k, double f) { step(fmt::format("Ipopt iteration {} (objective {:.6g})", k, f)); };
+  if (step)
+    options.on_iteration = [&](int k, double f) {
+      step(fmt::format("Ipopt iteration {} (objective {:.6g})", k, f));
+    };
   out.result = tune(problem, out.parameters, out.constraints, options);
   out.simulations += out.result.case_evaluations;
   out.optimizer_succeeded = out.result.success;
@@ -80,9 +86,11 @@ TuneOutcome runTuning(const TuningSpec& spec, unsigned threads, const std::funct
   out.campaign.name = spec.name + " (tuned)";
   out.campaign.source = spec.source;
   for (const auto& sc : all) out.campaign.scenarios.push_back(withParameters(sc, spec, out.tuned));
-  out.verification = verification::runCampaign(
-      out.campaign, threads, [&](const std::string& name) { if (step) step("re-verified " + name); });
-  out.simulations += 2 * out.campaign.scenarios.size();  // each run and its integrator_agreement twin
+  out.verification = verification::runCampaign(out.campaign, threads, [&](const std::string& name) {
+    if (step) step("re-verified " + name);
+  });
+  out.simulations +=
+      2 * out.campaign.scenarios.size();  // each run and its integrator_agreement twin
   for (std::size_t k = 0; k < all.size(); ++k) {
     ScenarioComparison c;
     c.scenario = all[k].name;

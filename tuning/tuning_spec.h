@@ -32,7 +32,7 @@ struct TunedParameter {
 // Weights of the objective's terms, each normalised by its value at the start point (so a
 // weight of 1 means "as important as the start point's value of this term").
 struct ObjectiveWeights {
-  double settle = 1.0;       // ∫ (t − t_end) q_e² dt after the last push: the settle-time surrogate
+  double settle = 1.0;  // ∫ (t − t_end) q_e² dt after the last push: the settle-time surrogate
   double compliance = 0.0;   // −(deflection during the push): larger deflection is softer
   double peak_torque = 0.0;  // smooth maximum of |τ| over joints and time
   double excess = 10.0;      // energy excess over L_lim on scenarios the limit is out of reach for

@@ -1,8 +1,7 @@
 #include "verification/campaign.h"
 #include "common/parallel.h"
-#include "simulation/scenario_list.h"
 #include "common/yaml_reader.h"
-
+#include "simulation/scenario_list.h"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -22,12 +21,15 @@
 namespace ecpd::verification {
 namespace {
 
-
-PropertyResult integratorAgreement(const simulation::Scenario& sc, const simulation::RunResult& run, double tolerance) {
+PropertyResult integratorAgreement(const simulation::Scenario& sc, const simulation::RunResult& run,
+                                   double tolerance) {
   simulation::Scenario second = sc;
-  if (sc.method == integrators::Method::Rk4) second.method = integrators::Method::ArkodeErk;
-  else if (sc.controller.rate_hz > 0.0) second.method = integrators::Method::Rk4;
-  else second.method = integrators::Method::CvodeAdams;
+  if (sc.method == integrators::Method::Rk4)
+    second.method = integrators::Method::ArkodeErk;
+  else if (sc.controller.rate_hz > 0.0)
+    second.method = integrators::Method::Rk4;
+  else
+    second.method = integrators::Method::CvodeAdams;
   const simulation::RunResult other = simulation::runScenario(second);
   double worst = 0.0, at = 0.0;
   const std::size_t rows = std::min(run.trace.size(), other.trace.size());
@@ -40,9 +42,10 @@ PropertyResult integratorAgreement(const simulation::Scenario& sc, const simulat
   }
   PropertyResult p{"integrator_agreement", sc.name, false, worst, tolerance, ""};
   p.pass = other.summary.failure.empty() && rows == run.trace.size() && worst <= tolerance;
-  p.detail = fmt::format("{} against {}: largest joint difference {:.3g} rad at t = {:.3f} s{}",
-                         integrators::toString(second.method), integrators::toString(sc.method),
-                         worst, at, other.summary.failure.empty() ? "" : "; the second run failed: " + other.summary.failure);
+  p.detail = fmt::format(
+      "{} against {}: largest joint difference {:.3g} rad at t = {:.3f} s{}",
+      integrators::toString(second.method), integrators::toString(sc.method), worst, at,
+      other.summary.failure.empty() ? "" : "; the second run failed: " + other.summary.failure);
   return p;
 }
 
@@ -52,8 +55,10 @@ namespace {
 
 // `thresholds`: per property, the named thresholds it takes (only integrator_agreement's
 // tolerance_rad so far), each a finite number > 0.
-std::map<std::string, std::map<std::string, double>> parseThresholds(const YAML::Node& t, const Reader& r) {
-  static const std::map<std::string, std::set<std::string>> known{{"integrator_agreement", {"tolerance_rad"}}};
+std::map<std::string, std::map<std::string, double>> parseThresholds(const YAML::Node& t,
+                                                                     const Reader& r) {
+  static const std::map<std::string, std::set<std::string>> known{
+      {"integrator_agreement", {"tolerance_rad"}}};
   std::map<std::string, std::map<std::string, double>> out;
   r.onlyKeys(t, "thresholds", {"integrator_agreement"});
   for (const auto& prop : t) {
@@ -62,7 +67,8 @@ std::map<std::string, std::map<std::string, double>> parseThresholds(const YAML:
     r.onlyKeys(prop.second, field, known.at(id));
     for (const auto& kv : prop.second) {
       const double v = r.number(kv.second, field + "." + kv.first.Scalar());
-      if (!(v > 0.0)) r.fail(field + "." + kv.first.Scalar(), fmt::format("{}, expected a number > 0", v));
+      if (!(v > 0.0))
+        r.fail(field + "." + kv.first.Scalar(), fmt::format("{}, expected a number > 0", v));
       out[id][kv.first.Scalar()] = v;
     }
   }
@@ -70,13 +76,18 @@ std::map<std::string, std::map<std::string, double>> parseThresholds(const YAML:
 }
 
 // `claims`: the thesis's claims the report checks (findings.h has the entry's shape).
-std::vector<ClaimSpec> parseClaims(const YAML::Node& list, const Campaign& c, const std::string& path) {
-  if (!list.IsSequence()) throw InputError(fmt::format("{}: claims: expected a list of claims", path));
+std::vector<ClaimSpec> parseClaims(const YAML::Node& list, const Campaign& c,
+                                   const std::string& path) {
+  if (!list.IsSequence())
+    throw InputError(fmt::format("{}: claims: expected a list of claims", path));
   std::vector<ClaimSpec> out;
   for (std::size_t i = 0; i < list.size(); ++i) {
     const YAML::Node n = list[i];
     const std::string where = fmt::format("{}: claims[{}]", path, i);
-    if (!n.IsMap()) throw InputError(where + ": expected a mapping {claim, scenario, quantity, above|below|within, thesis, why}");
+    if (!n.IsMap())
+      throw InputError(
+          where +
+          ": expected a mapping {claim, scenario, quantity, above|below|within, thesis, why}");
     ClaimSpec k;
     int conditions = 0;
     const Reader r(path);
@@ -84,29 +95,43 @@ std::vector<ClaimSpec> parseClaims(const YAML::Node& list, const Campaign& c, co
     for (const auto& kv : n) {
       const std::string key = kv.first.Scalar();
       const std::string field = field_of + "." + key;
-      if (key == "claim") k.claim = r.text(kv.second, field);
-      else if (key == "scenario") k.scenario = r.text(kv.second, field);
-      else if (key == "quantity") k.quantity = r.text(kv.second, field);
-      else if (key == "why") k.why = r.text(kv.second, field);
-      else if (key == "thesis") k.thesis = r.number(kv.second, field);
-      else if (key == "above") k.op = key, k.lo = r.number(kv.second, field), ++conditions;
-      else if (key == "below") k.op = key, k.hi = r.number(kv.second, field), ++conditions;
+      if (key == "claim")
+        k.claim = r.text(kv.second, field);
+      else if (key == "scenario")
+        k.scenario = r.text(kv.second, field);
+      else if (key == "quantity")
+        k.quantity = r.text(kv.second, field);
+      else if (key == "why")
+        k.why = r.text(kv.second, field);
+      else if (key == "thesis")
+        k.thesis = r.number(kv.second, field);
+      else if (key == "above")
+        k.op = key, k.lo = r.number(kv.second, field), ++conditions;
+      else if (key == "below")
+        k.op = key, k.hi = r.number(kv.second, field), ++conditions;
       else if (key == "within") {
         if (!kv.second.IsSequence() || kv.second.size() != 2) r.fail(field, "expected [low, high]");
-        k.op = key, k.lo = r.number(kv.second[0], field + "[0]"), k.hi = r.number(kv.second[1], field + "[1]"), ++conditions;
+        k.op = key, k.lo = r.number(kv.second[0], field + "[0]"),
+        k.hi = r.number(kv.second[1], field + "[1]"), ++conditions;
         if (k.lo > k.hi) r.fail(field, "expected low <= high");
       } else {
-        r.fail(field, "unknown key (expected one of: claim, scenario, quantity, above, below, within, thesis, why)");
+        r.fail(field,
+               "unknown key (expected one of: claim, scenario, quantity, above, below, within, "
+               "thesis, why)");
       }
     }
     if (k.claim.empty()) throw InputError(where + ".claim: missing (the claim, in words)");
     if (conditions != 1) throw InputError(where + ": expected exactly one of above, below, within");
     const auto& q = claimQuantities();
     if (std::find(q.begin(), q.end(), k.quantity) == q.end())
-      throw InputError(fmt::format("{}.quantity: '{}' is not one of: {}", where, k.quantity, fmt::join(q, ", ")));
-    const bool known = std::any_of(c.scenarios.begin(), c.scenarios.end(),
-                                   [&](const simulation::Scenario& sc) { return sc.name == k.scenario; });
-    if (!known) throw InputError(fmt::format("{}.scenario: '{}' is not a scenario of this campaign", where, k.scenario));
+      throw InputError(fmt::format("{}.quantity: '{}' is not one of: {}", where, k.quantity,
+                                   fmt::join(q, ", ")));
+    const bool known =
+        std::any_of(c.scenarios.begin(), c.scenarios.end(),
+                    [&](const simulation::Scenario& sc) { return sc.name == k.scenario; });
+    if (!known)
+      throw InputError(
+          fmt::format("{}.scenario: '{}' is not a scenario of this campaign", where, k.scenario));
     out.push_back(k);
   }
   return out;
@@ -118,13 +143,15 @@ Campaign loadCampaign(const std::string& path, const std::vector<std::string>& o
   return parseCampaign(readInputFile(path, "campaign file", kMaxYamlBytes), path, overrides);
 }
 
-Campaign parseCampaign(const std::string& text, const std::string& path, const std::vector<std::string>& overrides) {
+Campaign parseCampaign(const std::string& text, const std::string& path,
+                       const std::vector<std::string>& overrides) {
   const YAML::Node root = loadYaml(text, path);
   const Reader r(path);
   r.onlyKeys(root, "", {"name", "scenarios", "thresholds", "claims"});
   Campaign c;
   c.source = path;
-  c.name = root["name"] ? r.text(root["name"], "name") : std::filesystem::path(path).stem().string();
+  c.name =
+      root["name"] ? r.text(root["name"], "name") : std::filesystem::path(path).stem().string();
   c.scenarios = simulation::scenarioList(root["scenarios"], path, "scenarios", overrides);
   if (const YAML::Node t = root["thresholds"]) c.thresholds = parseThresholds(t, r);
   if (const YAML::Node claims = root["claims"]) c.claims = parseClaims(claims, c, path);
@@ -159,7 +186,9 @@ ScenarioOutcome runOne(const simulation::Scenario& sc, double agreement) {
 }  // namespace
 
 const char* toString(Verdict verdict) { return verdict == Verdict::Pass ? "pass" : "fail"; }
-const char* toString(RequirementsVerdict verdict) { return verdict == RequirementsVerdict::Held ? "held" : "violated"; }
+const char* toString(RequirementsVerdict verdict) {
+  return verdict == RequirementsVerdict::Held ? "held" : "violated";
+}
 
 bool isRequirement(const std::string& id) {
   return id == "energy_bound" || id == "stability_condition" || id == "contact_energy";
@@ -178,11 +207,10 @@ CampaignOutcome runCampaign(const Campaign& campaign, unsigned threads,
   // run on a small pool; every outcome lands in its own slot, so the result does not depend on
   // the scheduling.
   std::vector<ScenarioOutcome> outcomes(campaign.scenarios.size());
-  parallelFor(outcomes.size(), threads,
-              [&](std::size_t i) {
-                outcomes[i] = runOne(campaign.scenarios[i], agreement);
-                if (finished) finished(campaign.scenarios[i].name);
-              });  // first failure rethrown
+  parallelFor(outcomes.size(), threads, [&](std::size_t i) {
+    outcomes[i] = runOne(campaign.scenarios[i], agreement);
+    if (finished) finished(campaign.scenarios[i].name);
+  });  // first failure rethrown
 
   CampaignOutcome out;
   for (auto& o : outcomes) {
@@ -190,7 +218,8 @@ CampaignOutcome runCampaign(const Campaign& campaign, unsigned threads,
     if (o.scenario.role != simulation::Role::Subject) continue;
     for (std::size_t i = 0; i < o.properties.size(); ++i) {
       if (!asExpected(o.properties[i], o.expected[i])) out.verdict = Verdict::Fail;
-      if (isRequirement(o.properties[i].id) && !o.properties[i].pass) out.requirements = RequirementsVerdict::Violated;
+      if (isRequirement(o.properties[i].id) && !o.properties[i].pass)
+        out.requirements = RequirementsVerdict::Violated;
     }
   }
   for (auto& o : outcomes) out.scenarios.push_back(std::move(o));

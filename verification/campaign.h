@@ -8,9 +8,9 @@
 #include <vector>
 
 #include "simulation/closed_loop.h"
+#include "simulation/scenario.h"
 #include "verification/findings.h"
 #include "verification/properties.h"
-#include "simulation/scenario.h"
 
 namespace ecpd::verification {
 
@@ -28,15 +28,16 @@ struct Campaign {
 // `overrides` (--set) apply to every scenario. Throws InputError naming the file and field.
 Campaign loadCampaign(const std::string& path, const std::vector<std::string>& overrides = {});
 // The same from the file's text; `path` names it and locates its scenario files.
-Campaign parseCampaign(const std::string& text, const std::string& path, const std::vector<std::string>& overrides = {});
+Campaign parseCampaign(const std::string& text, const std::string& path,
+                       const std::vector<std::string>& overrides = {});
 
 // The regression verdict: every property of every subject as its `expect` records.
 enum class Verdict { Pass, Fail };
 // The requirements verdict: energy_bound, stability_condition and contact_energy (where
 // computed) pass on every subject scenario, whatever `expect` says.
 enum class RequirementsVerdict { Held, Violated };
-const char* toString(Verdict verdict);               // "pass" | "fail"
-const char* toString(RequirementsVerdict verdict);   // "held" | "violated"
+const char* toString(Verdict verdict);              // "pass" | "fail"
+const char* toString(RequirementsVerdict verdict);  // "held" | "violated"
 
 // The property ids the requirements verdict is made of.
 bool isRequirement(const std::string& property_id);
@@ -49,7 +50,8 @@ struct ScenarioOutcome {
   simulation::Scenario scenario;
   simulation::RunResult run;
   std::vector<PropertyResult> properties;
-  std::vector<simulation::Expect> expected;  // per property (pass with no reason where `expect` is silent)
+  std::vector<simulation::Expect>
+      expected;  // per property (pass with no reason where `expect` is silent)
 };
 
 struct CampaignOutcome {

@@ -39,23 +39,28 @@ std::optional<Finding> algorithm1NegativeS(const ScenarioOutcome& o) {
     const double rise = (tr[k].kp - tr[k - 1].kp).maxCoeff();
     if (rise > largest_rise) largest_rise = rise, largest_rise_t = tr[k].t;
   }
-  Finding f{"algorithm1_negative_s", sc.name, "What Algorithm 1 does when s < 0", static_cast<double>(negative),
-            "ticks", ""};
+  Finding f{"algorithm1_negative_s",       sc.name, "What Algorithm 1 does when s < 0",
+            static_cast<double>(negative), "ticks", ""};
   if (negative == 0) {
-    f.text = fmt::format("s was never negative over {} ticks (η = {}).", tr.size(), sc.controller.eta);
+    f.text =
+        fmt::format("s was never negative over {} ticks (η = {}).", tr.size(), sc.controller.eta);
   } else {
     f.text = fmt::format(
-        "s < 0 on {} of {} ticks (the law lowered K_p while a > 0). Line 8 of Algorithm 1 (eq. 4.17, η = {}) "
-        "then moves K_p beyond K_pp, away from K_pc: the applied gains rose on {} of those ticks (b > 0 with "
-        "the applied gains), by up to {:.4g} N·m/rad in one tick (t = {:.3f} s), where the law asked them to fall.",
+        "s < 0 on {} of {} ticks (the law lowered K_p while a > 0). Line 8 of Algorithm 1 (eq. "
+        "4.17, η = {}) "
+        "then moves K_p beyond K_pp, away from K_pc: the applied gains rose on {} of those ticks "
+        "(b > 0 with "
+        "the applied gains), by up to {:.4g} N·m/rad in one tick (t = {:.3f} s), where the law "
+        "asked them to fall.",
         negative, tr.size(), sc.controller.eta, rose, largest_rise, largest_rise_t);
     if (first_rise_t >= 0.0) {
       double first_push = INFINITY;
       for (const auto& d : sc.disturbances) first_push = std::min(first_push, d.start);
       f.text += fmt::format(" The first such rise is at t = {:.3f} s, {}.", first_rise_t,
-                            std::isinf(first_push)      ? "in a run with no push"
-                            : first_rise_t < first_push ? fmt::format("before the first push begins ({:g} s)", first_push)
-                                                        : fmt::format("after the first push began ({:g} s)", first_push));
+                            std::isinf(first_push) ? "in a run with no push"
+                            : first_rise_t < first_push
+                                ? fmt::format("before the first push begins ({:g} s)", first_push)
+                                : fmt::format("after the first push began ({:g} s)", first_push));
     }
   }
   return f;
@@ -74,11 +79,17 @@ std::optional<Finding> lctrlDeparture(const ScenarioOutcome& o) {
       const double d = std::abs(row.L_ctrl - row.L);
       if (d > worst) worst = d, worst_t = row.t, L_at = row.L, Lctrl_at = row.L_ctrl;
     }
-  const char* feedback = sc.controller.energy_feedback == EnergyFeedback::Previous ? "previous" : "consistent";
-  Finding f{"lctrl_departure_after_reference_step", sc.name,
-            "How far L_ctrl (the energy the law sees) departs from L after a reference step", worst, "J", ""};
+  const char* feedback =
+      sc.controller.energy_feedback == EnergyFeedback::Previous ? "previous" : "consistent";
+  Finding f{"lctrl_departure_after_reference_step",
+            sc.name,
+            "How far L_ctrl (the energy the law sees) departs from L after a reference step",
+            worst,
+            "J",
+            ""};
   f.text = fmt::format(
-      "energy_feedback: {}. Within 0.5 s of each reference step, |L_ctrl − L| peaks at {:.4g} J at t = {:.3f} s "
+      "energy_feedback: {}. Within 0.5 s of each reference step, |L_ctrl − L| peaks at {:.4g} J at "
+      "t = {:.3f} s "
       "(L = {:.4g} J, L_ctrl = {:.4g} J; L_lim = {} J): {:.1f} % of L_lim.",
       feedback, worst, worst_t, L_at, Lctrl_at, sc.controller.law.energy_limit,
       100.0 * worst / sc.controller.law.energy_limit);
@@ -89,7 +100,8 @@ std::optional<Finding> lctrlDeparture(const ScenarioOutcome& o) {
 // cross L_lim while it does?
 std::optional<Finding> energyWhileGainsRecover(const ScenarioOutcome& o) {
   const simulation::Scenario& sc = o.scenario;
-  if (sc.controller.type != ControllerType::Adaptive || sc.disturbances.empty()) return std::nullopt;
+  if (sc.controller.type != ControllerType::Adaptive || sc.disturbances.empty())
+    return std::nullopt;
   const auto& tr = o.run.trace;
   const double end = sc.lastDisturbanceEnd(), limit = sc.controller.law.energy_limit;
   double peak = 0.0, peak_t = end, over = 0.0;
@@ -99,26 +111,37 @@ std::optional<Finding> energyWhileGainsRecover(const ScenarioOutcome& o) {
   for (std::size_t k = 0; k < tr.size(); ++k) {
     if (tr[k].t < end) continue;
     const bool above = tr[k].L > limit;
-    if (first) above_before = over_at_end = above;
-    else if (above && !above_before && !first_crossing) first_crossing = tr[k].t;
+    if (first)
+      above_before = over_at_end = above;
+    else if (above && !above_before && !first_crossing)
+      first_crossing = tr[k].t;
     if (!first && above) over += tr[k].t - tr[k - 1].t;
     if (tr[k].L > peak) peak = tr[k].L, peak_t = tr[k].t;
     above_before = above;
     first = false;
   }
-  Finding f{"energy_while_gains_recover", sc.name, "Does L cross L_lim while the gains recover after the push?",
-            peak, "J", ""};
+  Finding f{"energy_while_gains_recover",
+            sc.name,
+            "Does L cross L_lim while the gains recover after the push?",
+            peak,
+            "J",
+            ""};
   f.text = fmt::format(
-      "After the last push ends (t = {:.3f} s) L peaks at {:.4g} J at t = {:.3f} s against L_lim = {} J; {} "
+      "After the last push ends (t = {:.3f} s) L peaks at {:.4g} J at t = {:.3f} s against L_lim = "
+      "{} J; {} "
       "Time over the limit after the push: {:.3f} s (sampled at the ticks).",
       end, peak, peak_t, limit,
-      first_crossing ? fmt::format("it crosses the limit upward at t = {:.3f} s while the gains recover.", *first_crossing)
-                     : std::string(over_at_end ? "it is over the limit when the push ends." : "it does not cross the limit."),
+      first_crossing
+          ? fmt::format("it crosses the limit upward at t = {:.3f} s while the gains recover.",
+                        *first_crossing)
+          : std::string(over_at_end ? "it is over the limit when the push ends."
+                                    : "it does not cross the limit."),
       over);
   return f;
 }
 
-const ScenarioOutcome* findScenario(const std::vector<ScenarioOutcome>& all, const std::string& name) {
+const ScenarioOutcome* findScenario(const std::vector<ScenarioOutcome>& all,
+                                    const std::string& name) {
   for (const auto& o : all)
     if (o.scenario.name == name) return &o;
   return nullptr;
@@ -131,7 +154,8 @@ std::optional<double> quantity(const ScenarioOutcome& o, const std::string& q) {
   if (q == "time_over_limit_s") return s.time_over_limit_s;
   if (q == "settle_time_s") return s.settle_time_s;
   if (q == "peak_stop_energy_J") return s.peak_stop_energy_J;
-  if (q == "deflection_rad") {  // the settle joint's largest |q − q_ref|, else the largest of any joint
+  if (q ==
+      "deflection_rad") {  // the settle joint's largest |q − q_ref|, else the largest of any joint
     if (s.max_abs_error_rad.size() == 0) return std::nullopt;
     if (o.scenario.settle)
       for (std::size_t i = 0; i < o.run.joints.size(); ++i)
@@ -144,8 +168,9 @@ std::optional<double> quantity(const ScenarioOutcome& o, const std::string& q) {
 }  // namespace
 
 const std::vector<std::string>& claimQuantities() {
-  static const std::vector<std::string> names{"peak_energy_J", "peak_potential_J", "time_over_limit_s",
-                                              "settle_time_s", "deflection_rad", "peak_stop_energy_J"};
+  static const std::vector<std::string> names{"peak_energy_J",     "peak_potential_J",
+                                              "time_over_limit_s", "settle_time_s",
+                                              "deflection_rad",    "peak_stop_energy_J"};
   return names;
 }
 
@@ -162,10 +187,14 @@ std::vector<ClaimCheck> checkClaims(const std::vector<ClaimSpec>& claims,
   std::vector<ClaimCheck> out;
   for (const auto& c : claims) {
     ClaimCheck k{c.claim, c.scenario, c.quantity, "", c.thesis, std::nullopt, false, c.why};
-    if (c.op == "above") k.condition = fmt::format("> {}", c.lo);
-    else if (c.op == "below") k.condition = fmt::format("< {}", c.hi);
-    else k.condition = fmt::format("within [{}, {}]", c.lo, c.hi);
-    if (const ScenarioOutcome* o = findScenario(scenarios, c.scenario)) k.ecpd = quantity(*o, c.quantity);
+    if (c.op == "above")
+      k.condition = fmt::format("> {}", c.lo);
+    else if (c.op == "below")
+      k.condition = fmt::format("< {}", c.hi);
+    else
+      k.condition = fmt::format("within [{}, {}]", c.lo, c.hi);
+    if (const ScenarioOutcome* o = findScenario(scenarios, c.scenario))
+      k.ecpd = quantity(*o, c.quantity);
     if (k.ecpd) {
       const double v = *k.ecpd;
       k.holds = c.op == "above" ? v > c.lo : c.op == "below" ? v < c.hi : (v >= c.lo && v <= c.hi);

@@ -5,13 +5,13 @@
 #include <string>
 #include <vector>
 
-
 namespace ecpd::verification {
 
 // One computed observation on one scenario, e.g. how far L_ctrl departs from L after a
 // reference step. `value` is in `unit`; `text` is the sentence the report prints.
 struct Finding {
-  std::string id;        // algorithm1_negative_s | lctrl_departure_after_reference_step | energy_while_gains_recover
+  std::string
+      id;  // algorithm1_negative_s | lctrl_departure_after_reference_step | energy_while_gains_recover
   std::string scenario;
   std::string title;
   std::optional<double> value;
@@ -26,7 +26,7 @@ struct ClaimSpec {
   std::string claim;
   std::string scenario;
   std::string quantity;
-  std::string op;  // above | below | within
+  std::string op;             // above | below | within
   double lo = 0.0, hi = 0.0;  // above: lo; below: hi; within: [lo, hi]
   std::optional<double> thesis;
   std::string why;
@@ -38,8 +38,9 @@ struct ClaimSpec {
 struct ClaimCheck {
   std::string claim;
   std::string scenario;
-  std::string quantity;  // peak_energy_J | peak_potential_J | time_over_limit_s | settle_time_s | deflection_rad | peak_stop_energy_J
-  std::string condition; // e.g. "> 0.8", "< 0.8", "within [0.9, 1.1]"
+  std::string
+      quantity;  // peak_energy_J | peak_potential_J | time_over_limit_s | settle_time_s | deflection_rad | peak_stop_energy_J
+  std::string condition;         // e.g. "> 0.8", "< 0.8", "within [0.9, 1.1]"
   std::optional<double> thesis;  // the thesis's number, where it gives one
   std::optional<double> ecpd;    // null where the quantity does not exist (never settled)
   bool holds = false;

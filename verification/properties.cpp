@@ -13,15 +13,17 @@ namespace ecpd::verification {
 
 PropertyResult energyBound(const simulation::Scenario& sc, const simulation::RunResult& run) {
   const simulation::RunSummary& s = run.summary;
-  PropertyResult p{"energy_bound", sc.name, false, s.peak_energy_J, sc.controller.law.energy_limit, ""};
+  PropertyResult p{
+      "energy_bound", sc.name, false, s.peak_energy_J, sc.controller.law.energy_limit, ""};
   p.pass = s.time_over_limit_s == 0.0 && s.peak_energy_J <= sc.controller.law.energy_limit;
-  p.detail = fmt::format("peak L = T + U {:.4f} J (T {:.4f} J, U {:.4f} J) against L_lim {:g} J; "
-                         "{:.3f} s over the limit{}",
-                         s.peak_energy_J, s.peak_kinetic_J, s.peak_potential_J, sc.controller.law.energy_limit,
-                         s.time_over_limit_s,
-                         s.first_limit_crossing_s ? fmt::format(", first crossing at t = {:.4f} s",
-                                                                *s.first_limit_crossing_s)
-                                                  : std::string());
+  p.detail = fmt::format(
+      "peak L = T + U {:.4f} J (T {:.4f} J, U {:.4f} J) against L_lim {:g} J; "
+      "{:.3f} s over the limit{}",
+      s.peak_energy_J, s.peak_kinetic_J, s.peak_potential_J, sc.controller.law.energy_limit,
+      s.time_over_limit_s,
+      s.first_limit_crossing_s
+          ? fmt::format(", first crossing at t = {:.4f} s", *s.first_limit_crossing_s)
+          : std::string());
   return p;
 }
 
@@ -39,16 +41,19 @@ namespace {
 
 // Which a (eq. 4.14) the trace holds: the controller's own, whose q̇_e depends on the rule.
 std::string dampingTermUsed(const controller::ControllerConfig& c) {
-  if (c.type == controller::ControllerType::Pd) return "the PD baseline's gains are fixed (b = 0; a is not computed)";
+  if (c.type == controller::ControllerType::Pd)
+    return "the PD baseline's gains are fixed (b = 0; a is not computed)";
   if (c.stability == controller::Stability::Ros)
-    return "a = q̇_eᵀK_d q̇_e as the robot code computes it, q̇_e the finite difference of q_e over the tick "
+    return "a = q̇_eᵀK_d q̇_e as the robot code computes it, q̇_e the finite difference of q_e over "
+           "the tick "
            "(Appendix B.2)";
   return "a = q̇ᵀK_d q̇ of eq. 4.14 (q̇_e = q̇ between reference steps), as the controller computed it";
 }
 
 }  // namespace
 
-PropertyResult stabilityCondition(const simulation::Scenario& sc, const simulation::RunResult& run) {
+PropertyResult stabilityCondition(const simulation::Scenario& sc,
+                                  const simulation::RunResult& run) {
   PropertyResult p{"stability_condition", sc.name, false, 0.0, 0.0, ""};
   const double dt = sc.controller.rate_hz > 0.0 ? 1.0 / sc.controller.rate_hz : 0.0;
   const bool robot_code = sc.controller.type == controller::ControllerType::Adaptive &&
@@ -81,21 +86,25 @@ PropertyResult stabilityCondition(const simulation::Scenario& sc, const simulati
   }
   p.value = static_cast<double>(violated);
   p.pass = violated == 0;
-  p.detail = dt == 0.0
-                 ? "continuous-time law: no sampled gain change to check"
-                 : fmt::format("{} of {} ticks with b > a ({:.2f} %); largest b − a {:.4g} W at t = {:.3f} s; "
-                               "V rose over the next tick in {} of them; {}{}",
-                               violated, ticks, ticks ? 100.0 * violated / ticks : 0.0, worst, worst_t, rose,
-                               dampingTermUsed(sc.controller),
-                               robot_code ? fmt::format(" (against eq. 4.14's q̇ᵀK_d q̇ instead: {} ticks)", violated_eq414)
-                                          : std::string());
+  p.detail =
+      dt == 0.0
+          ? "continuous-time law: no sampled gain change to check"
+          : fmt::format(
+                "{} of {} ticks with b > a ({:.2f} %); largest b − a {:.4g} W at t = {:.3f} s; "
+                "V rose over the next tick in {} of them; {}{}",
+                violated, ticks, ticks ? 100.0 * violated / ticks : 0.0, worst, worst_t, rose,
+                dampingTermUsed(sc.controller),
+                robot_code
+                    ? fmt::format(" (against eq. 4.14's q̇ᵀK_d q̇ instead: {} ticks)", violated_eq414)
+                    : std::string());
   return p;
 }
 
 PropertyResult lyapunovIdentity(const simulation::Scenario& sc, const simulation::RunResult& run) {
   PropertyResult p{"lyapunov_identity", sc.name, true, 0.0, 1.0, ""};
   if (!run.budgeted) {
-    const bool simbody = sc.method == integrators::Method::SimbodyRkm || sc.method == integrators::Method::SimbodyCpodes;
+    const bool simbody = sc.method == integrators::Method::SimbodyRkm ||
+                         sc.method == integrators::Method::SimbodyCpodes;
     p.detail = simbody ? "not evaluated: " + integrators::toString(sc.method) +
                              " integrates Simbody's (q, u) only, so no power budget was integrated"
                        : std::string("not evaluated: the run integrated no power budget");
@@ -131,11 +140,12 @@ PropertyResult lyapunovIdentity(const simulation::Scenario& sc, const simulation
   std::string terms;
   for (int b = 0; b < simulation::kBudgetTerms; ++b)
     terms += fmt::format("{}{} {:.4g} J", b ? ", " : "", simulation::budgetTermName(b), totals[b]);
-  p.detail = fmt::format("over {} ticks the largest |ΔV − Σ budget| is {:.3g} times its tolerance "
-                         "(1e4·rtol of the tick's Σ|terms| + 100·atol; {:.3g} J at t = {:.3f} s). "
-                         "Totals over the run: {}; gain changes ½q_eᵀΔK_p q_e {:.4g} J; reference steps "
-                         "inside ticks {:.4g} J",
-                         checked, p.value, worst_abs, worst_t, terms, gain_jumps, reference_jumps);
+  p.detail = fmt::format(
+      "over {} ticks the largest |ΔV − Σ budget| is {:.3g} times its tolerance "
+      "(1e4·rtol of the tick's Σ|terms| + 100·atol; {:.3g} J at t = {:.3f} s). "
+      "Totals over the run: {}; gain changes ½q_eᵀΔK_p q_e {:.4g} J; reference steps "
+      "inside ticks {:.4g} J",
+      checked, p.value, worst_abs, worst_t, terms, gain_jumps, reference_jumps);
   return p;
 }
 
@@ -150,8 +160,9 @@ PropertyResult gainPositivity(const simulation::Scenario& sc, const simulation::
     kd_min = std::min(kd_min, row.kd.minCoeff());
   }
   p.pass = p.value > 0.0 && kd_min >= 0.0;
-  p.detail = fmt::format("smallest K_p {:.4g} N·m/rad (t = {:.3f} s), smallest K_d {:.4g} N·m·s/rad",
-                         p.value, t_kp, kd_min);
+  p.detail =
+      fmt::format("smallest K_p {:.4g} N·m/rad (t = {:.3f} s), smallest K_d {:.4g} N·m·s/rad",
+                  p.value, t_kp, kd_min);
   return p;
 }
 
@@ -164,14 +175,17 @@ PropertyResult convergence(const simulation::Scenario& sc, const simulation::Run
   p.limit = sc.duration - sc.lastDisturbanceEnd();
   p.pass = run.summary.settle_time_s.has_value();
   p.value = p.pass ? *run.summary.settle_time_s : p.limit;
-  p.detail = p.pass ? fmt::format("{} back inside its band {:.4g} s after the last disturbance ended",
-                                  sc.settle->joint, p.value)
-                    : fmt::format("{} still outside its band at the end ({:.3g} s after the last disturbance)",
-                                  sc.settle->joint, p.limit);
+  p.detail = p.pass
+                 ? fmt::format("{} back inside its band {:.4g} s after the last disturbance ended",
+                               sc.settle->joint, p.value)
+                 : fmt::format(
+                       "{} still outside its band at the end ({:.3g} s after the last disturbance)",
+                       sc.settle->joint, p.limit);
   return p;
 }
 
-ContactEnergySample contactEnergyAt(const simulation::ContactPoint& contact, const model::RobotModel& plant,
+ContactEnergySample contactEnergyAt(const simulation::ContactPoint& contact,
+                                    const model::RobotModel& plant,
                                     const simulation::TraceView& row) {
   ContactEnergySample e;
   e.t = row.t;
@@ -197,7 +211,8 @@ std::vector<std::vector<ContactEnergySample>> contactEnergySeries(const simulati
   }
   for (std::size_t c = 0; c < sc.contacts.size(); ++c) {
     out[c].reserve(run.trace.size());
-    for (const auto& row : run.trace) out[c].push_back(contactEnergyAt(sc.contacts[c], *plant, row));
+    for (const auto& row : run.trace)
+      out[c].push_back(contactEnergyAt(sc.contacts[c], *plant, row));
   }
   return out;
 }
@@ -219,25 +234,28 @@ PropertyResult contactEnergy(const simulation::Scenario& sc, const simulation::R
   p.pass = p.value <= p.limit;
   const simulation::ContactPoint& at = sc.contacts[worst_contact];
   const auto permissible = [&](double m_R) { return at.region.permissibleSpeed(at.contact, m_R); };
-  p.detail = worst.ratio == 0.0
-                 ? fmt::format("{} contact point(s); none moved", sc.contacts.size())
-                 : fmt::format("largest ½ μ v² / L_max {:.4g} at contact {} ({} [{:g}, {:g}, {:g}] m, {} {}) at "
-                               "t = {:.3f} s: |v| {:.4g} m/s, m_R {:.4g} kg, m_H {:g} kg, μ {:.4g} kg, ½ μ v² "
-                               "{:.4g} J against L_max = F²/(2k) {:.4g} J; permissible speed there {:.4g} m/s",
-                               worst.ratio, worst_contact, at.link, at.point.x(), at.point.y(), at.point.z(),
-                               at.region.name, model::toString(at.contact), worst.t, worst.speed_m_s,
-                               worst.robot_mass_kg, at.region.effective_mass_kg, worst.reduced_mass_kg,
-                               worst.energy_J, at.energy_limit_J, permissible(worst.robot_mass_kg));
+  p.detail =
+      worst.ratio == 0.0
+          ? fmt::format("{} contact point(s); none moved", sc.contacts.size())
+          : fmt::format(
+                "largest ½ μ v² / L_max {:.4g} at contact {} ({} [{:g}, {:g}, {:g}] m, {} {}) at "
+                "t = {:.3f} s: |v| {:.4g} m/s, m_R {:.4g} kg, m_H {:g} kg, μ {:.4g} kg, ½ μ v² "
+                "{:.4g} J against L_max = F²/(2k) {:.4g} J; permissible speed there {:.4g} m/s",
+                worst.ratio, worst_contact, at.link, at.point.x(), at.point.y(), at.point.z(),
+                at.region.name, model::toString(at.contact), worst.t, worst.speed_m_s,
+                worst.robot_mass_kg, at.region.effective_mass_kg, worst.reduced_mass_kg,
+                worst.energy_J, at.energy_limit_J, permissible(worst.robot_mass_kg));
   return p;
 }
 
 StructuralChecks structuralChecks(const simulation::Scenario& sc, const simulation::RunResult& run,
                                   const model::RobotModel& robot, int stride, int random_configs,
                                   const CoriolisMatrixFn& coriolis_matrix) {
-  const CoriolisMatrixFn C_of = coriolis_matrix ? coriolis_matrix
-                                                : [&robot](const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
-                                                    return robot.coriolisMatrix(q, qd);
-                                                  };
+  const CoriolisMatrixFn C_of =
+      coriolis_matrix ? coriolis_matrix
+                      : [&robot](const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
+                          return robot.coriolisMatrix(q, qd);
+                        };
   std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> states;
   for (std::size_t k = 0; k < run.trace.size(); k += static_cast<std::size_t>(std::max(stride, 1)))
     states.emplace_back(run.trace[k].q, run.trace[k].qd);
@@ -262,14 +280,31 @@ StructuralChecks structuralChecks(const simulation::Scenario& sc, const simulati
     cor = std::max(cor, coriolisResidual(C, qd, robot.coriolis(q, qd)));
     eig = std::min(eig, smallestEigenvalue(robot.massMatrix(q)));
   }
-  const std::string where = fmt::format("{} states on the trajectory and {} random ones inside the joint limits",
-                                        on_trajectory, random_configs);
+  const std::string where =
+      fmt::format("{} states on the trajectory and {} random ones inside the joint limits",
+                  on_trajectory, random_configs);
   StructuralChecks out;
-  out.skew_symmetry = {"skew_symmetry", sc.name, skew <= 1e-9, skew, 1e-9,
-                       fmt::format("largest ‖N + Nᵀ‖/(‖Ṁ‖ + 2‖C‖), N = Ṁ − 2C: {:.3g} over {}", skew, where)};
-  out.coriolis_consistency = {"coriolis_consistency", sc.name, cor <= 1e-9, cor, 1e-9,
-                              fmt::format("largest ‖C q̇ − c‖/max(‖C q̇‖, ‖c‖) against Simbody's inverse dynamics: {:.3g} over {}", cor, where)};
-  out.mass_matrix_pd = {"mass_matrix_pd", sc.name, eig > 0.0, eig, 0.0,
+  out.skew_symmetry = {
+      "skew_symmetry",
+      sc.name,
+      skew <= 1e-9,
+      skew,
+      1e-9,
+      fmt::format("largest ‖N + Nᵀ‖/(‖Ṁ‖ + 2‖C‖), N = Ṁ − 2C: {:.3g} over {}", skew, where)};
+  out.coriolis_consistency = {
+      "coriolis_consistency",
+      sc.name,
+      cor <= 1e-9,
+      cor,
+      1e-9,
+      fmt::format(
+          "largest ‖C q̇ − c‖/max(‖C q̇‖, ‖c‖) against Simbody's inverse dynamics: {:.3g} over {}",
+          cor, where)};
+  out.mass_matrix_pd = {"mass_matrix_pd",
+                        sc.name,
+                        eig > 0.0,
+                        eig,
+                        0.0,
                         fmt::format("smallest eigenvalue of M {:.4g} kg·m² over {}", eig, where)};
   return out;
 }

@@ -13,11 +13,11 @@
 namespace ecpd::verification {
 
 struct PropertyResult {
-  std::string id;        // energy_bound, stability_condition, ...
+  std::string id;  // energy_bound, stability_condition, ...
   std::string scenario;
   bool pass = false;
-  double value = 0.0;    // the measured quantity (units in `detail`)
-  double limit = 0.0;    // what it is held to
+  double value = 0.0;  // the measured quantity (units in `detail`)
+  double limit = 0.0;  // what it is held to
   std::string detail;
 };
 
@@ -65,12 +65,13 @@ PropertyResult convergence(const simulation::Scenario& sc, const simulation::Run
 struct ContactEnergySample {  // one tick of one contact
   double t = 0, speed_m_s = 0, robot_mass_kg = 0, reduced_mass_kg = 0, energy_J = 0, ratio = 0;
 };
-ContactEnergySample contactEnergyAt(const simulation::ContactPoint& contact, const model::RobotModel& plant,
+ContactEnergySample contactEnergyAt(const simulation::ContactPoint& contact,
+                                    const model::RobotModel& plant,
                                     const simulation::TraceView& row);
 // Every tick of every contact: series[c][k] for contact c at trace row k (empty without contacts).
-std::vector<std::vector<ContactEnergySample>> contactEnergySeries(const simulation::Scenario& sc,
-                                                                  const simulation::RunResult& run,
-                                                                  const model::RobotModel* plant = nullptr);
+std::vector<std::vector<ContactEnergySample>> contactEnergySeries(
+    const simulation::Scenario& sc, const simulation::RunResult& run,
+    const model::RobotModel* plant = nullptr);
 PropertyResult contactEnergy(const simulation::Scenario& sc, const simulation::RunResult& run,
                              const model::RobotModel* plant = nullptr);
 
@@ -80,9 +81,9 @@ PropertyResult contactEnergy(const simulation::Scenario& sc, const simulation::R
 using CoriolisMatrixFn =
     std::function<Eigen::MatrixXd(const Eigen::VectorXd& q, const Eigen::VectorXd& qd)>;
 struct StructuralChecks {
-  PropertyResult skew_symmetry;         // value = largest ‖N + Nᵀ‖/(‖Ṁ‖ + 2‖C‖), limit 1e-9
+  PropertyResult skew_symmetry;  // value = largest ‖N + Nᵀ‖/(‖Ṁ‖ + 2‖C‖), limit 1e-9
   PropertyResult coriolis_consistency;  // value = largest ‖Cq̇ − c‖/max(‖Cq̇‖, ‖c‖), limit 1e-9
-  PropertyResult mass_matrix_pd;        // value = smallest eigenvalue of M (kg·m²), limit 0
+  PropertyResult mass_matrix_pd;  // value = smallest eigenvalue of M (kg·m²), limit 0
 };
 StructuralChecks structuralChecks(const simulation::Scenario& sc, const simulation::RunResult& run,
                                   const model::RobotModel& robot, int stride = 20,

@@ -35,11 +35,20 @@ bool refusedOrAccepted(Parse parse) {
 const std::vector<Target>& targets() {
   static const std::vector<Target> all{
       {"scenario",
-       [](const std::string& text) { return refusedOrAccepted([&] { simulation::parseScenario(text, besideTheBundledScenarios()); }); }},
+       [](const std::string& text) {
+         return refusedOrAccepted(
+             [&] { simulation::parseScenario(text, besideTheBundledScenarios()); });
+       }},
       {"campaign",
-       [](const std::string& text) { return refusedOrAccepted([&] { verification::parseCampaign(text, besideTheBundledScenarios()); }); }},
+       [](const std::string& text) {
+         return refusedOrAccepted(
+             [&] { verification::parseCampaign(text, besideTheBundledScenarios()); });
+       }},
       {"tuning",
-       [](const std::string& text) { return refusedOrAccepted([&] { tuning::parseTuningSpec(text, besideTheBundledScenarios()); }); }},
+       [](const std::string& text) {
+         return refusedOrAccepted(
+             [&] { tuning::parseTuningSpec(text, besideTheBundledScenarios()); });
+       }},
       {"urdf",
        [](const std::string& text) {
          return refusedOrAccepted([&] {
@@ -47,7 +56,10 @@ const std::vector<Target>& targets() {
            model::parseUrdfChain(text, "fuzz.urdf", options);
          });
        }},
-      {"csv", [](const std::string& text) { return refusedOrAccepted([&] { reports::parseNumericCsv(text, "fuzz.csv"); }); }},
+      {"csv",
+       [](const std::string& text) {
+         return refusedOrAccepted([&] { reports::parseNumericCsv(text, "fuzz.csv"); });
+       }},
       {"verification_json",
        [](const std::string& text) {
          nlohmann::json j;

@@ -25,7 +25,8 @@ int main(int argc, char** argv) {
     const auto scenario = ecpd::simulation::loadScenario(argv[1]);
     const auto run = ecpd::simulation::runScenario(scenario);
     // As summary.json writes it (nlohmann's shortest round-trip form), to compare as text.
-    std::printf("\npeak_energy_J %s\nfailure '%s'\n", nlohmann::json(run.summary.peak_energy_J).dump().c_str(),
+    std::printf("\npeak_energy_J %s\nfailure '%s'\n",
+                nlohmann::json(run.summary.peak_energy_J).dump().c_str(),
                 run.summary.failure.c_str());
     return run.summary.failure.empty() ? 0 : 3;
   } catch (const ecpd::InputError& e) {
