@@ -2,7 +2,7 @@
 # α = 10, β = 0.6, 1 kHz) over every push a person might make in the range the thesis tried and
 # beyond: 5–50 N at any of the links 3–7, tangent to the shoulder joint the thesis pushed
 # (arm_right_2_joint), within 5 cm of each link's origin, starting at 1–4 s and lasting 0.1–2 s,
-# from the thesis's start pose. 48 runs and 16 search evaluations take about 20 min on 2 busy cores.
+# from the thesis's start pose. 48 runs and 16 search evaluations take about 30 s on 2 cores.
 # `ecpd falsify scenarios/falsify-thesis.yaml` (what it finds: docs/thesis-comparison.md).
 name: falsify-thesis
 base: sim-adaptive-30N.yaml
