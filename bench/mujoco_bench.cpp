@@ -333,22 +333,6 @@ class MjDynamics : public model::Dynamics {
 // The closed loop on MuJoCo
 // ------------------------------------------------------------------------------------------
 
-// The scenario's controller with the URDF's limits (as simulation/closed_loop.cpp configures it).
-controller::ControllerConfig controllerConfig(const simulation::Scenario& sc,
-                                              const model::Chain& chain) {
-  controller::ControllerConfig c = sc.controller;
-  const int n = chain.dof();
-  c.effort_limit.resize(n);
-  c.lower.resize(n);
-  c.upper.resize(n);
-  for (int i = 0; i < n; ++i) {
-    c.effort_limit[i] = chain.joints[i].limits.effort;
-    c.lower[i] = chain.joints[i].limits.lower;
-    c.upper[i] = chain.joints[i].limits.upper;
-    c.wraps.push_back(chain.joints[i].type == model::JointType::Continuous);
-  }
-  return c;
-}
 
 struct Push {
   const simulation::ForceDisturbance* spec = nullptr;
@@ -436,7 +420,7 @@ MjRun runOnMujoco(const simulation::Scenario& sc, const model::Chain& chain, MjA
     d->qvel[arm.dadr[i]] = sc.qd0[i];
   }
   const MjDynamics dynamics(arm);
-  controller::Controller controller(controllerConfig(sc, chain), dynamics);
+  controller::Controller controller(simulation::controllerConfig(sc, chain), dynamics);
   controller.reset(sc.q0, sc.referenceAt(0.0));
 
   PassiveContext context;

@@ -21,22 +21,6 @@ namespace {
 // enough for error control; v_s = 0.01 rad/s.
 constexpr double kCoulombSmoothing = 0.01;
 
-// The scenario's controller with the limits of the URDF it runs on.
-controller::ControllerConfig controllerConfig(const Scenario& sc, const model::Chain& chain) {
-  controller::ControllerConfig c = sc.controller;
-  const int n = chain.dof();
-  c.effort_limit.resize(n);
-  c.lower.resize(n);
-  c.upper.resize(n);
-  for (int i = 0; i < n; ++i) {
-    c.effort_limit[i] = chain.joints[i].limits.effort;
-    c.lower[i] = chain.joints[i].limits.lower;
-    c.upper[i] = chain.joints[i].limits.upper;
-    c.wraps.push_back(chain.joints[i].type == model::JointType::Continuous);
-  }
-  return c;
-}
-
 // The closed loop as an ODE in y = (q, q̇).
 class ClosedLoopOde : public integrators::OdeSystem {
  public:
@@ -360,6 +344,21 @@ void summarize(const Scenario& sc, const model::Chain& chain, RunResult& run, bo
 }
 
 }  // namespace
+
+controller::ControllerConfig controllerConfig(const Scenario& sc, const model::Chain& chain) {
+  controller::ControllerConfig c = sc.controller;
+  const int n = chain.dof();
+  c.effort_limit.resize(n);
+  c.lower.resize(n);
+  c.upper.resize(n);
+  for (int i = 0; i < n; ++i) {
+    c.effort_limit[i] = chain.joints[i].limits.effort;
+    c.lower[i] = chain.joints[i].limits.lower;
+    c.upper[i] = chain.joints[i].limits.upper;
+    c.wraps.push_back(chain.joints[i].type == model::JointType::Continuous);
+  }
+  return c;
+}
 
 const char* budgetTermName(int term) {
   static const char* names[kBudgetTerms] = {"damping",  "gravity_model", "sampling", "saturation",

@@ -77,6 +77,10 @@ struct StopModel {
   double damping = 20.0;      // N·m·s/rad: about critical for the lightest distal link
 };
 
+// The scenario's controller with the limits of the URDF it runs on (effort, position, which
+// joints wrap): what runScenario gives the controller.
+controller::ControllerConfig controllerConfig(const Scenario& sc, const model::Chain& chain);
+
 // Runs the scenario; throws InputError for inputs the model rejects. An integrator failure
 // does not throw: the result holds what was computed and summary.failure says why.
 // `power_budget`: integrate the power budget's quadratures (lyapunov_identity's evidence); off,
