@@ -3,6 +3,8 @@
 // is asserted. Run: build/bench/model_bench [--benchmark_repetitions=5]
 #include <benchmark/benchmark.h>
 
+#include "bench/random_states.h"
+
 #include <random>
 
 #include "common/paths.h"
@@ -16,19 +18,10 @@ using ecpd::model::RobotModel;
 
 struct Fixture {
   Fixture() : robot(ecpd::model::loadUrdfChain(ecpd::bundledFile(ecpd::kBundledUrdf), {})) {
-    std::mt19937 rng(1);
-    for (int s = 0; s < kStates; ++s) {
-      Eigen::VectorXd q(7), qd(7), tau(7);
-      for (int i = 0; i < 7; ++i) {
-        const auto& lim = robot.chain().joints[i].limits;
-        q[i] = std::uniform_real_distribution<double>(lim.lower, lim.upper)(rng);
-        qd[i] = std::uniform_real_distribution<double>(-1.5, 1.5)(rng);
-        tau[i] = std::uniform_real_distribution<double>(-5, 5)(rng);
-      }
-      qs.push_back(q);
-      qds.push_back(qd);
-      taus.push_back(tau);
-    }
+    ecpd::bench::RandomStates states = ecpd::bench::randomStates(robot.chain(), kStates);
+    qs = std::move(states.qs);
+    qds = std::move(states.qds);
+    taus = std::move(states.taus);
   }
   static constexpr int kStates = 64;
   RobotModel robot;

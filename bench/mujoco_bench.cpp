@@ -15,6 +15,8 @@
 // checked at start-up (the program stops if MuJoCo's arm is not ecpd's).
 // Run: build/bench/mujoco_bench [--benchmark_filter=...]
 #include <benchmark/benchmark.h>
+
+#include "bench/random_states.h"
 #include <fmt/format.h>
 #include <mujoco/mujoco.h>
 #include <tinyxml.h>
@@ -497,19 +499,10 @@ struct ArmFixture {
       : chain(model::loadUrdfChain(bundledFile(kBundledUrdf), {})),
         robot(chain),
         arm(loadArm(bundledFile(kBundledUrdf), chain)) {
-    std::mt19937 rng(1);  // bench/model_bench.cpp's states
-    for (int s = 0; s < kStates; ++s) {
-      Eigen::VectorXd q(7), qd(7), tau(7);
-      for (int i = 0; i < 7; ++i) {
-        const auto& lim = robot.chain().joints[i].limits;
-        q[i] = std::uniform_real_distribution<double>(lim.lower, lim.upper)(rng);
-        qd[i] = std::uniform_real_distribution<double>(-1.5, 1.5)(rng);
-        tau[i] = std::uniform_real_distribution<double>(-5, 5)(rng);
-      }
-      qs.push_back(q);
-      qds.push_back(qd);
-      taus.push_back(tau);
-    }
+    ecpd::bench::RandomStates states = ecpd::bench::randomStates(robot.chain(), kStates);
+    qs = std::move(states.qs);
+    qds = std::move(states.qds);
+    taus = std::move(states.taus);
     check();
   }
 
