@@ -53,8 +53,7 @@ bool isErrorControlled(Method method) { return method != Method::Rk4; }
 
 std::unique_ptr<Integrator> makeOdeIntegrator(Method method, OdeSystem& system,
                                               const Tolerances& tolerances, double fixed_step) {
-  if (system.size() <= 0) throw std::invalid_argument(toString(method) + ": empty system");
-  switch (method) {
+  switch (method) {  // each integrator's constructor refuses an empty system
     case Method::CvodeBdf:
     case Method::CvodeAdams:
       checkTolerances(method, tolerances);

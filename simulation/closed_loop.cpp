@@ -58,14 +58,7 @@ class ClosedLoopOde : public integrators::OdeSystem {
   void derivative(double t, const double* y, double* ydot) override {
     q_ = Eigen::Map<const Eigen::VectorXd>(y, n_);
     qd_ = Eigen::Map<const Eigen::VectorXd>(y + n_, n_);
-    if (controller_.sampled()) {
-      tau_ = tau_held_;
-    } else {
-      law_ = controller_.evaluate(q_, qd_, q_ref_held_);  // reused by the budget
-      tau_ = law_.tau;
-    }
-    addPassiveTorques(q_, qd_, tau_);
-    pointForcesInto(t, forces_);
+    appliedForces(t, q_, qd_, tau_, forces_, &law_);  // the law's update is reused by the budget
     plant_.forwardDynamics(q_, qd_, tau_, forces_, qdd_);
     std::copy(y + n_, y + 2 * n_, ydot);
     std::copy(qdd_.data(), qdd_.data() + n_, ydot + n_);
@@ -135,8 +128,8 @@ class ClosedLoopOde : public integrators::OdeSystem {
       tau = u.tau;
       if (law) *law = std::move(u);
     }
-    tau += passiveTorques(q, qd);
-    forces = pointForces(t);
+    addPassiveTorques(q, qd, tau);
+    pointForcesInto(t, forces);  // reuses the vector's storage
   }
 
   // g = L − L_lim with the gains held over the tick (sampled) or the law's (continuous).
@@ -161,13 +154,7 @@ class ClosedLoopOde : public integrators::OdeSystem {
     return plant_.kineticEnergy(q, qd) + 0.5 * qe.dot(kp_held_.cwiseProduct(qe));
   }
 
-  // Friction (URDF <dynamics>, when enabled) and the joint-limit stops.
-  Eigen::VectorXd passiveTorques(const Eigen::Ref<const Eigen::VectorXd>& q,
-                                 const Eigen::Ref<const Eigen::VectorXd>& qd) const {
-    Eigen::VectorXd tau = Eigen::VectorXd::Zero(n_);
-    addPassiveTorques(q, qd, tau);
-    return tau;
-  }
+  // Friction (URDF <dynamics>, when enabled) and the joint-limit stops, added to tau.
   void addPassiveTorques(const Eigen::Ref<const Eigen::VectorXd>& q,
                          const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::VectorXd& tau) const {
     for (int i = 0; i < n_; ++i) tau[i] += frictionTorque(i, qd[i]) + stopTorque(i, q[i], qd[i]);
@@ -311,10 +298,7 @@ void summarize(const Scenario& sc, const model::Chain& chain, RunResult& run, bo
     const int j = chain.jointIndex(sc.settle->joint);
     // The settle joint's error, the short way round for a continuous joint (as the controller's).
     const auto jointError = [&](const auto& row) {
-      const double e = row.q[j] - row.q_ref[j];
-      return sc.wraps.size() > static_cast<std::size_t>(j) && sc.wraps[j]
-                 ? std::remainder(e, 2.0 * M_PI)
-                 : e;
+      return controller::wrappedError(row.q, row.q_ref, sc.wraps)[j];
     };
     const double from = sc.lastDisturbanceEnd();
     const double onset = sc.disturbances.empty() ? 0.0 : sc.disturbances.front().start;
