@@ -121,18 +121,19 @@ int runModel(const ModelArgs& args) {
     model::setArmature(chain, a.size() == 1 ? Eigen::VectorXd::Constant(chain.dof(), a[0]) : a,
                        "--armature");
   }
-  const auto robot = std::make_unique<model::RobotModel>(std::move(chain));
-  const int n = robot->dof();
+  const model::RobotModel model(std::move(chain));
+  model::RobotWorkspace robot(model);
+  const int n = robot.dof();
   const Eigen::VectorXd q =
       args.q.empty() ? Eigen::VectorXd::Zero(n) : apps::parseCsvVector(args.q, "--q");
   const Eigen::VectorXd qd =
       args.qd.empty() ? Eigen::VectorXd::Zero(n) : apps::parseCsvVector(args.qd, "--qd");
-  robot->checkJointVector(q, "--q");
-  robot->checkJointVector(qd, "--qd");
+  model.checkJointVector(q, "--q");
+  model.checkJointVector(qd, "--qd");
   if (!args.contact.empty()) {
     const auto [link, point] = parseContactPoint(args.contact);
-    robot->pointOnBody(link, point);  // an unknown link is refused here, by name
-    Eigen::Vector3d direction = robot->pointJacobian(q, link, point) * qd;
+    model.pointOnBody(link, point);  // an unknown link is refused here, by name
+    Eigen::Vector3d direction = robot.pointJacobian(q, link, point) * qd;
     if (!args.direction.empty()) {
       const Eigen::VectorXd d = apps::parseCsvVector(args.direction, "--direction");
       if (d.size() != 3)
@@ -146,18 +147,18 @@ int runModel(const ModelArgs& args) {
     const model::BodyModel table = model::loadBodyModel(
         args.body_model.empty() ? model::bundledBodyModelPath() : args.body_model);
     if (args.json)
-      std::cout << reports::contactReportJson(*robot, q, link, point, direction, table).dump(2)
+      std::cout << reports::contactReportJson(robot, q, link, point, direction, table).dump(2)
                 << "\n";
     else
-      std::cout << reports::contactReportText(*robot, q, link, point, direction, table);
+      std::cout << reports::contactReportText(robot, q, link, point, direction, table);
     return 0;
   }
   if (!args.direction.empty() || !args.body_model.empty())
     throw InputError("--direction and --body-model go with --contact");
   if (args.json)
-    std::cout << reports::modelReportJson(*robot, q, qd).dump(2) << "\n";
+    std::cout << reports::modelReportJson(robot, q, qd).dump(2) << "\n";
   else
-    std::cout << reports::modelReportText(*robot, q, qd);
+    std::cout << reports::modelReportText(robot, q, qd);
   return 0;
 }
 

@@ -142,7 +142,8 @@ void registerConvergence() {
 
 // One sampled controller tick on TALOS: energies, gains, enforcement, torque.
 void BM_ControllerTick(benchmark::State& st) {
-  const model::RobotModel robot(model::loadUrdfChain(bundledFile(kBundledUrdf), {}));
+  const model::RobotModel model(model::loadUrdfChain(bundledFile(kBundledUrdf), {}));
+  model::RobotWorkspace robot(model);
   controller::ControllerConfig c;
   c.law.kp0 = Eigen::VectorXd::Constant(7, 10);
   c.law.kd0 = Eigen::VectorXd::Constant(7, 6);

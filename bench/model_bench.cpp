@@ -15,16 +15,18 @@
 namespace {
 
 using ecpd::model::RobotModel;
+using ecpd::model::RobotWorkspace;
 
 struct Fixture {
-  Fixture() : robot(ecpd::model::loadUrdfChain(ecpd::bundledFile(ecpd::kBundledUrdf), {})) {
-    ecpd::bench::RandomStates states = ecpd::bench::randomStates(robot.chain(), kStates);
+  Fixture() : model(ecpd::model::loadUrdfChain(ecpd::bundledFile(ecpd::kBundledUrdf), {})) {
+    ecpd::bench::RandomStates states = ecpd::bench::randomStates(model.chain(), kStates);
     qs = std::move(states.qs);
     qds = std::move(states.qds);
     taus = std::move(states.taus);
   }
   static constexpr int kStates = 64;
-  RobotModel robot;
+  RobotModel model;
+  RobotWorkspace robot{model};
   std::vector<Eigen::VectorXd> qs, qds, taus;
 };
 
@@ -47,12 +49,13 @@ BENCHMARK(BM_ForwardDynamics);
 // the composite-rigid-body M instead of Simbody's articulated-body M⁻¹.
 void BM_ForwardDynamicsWithArmature(benchmark::State& st) {
   auto& f = fixture();
-  static const RobotModel robot = [] {
+  static const RobotModel model = [] {
     ecpd::model::Chain chain =
         ecpd::model::loadUrdfChain(ecpd::bundledFile(ecpd::kBundledUrdf), {});
     for (auto& j : chain.joints) j.armature = 0.1;
     return RobotModel(std::move(chain));
   }();
+  RobotWorkspace robot(model);
   int i = 0;
   for (auto _ : st) {
     benchmark::DoNotOptimize(robot.forwardDynamics(f.qs[i], f.qds[i], f.taus[i]));
@@ -114,7 +117,7 @@ BENCHMARK(BM_KineticEnergy);
 // What bounds forward dynamics: Simbody's stages one at a time, on the model's own system.
 void BM_Simbody_RealizeToStage(benchmark::State& st) {
   auto& f = fixture();
-  auto& impl = f.robot.impl();
+  auto& impl = f.robot.simbody();
   const auto stage = SimTK::Stage(static_cast<int>(st.range(0)));
   st.SetLabel(stage.getName());
   int i = 0;
@@ -135,15 +138,15 @@ BENCHMARK(BM_Simbody_RealizeToStage)
 // articulated-body operator (what calcAcceleration requires).
 void BM_ForwardDynamics_ViaRealizeDynamics(benchmark::State& st) {
   auto& f = fixture();
-  auto& impl = f.robot.impl();
+  auto& impl = f.robot.simbody();
   SimTK::Vector tau(7), udot;
-  SimTK::Vector_<SimTK::SpatialVec> A_GB;
+  SimTK::Vector_<SimTK::SpatialVec> A_GB, body_forces;
   int i = 0;
   for (auto _ : st) {
     impl.setPositionAndVelocity(f.qs[i], f.qds[i], SimTK::Stage::Dynamics);
     for (int k = 0; k < 7; ++k) tau[k] = f.taus[i][k];
-    impl.gravityForces(impl.state, impl.body_forces);
-    impl.matter.calcAccelerationIgnoringConstraints(impl.state, tau, impl.body_forces, udot, A_GB);
+    impl.gravityForces(impl.state, body_forces);
+    impl.matter.calcAccelerationIgnoringConstraints(impl.state, tau, body_forces, udot, A_GB);
     benchmark::DoNotOptimize(udot);
     i = (i + 1) % Fixture::kStates;
   }
@@ -154,10 +157,10 @@ BENCHMARK(BM_ForwardDynamics_ViaRealizeDynamics);
 // screws and spatial inertias), then Simbody's for comparison.
 void BM_PositionKinematicsOnly(benchmark::State& st) {
   auto& f = fixture();
-  auto& impl = f.robot.impl();
+  ecpd::model::TreeWorkspace ws(f.model.dof());
   int i = 0;
   for (auto _ : st) {
-    impl.tree.kinematics(f.qs[i].data(), impl.tree_ws);
+    f.model.tree().kinematics(f.qs[i].data(), ws);
     i = (i + 1) % Fixture::kStates;
   }
 }
@@ -165,7 +168,7 @@ BENCHMARK(BM_PositionKinematicsOnly);
 
 void BM_Simbody_PositionKinematicsOnly(benchmark::State& st) {
   auto& f = fixture();
-  auto& impl = f.robot.impl();
+  auto& impl = f.robot.simbody();
   int i = 0;
   for (auto _ : st) {
     for (int k = 0; k < 7; ++k) impl.state.updQ()[k] = f.qs[i][k];

@@ -16,13 +16,13 @@
 // Run: build/bench/mujoco_bench [--benchmark_filter=...]
 #include <benchmark/benchmark.h>
 
-#include "bench/random_states.h"
 #include <fmt/format.h>
 #include <mujoco/mujoco.h>
 #include <tinyxml.h>
 #include <unistd.h>
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
+#include "bench/random_states.h"
 
 #include <algorithm>
 #include <chrono>
@@ -256,7 +256,7 @@ class MjDynamics : public model::Dynamics {
       : arm_(arm), m_(arm.m.get()), d_(mj_makeData(m_)), n_(static_cast<int>(arm.qadr.size())) {}
   int dof() const override { return n_; }
 
-  Eigen::MatrixXd massMatrix(const Eigen::VectorXd& q) const override {
+  Eigen::MatrixXd massMatrix(const Eigen::VectorXd& q) override {
     position(q);
     mj_crb(m_, d_.get());
     std::vector<mjtNum> full(m_->nv * m_->nv);
@@ -266,16 +266,16 @@ class MjDynamics : public model::Dynamics {
       for (int j = 0; j < n_; ++j) M(i, j) = full[arm_.dadr[i] * m_->nv + arm_.dadr[j]];
     return M;
   }
-  Eigen::VectorXd gravity(const Eigen::VectorXd& q) const override {
+  Eigen::VectorXd gravity(const Eigen::VectorXd& q) override {
     position(q);
     return bias();
   }
-  double kineticEnergy(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const override {
+  double kineticEnergy(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) override {
     position(q);
     return energy(qd);
   }
   void gravityAndKineticEnergy(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                               Eigen::VectorXd& G, double& T) const override {
+                               Eigen::VectorXd& G, double& T) override {
     position(q);
     T = energy(qd);
     G = bias();
@@ -334,7 +334,6 @@ class MjDynamics : public model::Dynamics {
 // ------------------------------------------------------------------------------------------
 // The closed loop on MuJoCo
 // ------------------------------------------------------------------------------------------
-
 
 struct Push {
   const simulation::ForceDisturbance* spec = nullptr;
@@ -421,7 +420,7 @@ MjRun runOnMujoco(const simulation::Scenario& sc, const model::Chain& chain, MjA
     d->qpos[arm.qadr[i]] = sc.q0[i];
     d->qvel[arm.dadr[i]] = sc.qd0[i];
   }
-  const MjDynamics dynamics(arm);
+  MjDynamics dynamics(arm);
   controller::Controller controller(simulation::controllerConfig(sc, chain), dynamics);
   controller.reset(sc.q0, sc.referenceAt(0.0));
 
@@ -497,7 +496,8 @@ MjRun runOnMujoco(const simulation::Scenario& sc, const model::Chain& chain, MjA
 struct ArmFixture {
   ArmFixture()
       : chain(model::loadUrdfChain(bundledFile(kBundledUrdf), {})),
-        robot(chain),
+        model(chain),
+        robot(model),
         arm(loadArm(bundledFile(kBundledUrdf), chain)) {
     ecpd::bench::RandomStates states = ecpd::bench::randomStates(robot.chain(), kStates);
     qs = std::move(states.qs);
@@ -508,7 +508,7 @@ struct ArmFixture {
 
   // MuJoCo's arm against ecpd's at every state: M (mj_fullM), G, T, and q̈ from mj_forward.
   void check() {
-    const MjDynamics mj(arm);
+    MjDynamics mj(arm);
     MjDataPtr d(mj_makeData(arm.m.get()));
     for (int s = 0; s < kStates; ++s) {
       const Eigen::MatrixXd M = robot.massMatrix(qs[s]);
@@ -546,7 +546,8 @@ struct ArmFixture {
 
   static constexpr int kStates = 64;
   model::Chain chain;
-  model::RobotModel robot;
+  model::RobotModel model;
+  model::RobotWorkspace robot;
   MjArm arm;
   std::vector<Eigen::VectorXd> qs, qds, taus;
   double err_M = 0, err_G = 0, err_T = 0, err_qdd = 0;
@@ -588,7 +589,7 @@ struct ScenarioFixture {
   ScenarioFixture(const std::string& file, std::vector<std::string> overrides_)
       : overrides(std::move(overrides_)),
         sc(simulation::loadScenario(bundledFile(file), overrides)),
-        chain(simulation::modelChain(sc)),
+        chain(simulation::controllerModel(sc)->chain()),
         arm(loadArm(sc.urdf, chain)) {}
 
   // The scenario with more --set overrides (the fixture's own first).

@@ -8,7 +8,7 @@
 
 namespace ecpd::controller {
 
-Controller::Controller(ControllerConfig config, const model::Dynamics& dynamics)
+Controller::Controller(ControllerConfig config, model::Dynamics& dynamics)
     : config_(std::move(config)), dynamics_(dynamics) {
   const int n = dynamics_.dof();
   const auto need = [n](const Eigen::VectorXd& v, const char* what) {
@@ -99,7 +99,7 @@ void Controller::finish(ControlUpdate& u, const Eigen::VectorXd& qd,
 }
 
 ControlUpdate Controller::start(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                                const Eigen::VectorXd& q_ref, Eigen::VectorXd& G) const {
+                                const Eigen::VectorXd& q_ref, Eigen::VectorXd& G) {
   ControlUpdate u;
   u.q_ref = clampReference(q_ref);
   u.qe = positionError(q, q_ref);
@@ -149,7 +149,7 @@ ControlUpdate Controller::tick(const Eigen::VectorXd& q, const Eigen::VectorXd& 
 }
 
 ControlUpdate Controller::evaluate(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                                   const Eigen::VectorXd& q_ref) const {
+                                   const Eigen::VectorXd& q_ref) {
   Eigen::VectorXd G;
   ControlUpdate u = start(q, qd, q_ref, G);
   if (config_.type == ControllerType::Pd) return u;

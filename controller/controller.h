@@ -60,7 +60,7 @@ struct ControlUpdate {
 class Controller {
  public:
   // Throws InputError on inconsistent vector sizes.
-  Controller(ControllerConfig config, const model::Dynamics& dynamics);
+  Controller(ControllerConfig config, model::Dynamics& dynamics);
 
   const ControllerConfig& config() const { return config_; }
   bool sampled() const { return config_.rate_hz > 0.0; }
@@ -73,7 +73,7 @@ class Controller {
                      const Eigen::VectorXd& q_ref);
   // The continuous-time law at one instant: stateless (no enforcement, consistent energy).
   ControlUpdate evaluate(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                         const Eigen::VectorXd& q_ref) const;
+                         const Eigen::VectorXd& q_ref);
 
   // The position error with the reference clamped (continuous joints wrapped to [−π, π)).
   Eigen::VectorXd positionError(const Eigen::VectorXd& q, const Eigen::VectorXd& q_ref) const;
@@ -82,12 +82,12 @@ class Controller {
  private:
   // The reference, the error, T and G; for the PD baseline the whole update.
   ControlUpdate start(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                      const Eigen::VectorXd& q_ref, Eigen::VectorXd& G) const;
+                      const Eigen::VectorXd& q_ref, Eigen::VectorXd& G);
   double consistentEnergy(double T, const Eigen::VectorXd& qe) const;
   void finish(ControlUpdate& u, const Eigen::VectorXd& qd, const Eigen::VectorXd& G) const;
 
   ControllerConfig config_;
-  const model::Dynamics& dynamics_;
+  model::Dynamics& dynamics_;
   Eigen::VectorXd kp_previous_;
   Eigen::VectorXd qe_previous_;
 };

@@ -143,10 +143,8 @@ FalsifySpec parseFalsifySpec(const std::string& yaml_text, const std::string& so
       root["name"] ? r.text(root["name"], "name") : std::filesystem::path(source).stem().string();
   readBase(r, root["base"], spec);
   const simulation::Scenario& base = spec.base_scenario;
-  model::ChainOptions options;
-  options.base = base.base;
-  options.tip = base.tip;
-  const model::Chain chain = model::loadUrdfChain(base.urdf, options);
+  const std::shared_ptr<const model::RobotModel> robot = simulation::controllerModel(base);
+  const model::Chain& chain = robot->chain();
   spec.joint_names = chain.jointNames();
   const int n = chain.dof();
 

@@ -12,9 +12,12 @@ namespace {
 
 class SimbodyIntegrator : public Integrator {
  public:
-  SimbodyIntegrator(Method method, const model::RobotModel& plant, OdeSystem& events,
-                    const Tolerances& tol)
-      : Integrator(method, events.size()), impl_(plant.impl()), events_(events), n_(plant.dof()) {
+  SimbodyIntegrator(Method method, model::RobotWorkspace& plant, model::AppliedForces forces,
+                    OdeSystem& events, const Tolerances& tol)
+      : Integrator(method, events.size()),
+        impl_(plant.simbody()),
+        events_(events),
+        n_(plant.dof()) {
     if (method == Method::SimbodyRkm)
       integ_ = std::make_unique<SimTK::RungeKuttaMersonIntegrator>(impl_.system);
     else
@@ -25,11 +28,12 @@ class SimbodyIntegrator : public Integrator {
       throw std::invalid_argument(
           fmt::format("{}: the system has {} states; Simbody's integrators carry only (q, u), {}",
                       toString(method), events.size(), 2 * n_));
+    impl_.applied_forces = std::move(forces);
     integ_->setAccuracy(tol.rtol);
     integ_->setReturnEveryInternalStep(true);  // to watch the event functions step by step
   }
 
-  ~SimbodyIntegrator() override = default;
+  ~SimbodyIntegrator() override { impl_.applied_forces = nullptr; }
 
  private:
   // Simbody's integrators have no notion of a jump: every restart initialises them afresh.
@@ -102,7 +106,7 @@ class SimbodyIntegrator : public Integrator {
 
   void accumulate() { total_ = doStatistics(); }
 
-  model::RobotModel::Impl& impl_;
+  model::RobotWorkspace::Simbody& impl_;
   OdeSystem& events_;
   int n_;
   std::unique_ptr<SimTK::Integrator> integ_;
@@ -114,16 +118,17 @@ class SimbodyIntegrator : public Integrator {
 
 }  // namespace
 
-std::unique_ptr<Integrator> makeSimbodyIntegrator(Method method, const model::RobotModel& plant,
-                                                  OdeSystem& events, const Tolerances& tolerances) {
+std::unique_ptr<Integrator> makeSimbodyIntegrator(Method method, model::RobotWorkspace& plant,
+                                                  model::AppliedForces forces, OdeSystem& events,
+                                                  const Tolerances& tolerances) {
   // Simbody's MultibodySystem has no armature: its integrators would drop it silently.
-  if (plant.hasArmature())
+  if (plant.model().hasArmature())
     throw InputError(
         fmt::format("integrator.method: {} integrates Simbody's own system, which carries no "
                     "armature; with model.armature or model.srdf use cvode-bdf, cvode-adams, "
                     "arkode-erk or rk4",
                     toString(method)));
-  return std::make_unique<SimbodyIntegrator>(method, plant, events, tolerances);
+  return std::make_unique<SimbodyIntegrator>(method, plant, std::move(forces), events, tolerances);
 }
 
 }  // namespace ecpd::integrators

@@ -1,8 +1,8 @@
 #pragma once
 // Simbody's own integrators (RungeKuttaMerson, CPodes) behind the Integrator interface. They
-// integrate the model's Simbody system itself, realized to Acceleration, with the plant's
-// forces supplied through RobotModel::Impl::applied_forces; the OdeSystem is used only for
-// its event functions, located between internal steps by linear interpolation.
+// integrate the plant workspace's Simbody system itself, realized to Acceleration, with the
+// plant's forces given explicitly; the OdeSystem is used only for its event functions, located
+// between internal steps by linear interpolation.
 #include <memory>
 
 #include "integrators/integrator.h"
@@ -10,10 +10,12 @@
 
 namespace ecpd::integrators {
 
-// method is SimbodyRkm or SimbodyCpodes. The plant's applied_forces must be set by the
-// caller for as long as the integrator is used. Tolerances: Simbody has one relative
-// accuracy; rtol is used for it (atol has no Simbody counterpart).
-std::unique_ptr<Integrator> makeSimbodyIntegrator(Method method, const model::RobotModel& plant,
-                                                  OdeSystem& events, const Tolerances& tolerances);
+// method is SimbodyRkm or SimbodyCpodes. `forces` are the plant's forces beyond gravity; the
+// integrator installs them in the workspace's Simbody system and removes them when destroyed,
+// so the workspace must outlive it and serve no other integrator meanwhile. Tolerances:
+// Simbody has one relative accuracy; rtol is used for it (atol has no Simbody counterpart).
+std::unique_ptr<Integrator> makeSimbodyIntegrator(Method method, model::RobotWorkspace& plant,
+                                                  model::AppliedForces forces, OdeSystem& events,
+                                                  const Tolerances& tolerances);
 
 }  // namespace ecpd::integrators

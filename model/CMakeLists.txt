@@ -3,6 +3,7 @@ add_library(ecpd_model
   urdf_chain.cpp
   spatial.cpp
   kinematic_tree.cpp
+  model_cache.cpp
   robot_model.cpp
   armature.cpp
   body_regions.cpp)

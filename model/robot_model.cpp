@@ -33,11 +33,11 @@ SimTK::MassProperties toSimTK(const MassProperties& mp) {
   return SimTK::MassProperties(mp.mass, toVec3(mp.com), inertia);
 }
 
-// Gravity and RobotModel::Impl::applied_forces as a Simbody force element, for Simbody's own
-// integrators (which realize the whole system).
+// Gravity and RobotWorkspace::Simbody::applied_forces as a Simbody force element, for
+// Simbody's own integrators (which realize the whole system).
 class AppliedForceElement : public SimTK::Force::Custom::Implementation {
  public:
-  explicit AppliedForceElement(const RobotModel::Impl& impl) : impl_(impl) {}
+  explicit AppliedForceElement(const RobotWorkspace::Simbody& impl) : impl_(impl) {}
   void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& body_forces,
                  SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector& mobility_forces) const override {
     SimTK::Vector_<SimTK::SpatialVec> gravity;
@@ -65,7 +65,7 @@ class AppliedForceElement : public SimTK::Force::Custom::Implementation {
   bool dependsOnlyOnPositions() const override { return false; }
 
  private:
-  const RobotModel::Impl& impl_;
+  const RobotWorkspace::Simbody& impl_;
 };
 
 }  // namespace
@@ -82,13 +82,8 @@ Eigen::VectorXd toEigen(const SimTK::Vector& v) {
   return out;
 }
 
-RobotModel::Impl::Impl(const Chain& chain_)
-    : chain(chain_),
-      tree(chain_),
-      tree_ws(chain_.dof()),
-      matter(system),
-      forces(system),
-      gravity(toVec3(chain_.gravity)) {
+RobotWorkspace::Simbody::Simbody(const Chain& chain_)
+    : chain(chain_), matter(system), forces(system), gravity(toVec3(chain_.gravity)) {
   for (const ChainJoint& joint : chain.joints) {
     const int k = static_cast<int>(bodies.size());
     const ChainBody& body = chain.bodies[k];
@@ -111,17 +106,13 @@ RobotModel::Impl::Impl(const Chain& chain_)
     mass_.push_back(body.mass.mass);
     mass_times_com_.push_back(body.mass.mass * toVec3(body.mass.com));
   }
-  armature.resize(static_cast<int>(chain.joints.size()));
-  for (std::size_t k = 0; k < chain.joints.size(); ++k)
-    armature[static_cast<int>(k)] = chain.joints[k].armature;
-  has_armature = (armature.array() != 0.0).any();
   SimTK::Force::Custom(forces, new AppliedForceElement(*this));
   system.setUseUniformBackground(true);
   state = system.realizeTopology();
   system.realize(state, SimTK::Stage::Instance);
 }
 
-SimTK::MobilizedBodyIndex RobotModel::Impl::bodyIndexOf(int chain_body) const {
+SimTK::MobilizedBodyIndex RobotWorkspace::Simbody::bodyIndexOf(int chain_body) const {
   return chain_body < 0 ? SimTK::GroundIndex : bodies[chain_body].getMobilizedBodyIndex();
 }
 
@@ -139,20 +130,21 @@ void assignIfChanged(const Eigen::VectorXd& v, const SimTK::Vector& current,
 }
 }  // namespace
 
-void RobotModel::Impl::setPosition(const Eigen::VectorXd& q, SimTK::Stage stage) {
+void RobotWorkspace::Simbody::setPosition(const Eigen::VectorXd& q, SimTK::Stage stage) {
   assignIfChanged(q, state.getQ(), &SimTK::State::updQ, state);
   system.realize(state, stage);
 }
 
-void RobotModel::Impl::setPositionAndVelocity(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                                              SimTK::Stage stage) {
+void RobotWorkspace::Simbody::setPositionAndVelocity(const Eigen::VectorXd& q,
+                                                     const Eigen::VectorXd& qd,
+                                                     SimTK::Stage stage) {
   assignIfChanged(q, state.getQ(), &SimTK::State::updQ, state);
   assignIfChanged(qd, state.getU(), &SimTK::State::updU, state);
   system.realize(state, stage);
 }
 
-void RobotModel::Impl::gravityForces(const SimTK::State& s,
-                                     SimTK::Vector_<SimTK::SpatialVec>& forces_G) const {
+void RobotWorkspace::Simbody::gravityForces(const SimTK::State& s,
+                                            SimTK::Vector_<SimTK::SpatialVec>& forces_G) const {
   if (forces_G.size() != matter.getNumBodies()) forces_G.resize(matter.getNumBodies());
   forces_G[0] = SimTK::SpatialVec(SimTK::Vec3(0), SimTK::Vec3(0));
   for (std::size_t k = 0; k < bodies.size(); ++k) {
@@ -163,38 +155,44 @@ void RobotModel::Impl::gravityForces(const SimTK::State& s,
   }
 }
 
-void RobotModel::Impl::externalSpatialForces(const Eigen::VectorXd& q,
-                                             const std::vector<PointForce>& forces,
-                                             std::vector<Motion>& per_body) {
-  per_body.assign(bodies.size(), Motion::Zero());
-  for (const PointForce& f : forces) {
-    if (f.body < 0) continue;  // on the fixed base
-    const Eigen::Vector3d p = tree.pointInWorld(q.data(), f.body, f.point_in_body, tree_ws);
-    Motion F;
-    F << p.cross(f.force_world), f.force_world;  // moment about the world origin; force
-    per_body[f.body] += F;
-  }
+namespace {
+bool anyArmature(const Chain& chain) {
+  for (const ChainJoint& j : chain.joints)
+    if (j.armature != 0.0) return true;
+  return false;
 }
 
-RobotModel::RobotModel(Chain chain) : chain_(std::move(chain)) {
-  for (const ChainJoint& j : chain_.joints)
+// Simbody's messages run over several lines ("SimTK Exception thrown at FILE:LINE:", the
+// reason, a request to file a bug): the reason.
+std::string simbodyReason(const std::exception& e) {
+  std::string why = e.what();
+  if (why.rfind("SimTK Exception thrown at", 0) == 0) {
+    const auto from = why.find('\n');
+    why = from == std::string::npos ? why : why.substr(from + 1);
+    why = why.substr(0, why.find('\n'));
+    why.erase(0, why.find_first_not_of(' '));
+  }
+  return why;
+}
+
+Chain checkedArmature(Chain chain) {
+  for (const ChainJoint& j : chain.joints)
     if (!(std::isfinite(j.armature) && j.armature >= 0.0))
       throw InputError(
           fmt::format("{}: joint '{}': armature {} kg·m², expected a finite number ≥ 0",
-                      chain_.source, j.name, j.armature));
+                      chain.source, j.name, j.armature));
+  return chain;
+}
+}  // namespace
+
+RobotModel::RobotModel(Chain chain)
+    : chain_(checkedArmature(std::move(chain))), tree_(chain_), has_armature_(anyArmature(chain_)) {
+  RobotWorkspace ws(*this);
   try {
-    impl_ = std::make_unique<Impl>(chain_);
+    ws.simbody();
   } catch (const std::exception& e) {
-    // Simbody's messages run over several lines ("SimTK Exception thrown at FILE:LINE:", the
-    // reason, a request to file a bug): keep the reason.
-    std::string why = e.what();
-    if (why.rfind("SimTK Exception thrown at", 0) == 0) {
-      const auto from = why.find('\n');
-      why = from == std::string::npos ? why : why.substr(from + 1);
-      why = why.substr(0, why.find('\n'));
-      why.erase(0, why.find_first_not_of(' '));
-    }
-    throw InputError(fmt::format("{}: Simbody cannot build the chain: {}", chain_.source, why));
+    throw InputError(
+        fmt::format("{}: Simbody cannot build the chain: {}", chain_.source, simbodyReason(e)));
   }
   // A massless or inertia-free end of the chain leaves M singular: refuse it now, naming
   // the joint, rather than fail later inside an integrator. Checked at the middle of the
@@ -205,7 +203,7 @@ RobotModel::RobotModel(Chain chain) : chain_(std::move(chain)) {
     q[i] =
         std::isfinite(lim.lower) && std::isfinite(lim.upper) ? 0.5 * (lim.lower + lim.upper) : 0.0;
   }
-  const Eigen::MatrixXd M = massMatrix(q);
+  const Eigen::MatrixXd M = ws.massMatrix(q);
   for (int i = 0; i < dof(); ++i)
     if (!(M(i, i) > 1e-12 * M.diagonal().maxCoeff()))
       throw InputError(fmt::format(
@@ -218,8 +216,6 @@ RobotModel::RobotModel(Chain chain) : chain_(std::move(chain)) {
                     "of the joint ranges",
                     chain_.source));
 }
-
-RobotModel::~RobotModel() = default;
 
 void RobotModel::checkJointVector(const Eigen::VectorXd& v, const char* what) const {
   if (v.size() != dof()) {
@@ -244,117 +240,8 @@ void RobotModel::checkState(const Eigen::VectorXd& v, const char* what) const {
                                                         : "-inf"));
 }
 
-Eigen::MatrixXd RobotModel::massMatrix(const Eigen::VectorXd& q) const {
-  checkState(q, "q");
-  impl_->setPosition(q);
-  SimTK::Matrix M;
-  impl_->matter.calcM(impl_->state, M);
-  Eigen::MatrixXd out(dof(), dof());
-  for (int r = 0; r < dof(); ++r)
-    for (int c = 0; c < dof(); ++c) out(r, c) = M(r, c);
-  if (impl_->has_armature) out.diagonal() += impl_->armature;
-  return out;
-}
-
-const Eigen::VectorXd& RobotModel::armature() const { return impl_->armature; }
-
-bool RobotModel::hasArmature() const { return impl_->has_armature; }
-
 double RobotModel::armatureEnergy(const Eigen::VectorXd& qd) const {
-  return impl_->has_armature ? 0.5 * qd.dot(impl_->armature.cwiseProduct(qd)) : 0.0;
-}
-
-double RobotModel::effectiveMass(const Eigen::VectorXd& q, const std::string& link,
-                                 const Eigen::Vector3d& point_in_link,
-                                 const Eigen::Vector3d& direction) const {
-  if (!(direction.allFinite() && direction.norm() > 0.0))
-    throw InputError("the direction of the effective mass is the zero vector (or not finite)");
-  const Eigen::Vector3d u = direction.normalized();
-  const Eigen::VectorXd Jtu = pointJacobian(q, link, point_in_link).transpose() * u;
-  const Eigen::MatrixXd M = massMatrix(q);
-  // 1/m_R = uᵀ J M⁻¹ Jᵀ u; 0 where the point cannot move along u (infinite effective mass).
-  const double inverse = Jtu.dot(M.llt().solve(Jtu));
-  return inverse > 0.0 ? 1.0 / inverse : std::numeric_limits<double>::infinity();
-}
-
-Eigen::VectorXd RobotModel::gravity(const Eigen::VectorXd& q) const {
-  checkState(q, "q");
-  Eigen::VectorXd G(dof());
-  impl_->tree.gravityAndKineticEnergy(q.data(), nullptr, impl_->tree_ws, G.data(), nullptr);
-  return G.array() + 0.0;  // + 0.0: a joint gravity cannot turn prints as 0, not -0
-}
-
-double RobotModel::kineticEnergy(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const {
-  checkState(q, "q");
-  checkState(qd, "qd");
-  double T = 0.0;
-  impl_->tree.gravityAndKineticEnergy(q.data(), qd.data(), impl_->tree_ws, nullptr, &T);
-  return T;
-}
-
-void RobotModel::gravityAndKineticEnergy(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                                         Eigen::VectorXd& G, double& T) const {
-  checkState(q, "q");
-  checkState(qd, "qd");
-  G.resize(dof());
-  impl_->tree.gravityAndKineticEnergy(q.data(), qd.data(), impl_->tree_ws, G.data(), &T);
-}
-
-Eigen::VectorXd RobotModel::coriolis(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const {
-  checkState(q, "q");
-  checkState(qd, "qd");
-  impl_->setPositionAndVelocity(q, qd);
-  SimTK::Vector residual;
-  // With no applied force and q̈ = 0 the residual of M q̈ + c − f is c(q, q̇) itself.
-  impl_->matter.calcResidualForceIgnoringConstraints(impl_->state, SimTK::Vector(),
-                                                     SimTK::Vector_<SimTK::SpatialVec>(),
-                                                     SimTK::Vector(), residual);
-  return toEigen(residual);
-}
-
-std::vector<Eigen::MatrixXd> RobotModel::massMatrixPartials(const Eigen::VectorXd& q) const {
-  checkState(q, "q");
-  impl_->tree.kinematics(q.data(), impl_->tree_ws);
-  return massMatrixPartialsOfSerialChain(impl_->tree_ws.S, impl_->tree_ws.I);
-}
-
-Eigen::MatrixXd RobotModel::massMatrixDerivative(const Eigen::VectorXd& q,
-                                                 const Eigen::VectorXd& qd) const {
-  checkState(qd, "qd");
-  const auto dM = massMatrixPartials(q);
-  Eigen::MatrixXd Mdot = Eigen::MatrixXd::Zero(dof(), dof());
-  for (int k = 0; k < dof(); ++k) Mdot += dM[k] * qd[k];
-  return Mdot;
-}
-
-Eigen::MatrixXd RobotModel::coriolisMatrix(const Eigen::VectorXd& q,
-                                           const Eigen::VectorXd& qd) const {
-  checkState(qd, "qd");
-  return christoffelCoriolisMatrix(massMatrixPartials(q), qd);
-}
-
-Eigen::VectorXd RobotModel::forwardDynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                                            const Eigen::VectorXd& tau,
-                                            const std::vector<PointForce>& forces) const {
-  Eigen::VectorXd qdd(dof());
-  forwardDynamics(q, qd, tau, forces, qdd);
-  return qdd;
-}
-
-void RobotModel::forwardDynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                                 const Eigen::VectorXd& tau, const std::vector<PointForce>& forces,
-                                 Eigen::VectorXd& qdd) const {
-  checkState(q, "q");
-  checkState(qd, "qd");
-  checkState(tau, "tau");
-  qdd.resize(dof());
-  const Motion* external = nullptr;
-  if (!forces.empty()) {
-    impl_->externalSpatialForces(q, forces, impl_->external);
-    external = impl_->external.data();
-  }
-  impl_->tree.forwardDynamics(q.data(), qd.data(), tau.data(), external, impl_->tree_ws,
-                              qdd.data());
+  return has_armature_ ? 0.5 * qd.dot(armature().cwiseProduct(qd)) : 0.0;
 }
 
 namespace {
@@ -369,32 +256,6 @@ const LinkPlacement& placementOf(const Chain& chain, const std::string& link) {
 }
 }  // namespace
 
-Eigen::MatrixXd RobotModel::pointJacobian(const Eigen::VectorXd& q, const std::string& link,
-                                          const Eigen::Vector3d& point_in_link) const {
-  checkState(q, "q");
-  const LinkPlacement& at = placementOf(chain_, link);
-  if (at.body < 0) return Eigen::MatrixXd::Zero(3, dof());  // on the fixed base
-  impl_->setPosition(q);
-  SimTK::Matrix JS;
-  impl_->matter.calcStationJacobian(impl_->state, impl_->bodyIndexOf(at.body),
-                                    toVec3(at.X_body_link * point_in_link), JS);
-  Eigen::MatrixXd out(3, dof());
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < dof(); ++c) out(r, c) = JS(r, c);
-  return out;
-}
-
-Eigen::Vector3d RobotModel::pointPosition(const Eigen::VectorXd& q, const std::string& link,
-                                          const Eigen::Vector3d& point_in_link) const {
-  checkState(q, "q");
-  const LinkPlacement& at = placementOf(chain_, link);
-  const Eigen::Vector3d in_body = at.X_body_link * point_in_link;
-  if (at.body < 0) return in_body;
-  impl_->setPosition(q);
-  return toEigen3(
-      impl_->bodies[at.body].findStationLocationInGround(impl_->state, toVec3(in_body)));
-}
-
 PointForce RobotModel::pointOnBody(const std::string& link,
                                    const Eigen::Vector3d& point_in_link) const {
   const LinkPlacement& at = placementOf(chain_, link);
@@ -404,18 +265,174 @@ PointForce RobotModel::pointOnBody(const std::string& link,
   return f;
 }
 
-Eigen::VectorXd RobotModel::generalizedForce(const Eigen::VectorXd& q,
-                                             const std::vector<PointForce>& forces) const {
-  checkState(q, "q");
-  impl_->externalSpatialForces(q, forces, impl_->external);
+// --- RobotWorkspace ----------------------------------------------------------------------
+
+RobotWorkspace::RobotWorkspace(const RobotModel& model) : model_(model), tree_ws_(model.dof()) {}
+
+RobotWorkspace::~RobotWorkspace() = default;
+
+RobotWorkspace::Simbody& RobotWorkspace::simbody() {
+  if (!simbody_) simbody_ = std::make_unique<Simbody>(model_.chain());
+  return *simbody_;
+}
+
+Eigen::MatrixXd RobotWorkspace::massMatrix(const Eigen::VectorXd& q) {
+  model_.checkState(q, "q");
+  Simbody& sb = simbody();
+  sb.setPosition(q);
+  SimTK::Matrix M;
+  sb.matter.calcM(sb.state, M);
+  Eigen::MatrixXd out(dof(), dof());
+  for (int r = 0; r < dof(); ++r)
+    for (int c = 0; c < dof(); ++c) out(r, c) = M(r, c);
+  if (model_.hasArmature()) out.diagonal() += model_.armature();
+  return out;
+}
+
+double RobotWorkspace::effectiveMass(const Eigen::VectorXd& q, const std::string& link,
+                                     const Eigen::Vector3d& point_in_link,
+                                     const Eigen::Vector3d& direction) {
+  if (!(direction.allFinite() && direction.norm() > 0.0))
+    throw InputError("the direction of the effective mass is the zero vector (or not finite)");
+  const Eigen::Vector3d u = direction.normalized();
+  const Eigen::VectorXd Jtu = pointJacobian(q, link, point_in_link).transpose() * u;
+  const Eigen::MatrixXd M = massMatrix(q);
+  // 1/m_R = uᵀ J M⁻¹ Jᵀ u; 0 where the point cannot move along u (infinite effective mass).
+  const double inverse = Jtu.dot(M.llt().solve(Jtu));
+  return inverse > 0.0 ? 1.0 / inverse : std::numeric_limits<double>::infinity();
+}
+
+Eigen::VectorXd RobotWorkspace::gravity(const Eigen::VectorXd& q) {
+  model_.checkState(q, "q");
+  Eigen::VectorXd G(dof());
+  model_.tree().gravityAndKineticEnergy(q.data(), nullptr, tree_ws_, G.data(), nullptr);
+  return G.array() + 0.0;  // + 0.0: a joint gravity cannot turn prints as 0, not -0
+}
+
+double RobotWorkspace::kineticEnergy(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
+  model_.checkState(q, "q");
+  model_.checkState(qd, "qd");
+  double T = 0.0;
+  model_.tree().gravityAndKineticEnergy(q.data(), qd.data(), tree_ws_, nullptr, &T);
+  return T;
+}
+
+void RobotWorkspace::gravityAndKineticEnergy(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                             Eigen::VectorXd& G, double& T) {
+  model_.checkState(q, "q");
+  model_.checkState(qd, "qd");
+  G.resize(dof());
+  model_.tree().gravityAndKineticEnergy(q.data(), qd.data(), tree_ws_, G.data(), &T);
+}
+
+Eigen::VectorXd RobotWorkspace::coriolis(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
+  model_.checkState(q, "q");
+  model_.checkState(qd, "qd");
+  Simbody& sb = simbody();
+  sb.setPositionAndVelocity(q, qd);
+  SimTK::Vector residual;
+  // With no applied force and q̈ = 0 the residual of M q̈ + c − f is c(q, q̇) itself.
+  sb.matter.calcResidualForceIgnoringConstraints(
+      sb.state, SimTK::Vector(), SimTK::Vector_<SimTK::SpatialVec>(), SimTK::Vector(), residual);
+  return toEigen(residual);
+}
+
+std::vector<Eigen::MatrixXd> RobotWorkspace::massMatrixPartials(const Eigen::VectorXd& q) {
+  model_.checkState(q, "q");
+  model_.tree().kinematics(q.data(), tree_ws_);
+  return massMatrixPartialsOfSerialChain(tree_ws_.S, tree_ws_.I);
+}
+
+Eigen::MatrixXd RobotWorkspace::massMatrixDerivative(const Eigen::VectorXd& q,
+                                                     const Eigen::VectorXd& qd) {
+  model_.checkState(qd, "qd");
+  const auto dM = massMatrixPartials(q);
+  Eigen::MatrixXd Mdot = Eigen::MatrixXd::Zero(dof(), dof());
+  for (int k = 0; k < dof(); ++k) Mdot += dM[k] * qd[k];
+  return Mdot;
+}
+
+Eigen::MatrixXd RobotWorkspace::coriolisMatrix(const Eigen::VectorXd& q,
+                                               const Eigen::VectorXd& qd) {
+  model_.checkState(qd, "qd");
+  return christoffelCoriolisMatrix(massMatrixPartials(q), qd);
+}
+
+Eigen::VectorXd RobotWorkspace::forwardDynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                                const Eigen::VectorXd& tau,
+                                                const std::vector<PointForce>& forces) {
+  Eigen::VectorXd qdd(dof());
+  forwardDynamics(q, qd, tau, forces, qdd);
+  return qdd;
+}
+
+void RobotWorkspace::forwardDynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                     const Eigen::VectorXd& tau,
+                                     const std::vector<PointForce>& forces, Eigen::VectorXd& qdd) {
+  model_.checkState(q, "q");
+  model_.checkState(qd, "qd");
+  model_.checkState(tau, "tau");
+  qdd.resize(dof());
+  const Motion* external = nullptr;
+  if (!forces.empty()) {
+    externalSpatialForces(q, forces);
+    external = external_.data();
+  }
+  model_.tree().forwardDynamics(q.data(), qd.data(), tau.data(), external, tree_ws_, qdd.data());
+}
+
+void RobotWorkspace::externalSpatialForces(const Eigen::VectorXd& q,
+                                           const std::vector<PointForce>& forces) {
+  external_.assign(static_cast<std::size_t>(dof()), Motion::Zero());
+  for (const PointForce& f : forces) {
+    if (f.body < 0) continue;  // on the fixed base
+    const Eigen::Vector3d p =
+        model_.tree().pointInWorld(q.data(), f.body, f.point_in_body, tree_ws_);
+    Motion F;
+    F << p.cross(f.force_world), f.force_world;  // moment about the world origin; force
+    external_[f.body] += F;
+  }
+}
+
+Eigen::MatrixXd RobotWorkspace::pointJacobian(const Eigen::VectorXd& q, const std::string& link,
+                                              const Eigen::Vector3d& point_in_link) {
+  model_.checkState(q, "q");
+  const LinkPlacement& at = placementOf(chain(), link);
+  if (at.body < 0) return Eigen::MatrixXd::Zero(3, dof());  // on the fixed base
+  Simbody& sb = simbody();
+  sb.setPosition(q);
+  SimTK::Matrix JS;
+  sb.matter.calcStationJacobian(sb.state, sb.bodyIndexOf(at.body),
+                                toVec3(at.X_body_link * point_in_link), JS);
+  Eigen::MatrixXd out(3, dof());
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < dof(); ++c) out(r, c) = JS(r, c);
+  return out;
+}
+
+Eigen::Vector3d RobotWorkspace::pointPosition(const Eigen::VectorXd& q, const std::string& link,
+                                              const Eigen::Vector3d& point_in_link) {
+  model_.checkState(q, "q");
+  const LinkPlacement& at = placementOf(chain(), link);
+  const Eigen::Vector3d in_body = at.X_body_link * point_in_link;
+  if (at.body < 0) return in_body;
+  Simbody& sb = simbody();
+  sb.setPosition(q);
+  return toEigen3(sb.bodies[at.body].findStationLocationInGround(sb.state, toVec3(in_body)));
+}
+
+Eigen::VectorXd RobotWorkspace::generalizedForce(const Eigen::VectorXd& q,
+                                                 const std::vector<PointForce>& forces) {
+  model_.checkState(q, "q");
+  externalSpatialForces(q, forces);
   Eigen::VectorXd tau(dof());
-  impl_->tree.jointTorques(q.data(), impl_->external.data(), impl_->tree_ws, tau.data());
+  model_.tree().jointTorques(q.data(), external_.data(), tree_ws_, tau.data());
   return tau;
 }
 
-std::unique_ptr<RobotModel> loadRobotModel(const std::string& urdf_path,
-                                           const ChainOptions& options) {
-  return std::make_unique<RobotModel>(loadUrdfChain(urdf_path, options));
+std::shared_ptr<const RobotModel> loadRobotModel(const std::string& urdf_path,
+                                                 const ChainOptions& options) {
+  return std::make_shared<const RobotModel>(loadUrdfChain(urdf_path, options));
 }
 
 }  // namespace ecpd::model

@@ -68,9 +68,17 @@ Eigen::Vector3d pointArgument(const py::handle& value, const char* name) {
   return v;
 }
 
-std::unique_ptr<RobotModel> makeModel(const std::optional<std::string>& urdf,
-                                      const std::string& base, const std::string& tip,
-                                      const py::object& armature, const py::handle& gravity) {
+// What a Python Model holds: the immutable model and one workspace for its queries (a Python
+// call holds the GIL, so no two threads use the workspace at once).
+struct PyModel {
+  explicit PyModel(std::shared_ptr<const RobotModel> m) : model(std::move(m)), ws(*model) {}
+  std::shared_ptr<const RobotModel> model;
+  ecpd::model::RobotWorkspace ws;
+};
+
+std::unique_ptr<PyModel> makeModel(const std::optional<std::string>& urdf, const std::string& base,
+                                   const std::string& tip, const py::object& armature,
+                                   const py::handle& gravity) {
   ecpd::model::ChainOptions options;
   options.base = base;
   options.tip = tip;
@@ -87,7 +95,7 @@ std::unique_ptr<RobotModel> makeModel(const std::optional<std::string>& urdf,
                             : vectorArgument(armature, "armature");
     ecpd::model::setArmature(chain, a, "armature");
   }
-  return std::make_unique<RobotModel>(std::move(chain));
+  return std::make_unique<PyModel>(std::make_shared<const RobotModel>(std::move(chain)));
 }
 
 // The gravity the model takes when none is given (the C++ default), as Python shows it.
@@ -205,66 +213,73 @@ PYBIND11_MODULE(_ecpd, m) {
     }
   });
 
-  py::class_<RobotModel>(m, "Model",
-                         "A URDF chain from base to tip as a rigid-body model (SI units, rad)")
+  py::class_<PyModel>(m, "Model",
+                      "A URDF chain from base to tip as a rigid-body model (SI units, rad)")
       .def(py::init(&makeModel), py::arg("urdf") = py::none(),
            py::arg("base") = ecpd::model::ChainOptions().base,
            py::arg("tip") = ecpd::model::ChainOptions().tip, py::arg("armature") = py::none(),
            py::arg("gravity") = defaultGravity(),
            "Loads the URDF (default: the bundled TALOS right arm) between base and tip")
       .def_property_readonly("joints",
-                             [](const RobotModel& r) {
+                             [](const PyModel& p) {
                                std::vector<std::string> names;
-                               for (const auto& j : r.chain().joints) names.push_back(j.name);
+                               for (const auto& j : p.model->chain().joints)
+                                 names.push_back(j.name);
                                return names;
                              })
-      .def_property_readonly("dof", &RobotModel::dof)
+      .def_property_readonly("dof", [](const PyModel& p) { return p.model->dof(); })
       .def(
           "mass_matrix",
-          [](const RobotModel& r, py::handle q) { return r.massMatrix(jointArgument(r, q, "q")); },
+          [](PyModel& p, py::handle q) { return p.ws.massMatrix(jointArgument(*p.model, q, "q")); },
           py::arg("q"), "M(q), n×n, kg·m²")
       .def(
           "gravity",
-          [](const RobotModel& r, py::handle q) { return r.gravity(jointArgument(r, q, "q")); },
+          [](PyModel& p, py::handle q) { return p.ws.gravity(jointArgument(*p.model, q, "q")); },
           py::arg("q"), "G(q), the joint torques that hold the chain against gravity, N·m")
       .def(
           "coriolis",
-          [](const RobotModel& r, py::handle q, py::handle qd) {
-            return r.coriolis(jointArgument(r, q, "q"), jointArgument(r, qd, "qd"));
+          [](PyModel& p, py::handle q, py::handle qd) {
+            return p.ws.coriolis(jointArgument(*p.model, q, "q"),
+                                 jointArgument(*p.model, qd, "qd"));
           },
           py::arg("q"), py::arg("qd"), "C(q, qd)·qd, Coriolis and centrifugal torques, N·m")
       .def(
           "coriolis_matrix",
-          [](const RobotModel& r, py::handle q, py::handle qd) {
-            return r.coriolisMatrix(jointArgument(r, q, "q"), jointArgument(r, qd, "qd"));
+          [](PyModel& p, py::handle q, py::handle qd) {
+            return p.ws.coriolisMatrix(jointArgument(*p.model, q, "q"),
+                                       jointArgument(*p.model, qd, "qd"));
           },
           py::arg("q"), py::arg("qd"), "the Christoffel-consistent C(q, qd), n×n (Ṁ − 2C skew)")
       .def(
           "kinetic_energy",
-          [](const RobotModel& r, py::handle q, py::handle qd) {
-            return r.kineticEnergy(jointArgument(r, q, "q"), jointArgument(r, qd, "qd"));
+          [](PyModel& p, py::handle q, py::handle qd) {
+            return p.ws.kineticEnergy(jointArgument(*p.model, q, "q"),
+                                      jointArgument(*p.model, qd, "qd"));
           },
           py::arg("q"), py::arg("qd"), "T = ½ qdᵀ M(q) qd, J")
       .def(
           "forward_dynamics",
-          [](const RobotModel& r, py::handle q, py::handle qd, py::handle tau) {
-            return r.forwardDynamics(jointArgument(r, q, "q"), jointArgument(r, qd, "qd"),
-                                     jointArgument(r, tau, "tau"));
+          [](PyModel& p, py::handle q, py::handle qd, py::handle tau) {
+            return p.ws.forwardDynamics(jointArgument(*p.model, q, "q"),
+                                        jointArgument(*p.model, qd, "qd"),
+                                        jointArgument(*p.model, tau, "tau"));
           },
           py::arg("q"), py::arg("qd"), py::arg("tau"),
           "qdd from joint torques tau (N·m) under gravity")
       .def(
           "jacobian",
-          [](const RobotModel& r, const std::string& link, py::handle point, py::handle q) {
-            return r.pointJacobian(jointArgument(r, q, "q"), link, pointArgument(point, "point"));
+          [](PyModel& p, const std::string& link, py::handle point, py::handle q) {
+            return p.ws.pointJacobian(jointArgument(*p.model, q, "q"), link,
+                                      pointArgument(point, "point"));
           },
           py::arg("link"), py::arg("point"), py::arg("q"),
           "3×n Jacobian of a point fixed on a link (point in the link frame, m): its world "
           "velocity is J·qd")
       .def(
           "point_position",
-          [](const RobotModel& r, const std::string& link, py::handle point, py::handle q) {
-            return r.pointPosition(jointArgument(r, q, "q"), link, pointArgument(point, "point"));
+          [](PyModel& p, const std::string& link, py::handle point, py::handle q) {
+            return p.ws.pointPosition(jointArgument(*p.model, q, "q"), link,
+                                      pointArgument(point, "point"));
           },
           py::arg("link"), py::arg("point"), py::arg("q"),
           "the world position of a point fixed on a link, m");

@@ -28,7 +28,7 @@ std::string limitText(double v) { return std::isfinite(v) ? fmt::format("{:g}", 
 
 }  // namespace
 
-nlohmann::json modelReportJson(const model::RobotModel& robot, const Eigen::VectorXd& q,
+nlohmann::json modelReportJson(model::RobotWorkspace& robot, const Eigen::VectorXd& q,
                                const Eigen::VectorXd& qd) {
   const model::Chain& chain = robot.chain();
   nlohmann::json out;
@@ -39,7 +39,7 @@ nlohmann::json modelReportJson(const model::RobotModel& robot, const Eigen::Vect
   out["tip"] = chain.tip;
   out["gravity_m_s2"] = toJson(chain.gravity);
   out["joints"] = chain.jointNames();
-  out["armature"] = toJson(robot.armature());  // kg·m² per joint, in M's diagonal
+  out["armature"] = toJson(robot.model().armature());  // kg·m² per joint, in M's diagonal
   nlohmann::json joints = nlohmann::json::array();
   for (const auto& j : chain.joints)
     joints.push_back({{"name", j.name},
@@ -72,7 +72,7 @@ nlohmann::json modelReportJson(const model::RobotModel& robot, const Eigen::Vect
   return out;
 }
 
-std::string modelReportText(const model::RobotModel& robot, const Eigen::VectorXd& q,
+std::string modelReportText(model::RobotWorkspace& robot, const Eigen::VectorXd& q,
                             const Eigen::VectorXd& qd) {
   const model::Chain& chain = robot.chain();
   std::string s;
@@ -90,7 +90,7 @@ std::string modelReportText(const model::RobotModel& robot, const Eigen::VectorX
                      limitText(j.limits.effort), limitText(j.limits.velocity), j.dynamics.damping,
                      j.dynamics.friction);
   }
-  if (robot.hasArmature()) {
+  if (robot.model().hasArmature()) {
     s += "\narmature (kg·m², added to M's diagonal)\n";
     for (int i = 0; i < chain.dof(); ++i)
       s += fmt::format("  {:<24} {:>9.6g}\n", chain.joints[i].name, chain.joints[i].armature);
@@ -133,7 +133,7 @@ struct ContactSpeeds {
   std::vector<Row> rows;
 };
 
-ContactSpeeds contactSpeeds(const model::RobotModel& robot, const Eigen::VectorXd& q,
+ContactSpeeds contactSpeeds(model::RobotWorkspace& robot, const Eigen::VectorXd& q,
                             const std::string& link, const Eigen::Vector3d& point,
                             const Eigen::Vector3d& direction, const model::BodyModel& table) {
   ContactSpeeds out;
@@ -151,7 +151,7 @@ ContactSpeeds contactSpeeds(const model::RobotModel& robot, const Eigen::VectorX
 
 }  // namespace
 
-nlohmann::json contactReportJson(const model::RobotModel& robot, const Eigen::VectorXd& q,
+nlohmann::json contactReportJson(model::RobotWorkspace& robot, const Eigen::VectorXd& q,
                                  const std::string& link, const Eigen::Vector3d& point,
                                  const Eigen::Vector3d& direction, const model::BodyModel& table) {
   const ContactSpeeds c = contactSpeeds(robot, q, link, point, direction, table);
@@ -168,12 +168,12 @@ nlohmann::json contactReportJson(const model::RobotModel& robot, const Eigen::Ve
   out["point_m"] = toJson(point);
   out["direction"] = toJson(c.u);
   out["q"] = toJson(q);
-  out["armature"] = toJson(robot.armature());
+  out["armature"] = toJson(robot.model().armature());
   out["body_model"] = table.source;
   return out;
 }
 
-std::string contactReportText(const model::RobotModel& robot, const Eigen::VectorXd& q,
+std::string contactReportText(model::RobotWorkspace& robot, const Eigen::VectorXd& q,
                               const std::string& link, const Eigen::Vector3d& point,
                               const Eigen::Vector3d& direction, const model::BodyModel& table) {
   const ContactSpeeds c = contactSpeeds(robot, q, link, point, direction, table);
@@ -183,7 +183,7 @@ std::string contactReportText(const model::RobotModel& robot, const Eigen::Vecto
       "(world)\n",
       link, point.x(), point.y(), point.z(), c.u.x(), c.u.y(), c.u.z());
   s += fmt::format("effective mass m_R = 1/(uᵀ J M⁻¹ Jᵀ u) {:.6g} kg{}\n", c.robot_mass_kg,
-                   robot.hasArmature() ? " (M with the armature)" : "");
+                   robot.model().hasArmature() ? " (M with the armature)" : "");
   s += fmt::format("body regions ({}): permissible speed F/√(μ k), μ = (1/m_R + 1/m_H)⁻¹\n",
                    table.source);
   s += fmt::format("  {:<18} {:<13} {:>8} {:>9} {:>8} {:>10} {:>10}\n", "region", "contact", "F N",

@@ -10,9 +10,9 @@
 
 namespace ecpd::reports {
 
-nlohmann::json modelReportJson(const model::RobotModel& robot, const Eigen::VectorXd& q,
+nlohmann::json modelReportJson(model::RobotWorkspace& robot, const Eigen::VectorXd& q,
                                const Eigen::VectorXd& qd);
-std::string modelReportText(const model::RobotModel& robot, const Eigen::VectorXd& q,
+std::string modelReportText(model::RobotWorkspace& robot, const Eigen::VectorXd& q,
                             const Eigen::VectorXd& qd);
 
 // `ecpd model --contact`: the effective mass m_R = 1/(uᵀ J M⁻¹ Jᵀ u) at a point of a link along
@@ -20,10 +20,10 @@ std::string modelReportText(const model::RobotModel& robot, const Eigen::VectorX
 // speed F/√(μ k), μ = (1/m_R + 1/m_H)⁻¹, with F for transient contact (2 × quasi-static) where
 // the table allows it, else the quasi-static force. JSON: {"effective_mass_kg": m,
 // "permissible_speed_m_s": {region: v}, ...}.
-nlohmann::json contactReportJson(const model::RobotModel& robot, const Eigen::VectorXd& q,
+nlohmann::json contactReportJson(model::RobotWorkspace& robot, const Eigen::VectorXd& q,
                                  const std::string& link, const Eigen::Vector3d& point,
                                  const Eigen::Vector3d& direction, const model::BodyModel& table);
-std::string contactReportText(const model::RobotModel& robot, const Eigen::VectorXd& q,
+std::string contactReportText(model::RobotWorkspace& robot, const Eigen::VectorXd& q,
                               const std::string& link, const Eigen::Vector3d& point,
                               const Eigen::Vector3d& direction, const model::BodyModel& table);
 

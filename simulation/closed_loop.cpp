@@ -24,8 +24,8 @@ constexpr double kCoulombSmoothing = 0.01;
 // The closed loop as an ODE in y = (q, q̇).
 class ClosedLoopOde : public integrators::OdeSystem {
  public:
-  ClosedLoopOde(const Scenario& sc, const model::RobotModel& plant,
-                const model::RobotModel& controller_model, controller::Controller& controller,
+  ClosedLoopOde(const Scenario& sc, model::RobotWorkspace& plant,
+                model::RobotWorkspace& controller_model, controller::Controller& controller,
                 const StopModel& stops, bool integrate_budget)
       : sc_(sc),
         plant_(plant),
@@ -37,7 +37,7 @@ class ClosedLoopOde : public integrators::OdeSystem {
     for (const auto& d : sc.disturbances) {
       Applied a;
       a.spec = &d;
-      a.force = plant.pointOnBody(d.link, d.point);
+      a.force = plant.model().pointOnBody(d.link, d.point);
       a.direction = d.world_direction;
       applied_.push_back(a);
     }
@@ -120,7 +120,7 @@ class ClosedLoopOde : public integrators::OdeSystem {
   void appliedForces(double t, const Eigen::Ref<const Eigen::VectorXd>& q,
                      const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::VectorXd& tau,
                      std::vector<model::PointForce>& forces,
-                     controller::ControlUpdate* law = nullptr) const {
+                     controller::ControlUpdate* law = nullptr) {
     if (controller_.sampled()) {
       tau = tau_held_;
     } else {
@@ -138,7 +138,7 @@ class ClosedLoopOde : public integrators::OdeSystem {
     g[0] = energy(t, q, qd) - sc_.controller.law.energy_limit;
   }
 
-  double energy(double, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const {
+  double energy(double, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
     return energyAgainst(q_ref_held_, q, qd);
   }
   // The reference over the segment about to be integrated: constant between switches, and
@@ -147,7 +147,7 @@ class ClosedLoopOde : public integrators::OdeSystem {
   void holdReference(const Eigen::VectorXd& q_ref) { q_ref_held_ = q_ref; }
   // L with the held gains against a given reference (a tick's end sees the reference it held).
   double energyAgainst(const Eigen::VectorXd& q_ref, const Eigen::VectorXd& q,
-                       const Eigen::VectorXd& qd) const {
+                       const Eigen::VectorXd& qd) {
     if (!controller_.sampled())
       return plant_.kineticEnergy(q, qd) + controller_.evaluate(q, qd, q_ref).U;
     const Eigen::VectorXd qe = controller_.positionError(q, q_ref);
@@ -241,8 +241,8 @@ class ClosedLoopOde : public integrators::OdeSystem {
   }
 
   const Scenario& sc_;
-  const model::RobotModel& plant_;
-  const model::RobotModel& controller_model_;
+  model::RobotWorkspace& plant_;             // the plant's workspace
+  model::RobotWorkspace& controller_model_;  // the controller's (the same object when equal)
   controller::Controller& controller_;
   StopModel stops_;
   int n_;
@@ -354,12 +354,14 @@ RunResult runScenario(const Scenario& sc, const StopModel& stops, bool power_bud
   const auto wall_start = std::chrono::steady_clock::now();
   // The controller's model and the plant share the armature; mass_scale scales the plant's
   // link masses only (the rotors are the actuators', not the links').
-  const model::RobotModel nominal(modelChain(sc));
-  std::unique_ptr<model::RobotModel> scaled;
-  if (sc.mass_scale != 1.0) scaled = std::make_unique<model::RobotModel>(plantChain(sc));
-  const model::RobotModel& plant = scaled ? *scaled : nominal;
+  const std::shared_ptr<const model::RobotModel> nominal_model = controllerModel(sc);
+  const std::shared_ptr<const model::RobotModel> plant_model = plantModel(sc);
+  model::RobotWorkspace nominal(*nominal_model);
+  std::unique_ptr<model::RobotWorkspace> scaled;
+  if (plant_model != nominal_model) scaled = std::make_unique<model::RobotWorkspace>(*plant_model);
+  model::RobotWorkspace& plant = scaled ? *scaled : nominal;
   const int n = nominal.dof();
-  nominal.checkJointVector(sc.q0, "initial.q");
+  nominal_model->checkJointVector(sc.q0, "initial.q");
 
   controller::Controller controller(controllerConfig(sc, nominal.chain()), nominal);
   const bool simbody_method = sc.method == integrators::Method::SimbodyRkm ||
@@ -371,12 +373,13 @@ RunResult runScenario(const Scenario& sc, const StopModel& stops, bool power_bud
   const double dt = sc.outputPeriod();
   std::unique_ptr<integrators::Integrator> integrator;
   if (simbody_method) {
-    plant.impl().applied_forces = [&ode](double t, const Eigen::VectorXd& q,
-                                         const Eigen::VectorXd& qd, Eigen::VectorXd& tau,
-                                         std::vector<model::PointForce>& forces) {
-      ode.appliedForces(t, q, qd, tau, forces);
-    };
-    integrator = integrators::makeSimbodyIntegrator(sc.method, plant, ode, sc.tolerances);
+    integrator = integrators::makeSimbodyIntegrator(
+        sc.method, plant,
+        [&ode](double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, Eigen::VectorXd& tau,
+               std::vector<model::PointForce>& forces) {
+          ode.appliedForces(t, q, qd, tau, forces);
+        },
+        ode, sc.tolerances);
   } else {
     integrator = integrators::makeOdeIntegrator(sc.method, ode, sc.tolerances, dt);
   }
@@ -504,7 +507,6 @@ RunResult runScenario(const Scenario& sc, const StopModel& stops, bool power_bud
   }
   run.trace.push_back(row);
   run.trace.seal();
-  plant.impl().applied_forces = nullptr;
   summarize(sc, nominal.chain(), run, started_above);
   run.summary.integrator = integrator->statistics();
   run.summary.wall_s =

@@ -18,6 +18,7 @@
 #include "common/yaml_reader.h"
 #include "model/armature.h"
 #include "model/body_regions.h"
+#include "model/model_cache.h"
 #include "model/urdf_chain.h"
 
 namespace ecpd::simulation {
@@ -613,7 +614,7 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source,
   model::ChainOptions chain_options;
   chain_options.base = sc.base;
   chain_options.tip = sc.tip;
-  model::Chain chain = model::loadUrdfChain(sc.urdf, chain_options);
+  model::Chain chain = *model::sharedChain(sc.urdf, chain_options);  // parsed once per URDF
   sc.armature = parseArmature(root["model"], r, chain, sc);
   for (const auto& joint : chain.joints)
     sc.wraps.push_back(joint.type == model::JointType::Continuous);
@@ -656,23 +657,23 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
 
 namespace ecpd::simulation {
 
-model::Chain modelChain(const Scenario& sc) {
+namespace {
+model::ChainOptions chainOptions(const Scenario& sc) {
   model::ChainOptions options;
   options.base = sc.base;
   options.tip = sc.tip;
-  model::Chain chain = model::loadUrdfChain(sc.urdf, options);
-  if (sc.armature.size() > 0)
-    model::setArmature(chain, sc.armature, sc.source + ": model.armature");
-  return chain;
+  return options;
+}
+}  // namespace
+
+std::shared_ptr<const model::RobotModel> controllerModel(const Scenario& sc) {
+  return model::sharedModel(sc.urdf, chainOptions(sc), {sc.armature, 1.0},
+                            sc.source + ": model.armature");
 }
 
-model::Chain plantChain(const Scenario& sc) {
-  model::Chain chain = modelChain(sc);
-  for (auto& b : chain.bodies) {
-    b.mass.mass *= sc.mass_scale;
-    b.mass.inertia_about_com *= sc.mass_scale;
-  }
-  return chain;
+std::shared_ptr<const model::RobotModel> plantModel(const Scenario& sc) {
+  return model::sharedModel(sc.urdf, chainOptions(sc), {sc.armature, sc.mass_scale},
+                            sc.source + ": model.armature");
 }
 
 }  // namespace ecpd::simulation

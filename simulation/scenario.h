@@ -4,6 +4,7 @@
 #include <yaml-cpp/yaml.h>
 #include <Eigen/Core>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -12,6 +13,7 @@
 #include "integrators/integrator.h"
 #include "model/body_regions.h"
 #include "model/chain.h"
+#include "model/robot_model.h"
 #include "model/urdf_chain.h"
 
 namespace ecpd::simulation {
@@ -151,9 +153,11 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
 Scenario parseScenario(const std::string& yaml_text, const std::string& source,
                        const std::vector<std::string>& overrides = {});
 
-// The chain the scenario's model names (URDF, base, tip) with its armature: the controller's
-// model. The plant's is the same with every body's mass and inertia × mass_scale (plantChain).
-model::Chain modelChain(const Scenario& scenario);
-model::Chain plantChain(const Scenario& scenario);
+// The model the scenario names (URDF, base, tip) with its armature: the controller's. The
+// plant's is the same with every body's mass and inertia × mass_scale. Both are shared by every
+// scenario and thread that names the same (model/model_cache.h); each user makes its own
+// model::RobotWorkspace.
+std::shared_ptr<const model::RobotModel> controllerModel(const Scenario& scenario);
+std::shared_ptr<const model::RobotModel> plantModel(const Scenario& scenario);
 
 }  // namespace ecpd::simulation

@@ -72,7 +72,8 @@ TEST(Armature, TwoLinkClosedFormWithArmature) {
   const Eigen::Vector2d A(0.3, 0.07);
   model::Chain chain = twoLink();
   model::setArmature(chain, A, "test");
-  const model::RobotModel robot(chain);
+  const model::RobotModel robot_model(chain);
+  model::RobotWorkspace robot(robot_model);
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> angle(-M_PI, M_PI), rate(-3.0, 3.0);
   for (int s = 0; s < 50; ++s) {
@@ -92,7 +93,8 @@ TEST(Armature, TwoLinkClosedFormWithArmature) {
 
 // Negative twin: the same comparison tells an arm without its armature from one with it.
 TEST(Armature, ClosedFormTellsTheArmatureMissing) {
-  const model::RobotModel robot(twoLink());  // no armature
+  const model::RobotModel robot_model(twoLink());  // no armature
+  model::RobotWorkspace robot(robot_model);
   const Eigen::Vector2d q(0.3, -0.8), qd(1.0, -2.0), tau(1.0, 0.5);
   const TwoLinkForm f = closedForm(Eigen::Vector2d(0.3, 0.07), q, qd);
   EXPECT_GT(relativeDifference(robot.massMatrix(q), f.M), 1e-2);
@@ -108,9 +110,11 @@ TEST(Armature, TalosForwardDynamicsIsADenseSolveWithTheArmature) {
   const Eigen::VectorXd A = model::armatureFromRotorParams(
       model::loadSrdfRotorParams(bundledFile("model/talos/talos_right_arm.srdf")), chain, "srdf");
   model::setArmature(chain, A, "test");
-  const model::RobotModel with(chain);
-  const model::RobotModel without(model::loadUrdfChain(bundledFile(kBundledUrdf), {}));
-  ASSERT_TRUE(with.hasArmature());
+  const model::RobotModel with_model(chain);
+  model::RobotWorkspace with(with_model);
+  const model::RobotModel without_model(model::loadUrdfChain(bundledFile(kBundledUrdf), {}));
+  model::RobotWorkspace without(without_model);
+  ASSERT_TRUE(with_model.hasArmature());
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   const int n = with.dof();
@@ -118,7 +122,7 @@ TEST(Armature, TalosForwardDynamicsIsADenseSolveWithTheArmature) {
     Eigen::VectorXd q(n), qd(n), tau(n);
     for (int i = 0; i < n; ++i) q[i] = u(rng), qd[i] = 2 * u(rng), tau[i] = 5 * u(rng);
     std::vector<model::PointForce> forces{
-        with.pointOnBody("arm_right_5_link", Eigen::Vector3d(0.01, 0, -0.05))};
+        with_model.pointOnBody("arm_right_5_link", Eigen::Vector3d(0.01, 0, -0.05))};
     forces[0].force_world = Eigen::Vector3d(3 * u(rng), 3 * u(rng), 3 * u(rng));
     // Independent of RobotModel's armature path: the rigid-body M, c, G from the model without it.
     Eigen::MatrixXd M = without.massMatrix(q);
@@ -236,7 +240,8 @@ TEST(ArmatureScenario, SrdfAndArmatureReachThePlantAndTheController) {
   EXPECT_DOUBLE_EQ(per.armature[6], 0.6);
   // The run's T is the plant's ½ q̇ᵀ (M + A) q̇.
   const simulation::RunResult run = simulation::runScenario(sc, {}, false);
-  const model::RobotModel rigid(model::loadUrdfChain(bundledFile(kBundledUrdf), {}));
+  const model::RobotModel rigid_model(model::loadUrdfChain(bundledFile(kBundledUrdf), {}));
+  model::RobotWorkspace rigid(rigid_model);
   const auto& row = run.trace.back();
   ASSERT_GT(row.qd.norm(), 0.0);
   EXPECT_NEAR(

@@ -184,11 +184,11 @@ TEST(NoEnforcement, AppliesTheLawsGainAndStillReportsABS) {
 class ToyDynamics : public model::Dynamics {
  public:
   int dof() const override { return 2; }
-  Eigen::MatrixXd massMatrix(const Eigen::VectorXd&) const override {
+  Eigen::MatrixXd massMatrix(const Eigen::VectorXd&) override {
     return v2(2, 3).asDiagonal();
   }
-  Eigen::VectorXd gravity(const Eigen::VectorXd&) const override { return v2(1, -2); }
-  double kineticEnergy(const Eigen::VectorXd&, const Eigen::VectorXd& qd) const override {
+  Eigen::VectorXd gravity(const Eigen::VectorXd&) override { return v2(1, -2); }
+  double kineticEnergy(const Eigen::VectorXd&, const Eigen::VectorXd& qd) override {
     return 0.5 * (2 * qd[0] * qd[0] + 3 * qd[1] * qd[1]);
   }
 };

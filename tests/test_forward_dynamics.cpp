@@ -1,5 +1,5 @@
-// RobotModel::forwardDynamics takes a short path through Simbody (kinematics only, residual,
-// M⁻¹ operator) instead of realizing the system's stages. Here it is held to Simbody's full
+// RobotWorkspace::forwardDynamics runs ecpd's own articulated-body algorithm
+// (model/kinematic_tree.h) instead of realizing Simbody's stages. Here it is held to Simbody's full
 // realization to Stage::Acceleration of the same system with gravity and the same joint
 // torques as force elements, and to the equation of motion M q̈ + c + G = τ assembled from the
 // model's other queries.
@@ -19,11 +19,11 @@ namespace {
 using verification::relativeDifference;
 
 // q̈ from Simbody's own full realization: τ becomes a force element of the system, whose
-// gravity element (RobotModel::Impl's, for Simbody's integrators) is already there.
+// gravity element (the workspace's Simbody system's, for Simbody's integrators) is already there.
 class FullRealization {
  public:
-  explicit FullRealization(model::RobotModel& robot)
-      : impl_(robot.impl()), torques_(impl_.forces, impl_.matter) {
+  explicit FullRealization(model::RobotWorkspace& robot)
+      : impl_(robot.simbody()), torques_(impl_.forces, impl_.matter) {
     impl_.state = impl_.system.realizeTopology();
   }
   Eigen::VectorXd accelerations(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
@@ -37,11 +37,11 @@ class FullRealization {
   }
 
  private:
-  model::RobotModel::Impl& impl_;
+  model::RobotWorkspace::Simbody& impl_;
   SimTK::Force::DiscreteForces torques_;
 };
 
-void expectAgreement(model::RobotModel& robot, std::mt19937& rng, int states) {
+void expectAgreement(model::RobotWorkspace& robot, std::mt19937& rng, int states) {
   std::uniform_real_distribution<double> angle(-M_PI, M_PI), rate(-2.0, 2.0), torque(-5, 5);
   const int n = robot.dof();
   FullRealization full(robot);
@@ -66,8 +66,9 @@ void expectAgreement(model::RobotModel& robot, std::mt19937& rng, int states) {
 }
 
 TEST(ForwardDynamics, AgreesWithSimbodysFullRealizationOnTalos) {
-  model::RobotModel robot(
+  model::RobotModel robot_model(
       model::loadUrdfChain(std::string(ECPD_SOURCE_DIR) + "/model/talos/talos_right_arm.urdf", {}));
+  model::RobotWorkspace robot(robot_model);
   std::mt19937 rng(3);
   expectAgreement(robot, rng, 100);
 }
@@ -80,7 +81,8 @@ TEST(ForwardDynamics, AgreesWithSimbodysFullRealizationOnRandomChains) {
     options.base = "base";
     options.tip = chain.tip;
     options.gravity = Eigen::Vector3d(1.0, -2.0, -9.0);  // not along an axis
-    model::RobotModel robot(model::parseUrdfChain(chain.urdf, "random", options));
+    model::RobotModel robot_model(model::parseUrdfChain(chain.urdf, "random", options));
+    model::RobotWorkspace robot(robot_model);
     SCOPED_TRACE(::testing::Message() << "chain " << c);
     expectAgreement(robot, rng, 10);
   }
@@ -93,8 +95,9 @@ namespace ecpd {
 namespace {
 
 TEST(PointForces, AreWorthJTransposeFAndEnterTheDynamicsAsSuch) {
-  model::RobotModel robot(
+  model::RobotModel robot_model(
       model::loadUrdfChain(std::string(ECPD_SOURCE_DIR) + "/model/talos/talos_right_arm.urdf", {}));
+  model::RobotWorkspace robot(robot_model);
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> angle(-1.5, 1.5), unit(-1, 1);
   for (int s = 0; s < 20; ++s) {
@@ -107,7 +110,7 @@ TEST(PointForces, AreWorthJTransposeFAndEnterTheDynamicsAsSuch) {
         force(30 * unit(rng), 30 * unit(rng), 30 * unit(rng));
     for (const std::string link :
          {"arm_right_5_link", "gripper_right_fingertip_1_link", "arm_right_2_link"}) {
-      model::PointForce f = robot.pointOnBody(link, point);
+      model::PointForce f = robot_model.pointOnBody(link, point);
       f.force_world = force;
       // Independent: Simbody's station Jacobian.
       const Eigen::VectorXd expected = robot.pointJacobian(q, link, point).transpose() * force;

@@ -245,8 +245,9 @@ TEST_P(AnyMethod, TheInterfaceRefusesMisuse) {
 
 // Simbody's integrators drive the plant's own system, and go through the same checks.
 TEST(SimbodyMethods, TheInterfaceRefusesMisuse) {
-  const ecpd::model::RobotModel plant(ecpd::model::loadUrdfChain(
+  const ecpd::model::RobotModel plant_model(ecpd::model::loadUrdfChain(
       std::string(ECPD_SOURCE_DIR) + "/model/talos/talos_right_arm.urdf", {}));
+  ecpd::model::RobotWorkspace plant(plant_model);
   struct Still : OdeSystem {
     int size() const override { return 14; }
     void derivative(double, const double*, double* ydot) override {
@@ -255,7 +256,7 @@ TEST(SimbodyMethods, TheInterfaceRefusesMisuse) {
   } events;
   for (Method m : {Method::SimbodyRkm, Method::SimbodyCpodes}) {
     SCOPED_TRACE(toString(m));
-    auto integ = ecpd::integrators::makeSimbodyIntegrator(m, plant, events, {});
+    auto integ = ecpd::integrators::makeSimbodyIntegrator(m, plant, nullptr, events, {});
     EXPECT_THROW(integ->advanceTo(1.0, nullptr), std::logic_error);
     EXPECT_THROW(integ->reset(0.0, {1.0, 2.0}), std::invalid_argument);
     integ->reset(0.0, std::vector<double>(14, 0.0));

@@ -151,7 +151,8 @@ TEST(Convergence, PassesWhenTheJointSettlesAndFailsWhenItNeverDoes) {
 TEST(StructuralChecks, HoldOnTalosAndFailForAWrongC) {
   const simulation::Scenario sc = scenario("sim-elbow-adaptive-30N.yaml", {"duration=1.5"});
   const simulation::RunResult run = simulation::runScenario(sc);
-  const model::RobotModel robot(model::loadUrdfChain(sc.urdf, {}));
+  const model::RobotModel robot_model(model::loadUrdfChain(sc.urdf, {}));
+  model::RobotWorkspace robot(robot_model);
   const StructuralChecks ok = structuralChecks(sc, run, robot, 50, 40);
   EXPECT_TRUE(ok.skew_symmetry.pass) << ok.skew_symmetry.detail;
   EXPECT_TRUE(ok.coriolis_consistency.pass) << ok.coriolis_consistency.detail;

@@ -36,7 +36,8 @@ class RandomChains : public ::testing::Test {
       model::ChainOptions options;
       options.base = "base";
       options.tip = chain.tip;
-      const model::RobotModel robot(model::parseUrdfChain(chain.urdf, "random", options));
+      const model::RobotModel robot_model(model::parseUrdfChain(chain.urdf, "random", options));
+      model::RobotWorkspace robot(robot_model);
       ASSERT_EQ(robot.dof(), dof);
       for (int s = 0; s < kStatesPerChain; ++s) {
         Sample x{Eigen::VectorXd(dof), Eigen::VectorXd(dof)};
@@ -64,7 +65,7 @@ Eigen::MatrixXd firstTermOnly(const std::vector<Eigen::MatrixXd>& dM, const Eige
 }
 
 TEST_F(RandomChains, MassMatrixIsSymmetricPositiveDefinite) {
-  forEachState([](const model::RobotModel& robot, const Sample& x) {
+  forEachState([](model::RobotWorkspace& robot, const Sample& x) {
     const Eigen::MatrixXd M = robot.massMatrix(x.q);
     EXPECT_LT(symmetryResidual(M), 1e-13);
     EXPECT_GT(smallestEigenvalue(M), 0.0);
@@ -79,7 +80,7 @@ TEST_F(RandomChains, MassMatrixIsSymmetricPositiveDefinite) {
 }
 
 TEST_F(RandomChains, KineticEnergyIsHalfQdotMQdotAndSharedWithGravity) {
-  forEachState([](const model::RobotModel& robot, const Sample& x) {
+  forEachState([](model::RobotWorkspace& robot, const Sample& x) {
     const double expected = 0.5 * x.qd.dot(robot.massMatrix(x.q) * x.qd);  // Simbody's calcM
     EXPECT_NEAR(robot.kineticEnergy(x.q, x.qd), expected, 1e-12 * expected);
     Eigen::VectorXd G;
@@ -93,7 +94,7 @@ TEST_F(RandomChains, KineticEnergyIsHalfQdotMQdotAndSharedWithGravity) {
 }
 
 TEST_F(RandomChains, ChristoffelCTimesQdotIsSimbodysCoriolis) {
-  forEachState([](const model::RobotModel& robot, const Sample& x) {
+  forEachState([](model::RobotWorkspace& robot, const Sample& x) {
     const Eigen::VectorXd c = robot.coriolis(x.q, x.qd);
     EXPECT_LT(coriolisResidual(robot.coriolisMatrix(x.q, x.qd), x.qd, c), 1e-12);
     const auto dM = robot.massMatrixPartials(x.q);
@@ -103,7 +104,7 @@ TEST_F(RandomChains, ChristoffelCTimesQdotIsSimbodysCoriolis) {
 }
 
 TEST_F(RandomChains, MdotMinusTwoCIsSkewSymmetric) {
-  forEachState([](const model::RobotModel& robot, const Sample& x) {
+  forEachState([](model::RobotWorkspace& robot, const Sample& x) {
     const Eigen::MatrixXd Mdot = robot.massMatrixDerivative(x.q, x.qd);
     EXPECT_LT(skewSymmetryResidual(Mdot, robot.coriolisMatrix(x.q, x.qd)), 1e-13);
     // Independently of the partials: Ṁ from differencing Simbody's M.
@@ -119,7 +120,7 @@ TEST_F(RandomChains, MdotMinusTwoCIsSkewSymmetric) {
 }
 
 TEST_F(RandomChains, MdotIsTheFiniteDifferenceOfMAlongQdot) {
-  forEachState([](const model::RobotModel& robot, const Sample& x) {
+  forEachState([](model::RobotWorkspace& robot, const Sample& x) {
     const double h = 1e-5;  // central difference: truncation ~h², rounding ~ε/h, both < 1e-9
     const Eigen::MatrixXd Mdot_fd =
         (robot.massMatrix(x.q + h * x.qd) - robot.massMatrix(x.q - h * x.qd)) / (2 * h);
@@ -133,7 +134,7 @@ TEST_F(RandomChains, MdotIsTheFiniteDifferenceOfMAlongQdot) {
 }
 
 TEST_F(RandomChains, PointJacobianIsTheDerivativeOfThePointsPosition) {
-  forEachState([](const model::RobotModel& robot, const Sample& x) {
+  forEachState([](model::RobotWorkspace& robot, const Sample& x) {
     const std::string link = robot.chain().tip;
     const Eigen::Vector3d p(0.05, -0.1, 0.2);
     const double h = 1e-6;

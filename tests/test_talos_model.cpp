@@ -73,8 +73,9 @@ Eigen::VectorXd gravityFromFacts(const Eigen::VectorXd& q) {
 
 class Talos : public ::testing::Test {
  protected:
-  Talos() : robot(model::loadUrdfChain(kUrdf, model::ChainOptions{})) {}
-  model::RobotModel robot;
+  Talos() : model(model::loadUrdfChain(kUrdf, model::ChainOptions{})), robot(model) {}
+  model::RobotModel model;
+  model::RobotWorkspace robot;
 };
 
 TEST_F(Talos, HasTheSevenControlledJointsInOrder) {

@@ -155,7 +155,7 @@ Mixed mixedArm() {
   return out;
 }
 
-void expectClosedForm(const model::RobotModel& robot, const Planar& p, bool cart, int states) {
+void expectClosedForm(model::RobotWorkspace& robot, const Planar& p, bool cart, int states) {
   std::mt19937 rng(20261214);
   std::uniform_real_distribution<double> angle(-M_PI, M_PI), rate(-3.0, 3.0);
   const int n = robot.dof();
@@ -180,16 +180,18 @@ void expectClosedForm(const model::RobotModel& robot, const Planar& p, bool cart
 }
 
 TEST(TwoLinkClosedForm, MatchesSimbodyEverywhere) {
-  const model::RobotModel robot(
+  const model::RobotModel robot_model(
       model::parseUrdfChain(plainTwoLink(kArm), "two-link", planarOptions("world", "link2")));
+  model::RobotWorkspace robot(robot_model);
   ASSERT_EQ(robot.dof(), 2);
   expectClosedForm(robot, kArm, false, 200);
 }
 
 TEST(TwoLinkClosedForm, WithPrismaticCartFixedJointsAndLumpedLinks) {
   const Mixed arm = mixedArm();
-  const model::RobotModel robot(
+  const model::RobotModel robot_model(
       model::parseUrdfChain(arm.urdf, "mixed", planarOptions("world", "link2")));
+  model::RobotWorkspace robot(robot_model);
   ASSERT_EQ(robot.dof(), 3);
   EXPECT_EQ(robot.chain().jointNames(), (std::vector<std::string>{"slide", "joint1", "joint2"}));
   EXPECT_EQ(robot.chain().bodies[1].links, (std::vector<std::string>{"link1", "sensor"}));
@@ -203,8 +205,9 @@ TEST(TwoLinkClosedForm, DetectsAWronglyLumpedModel) {
   Mixed arm = mixedArm();
   Planar wrong = arm.effective;
   wrong.m1 -= 0.2;  // as if the sensor off the chain had been ignored
-  const model::RobotModel robot(
+  const model::RobotModel robot_model(
       model::parseUrdfChain(arm.urdf, "mixed", planarOptions("world", "link2")));
+  model::RobotWorkspace robot(robot_model);
   Eigen::VectorXd q(3), qd(3);
   q << 0.1, 0.4, -0.7;
   qd << 0.3, -1.0, 2.0;

@@ -8,11 +8,12 @@
 namespace ecpd::tuning {
 
 Feasibility checkFeasibility(const simulation::Scenario& sc) {
-  const model::RobotModel robot(simulation::modelChain(sc));
+  const std::shared_ptr<const model::RobotModel> model = simulation::controllerModel(sc);
+  model::RobotWorkspace robot(*model);
   const Eigen::VectorXd& q0 = sc.q0;
   std::vector<model::PointForce> forces;
   for (const auto& d : sc.disturbances) {
-    model::PointForce f = robot.pointOnBody(d.link, d.point);
+    model::PointForce f = model->pointOnBody(d.link, d.point);
     Eigen::Vector3d direction = d.world_direction;
     if (!d.tangent_of.empty()) {
       const int j = robot.chain().jointIndex(d.tangent_of);

@@ -79,11 +79,7 @@ std::vector<Parameter> parametersOf(const TuningSpec& spec) {
   std::vector<std::string> joints;  // per-joint parameters are named by their joint
   for (const auto& p : spec.parameters)
     if (p.per_joint && joints.empty()) {
-      const auto& sc = spec.training.front();
-      model::ChainOptions options;
-      options.base = sc.base;
-      options.tip = sc.tip;
-      joints = model::loadUrdfChain(sc.urdf, options).jointNames();
+      joints = simulation::controllerModel(spec.training.front())->chain().jointNames();
     }
   for (const auto& p : spec.parameters) {
     for (std::size_t i = 0; i < p.start.size(); ++i) {

@@ -164,7 +164,8 @@ ScenarioOutcome runOne(const simulation::Scenario& sc, double agreement) {
   ScenarioOutcome o;
   o.scenario = sc;
   o.run = simulation::runScenario(sc);
-  const model::RobotModel robot(simulation::modelChain(sc));
+  const std::shared_ptr<const model::RobotModel> model = simulation::controllerModel(sc);
+  model::RobotWorkspace robot(*model);
   const StructuralChecks structural = structuralChecks(sc, o.run, robot);
   o.properties = {energyBound(sc, o.run),
                   lyapunovIdentity(sc, o.run),

@@ -185,7 +185,7 @@ PropertyResult convergence(const simulation::Scenario& sc, const simulation::Run
 }
 
 ContactEnergySample contactEnergyAt(const simulation::ContactPoint& contact,
-                                    const model::RobotModel& plant,
+                                    model::RobotWorkspace& plant,
                                     const simulation::TraceView& row) {
   ContactEnergySample e;
   e.t = row.t;
@@ -201,12 +201,14 @@ ContactEnergySample contactEnergyAt(const simulation::ContactPoint& contact,
 
 std::vector<std::vector<ContactEnergySample>> contactEnergySeries(const simulation::Scenario& sc,
                                                                   const simulation::RunResult& run,
-                                                                  const model::RobotModel* plant) {
+                                                                  model::RobotWorkspace* plant) {
   std::vector<std::vector<ContactEnergySample>> out(sc.contacts.size());
   if (sc.contacts.empty()) return out;
-  std::unique_ptr<model::RobotModel> own;
+  std::shared_ptr<const model::RobotModel> model;
+  std::unique_ptr<model::RobotWorkspace> own;
   if (!plant) {
-    own = std::make_unique<model::RobotModel>(simulation::plantChain(sc));
+    model = simulation::plantModel(sc);
+    own = std::make_unique<model::RobotWorkspace>(*model);
     plant = own.get();
   }
   for (std::size_t c = 0; c < sc.contacts.size(); ++c) {
@@ -218,7 +220,7 @@ std::vector<std::vector<ContactEnergySample>> contactEnergySeries(const simulati
 }
 
 PropertyResult contactEnergy(const simulation::Scenario& sc, const simulation::RunResult& run,
-                             const model::RobotModel* plant) {
+                             model::RobotWorkspace* plant) {
   PropertyResult p{"contact_energy", sc.name, true, 0.0, 1.0, ""};
   if (sc.contacts.empty()) {
     p.detail = "no contacts in the scenario";
@@ -249,7 +251,7 @@ PropertyResult contactEnergy(const simulation::Scenario& sc, const simulation::R
 }
 
 StructuralChecks structuralChecks(const simulation::Scenario& sc, const simulation::RunResult& run,
-                                  const model::RobotModel& robot, int stride, int random_configs,
+                                  model::RobotWorkspace& robot, int stride, int random_configs,
                                   const CoriolisMatrixFn& coriolis_matrix) {
   const CoriolisMatrixFn C_of =
       coriolis_matrix ? coriolis_matrix

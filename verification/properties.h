@@ -66,14 +66,13 @@ struct ContactEnergySample {  // one tick of one contact
   double t = 0, speed_m_s = 0, robot_mass_kg = 0, reduced_mass_kg = 0, energy_J = 0, ratio = 0;
 };
 ContactEnergySample contactEnergyAt(const simulation::ContactPoint& contact,
-                                    const model::RobotModel& plant,
-                                    const simulation::TraceView& row);
+                                    model::RobotWorkspace& plant, const simulation::TraceView& row);
 // Every tick of every contact: series[c][k] for contact c at trace row k (empty without contacts).
 std::vector<std::vector<ContactEnergySample>> contactEnergySeries(
     const simulation::Scenario& sc, const simulation::RunResult& run,
-    const model::RobotModel* plant = nullptr);
+    model::RobotWorkspace* plant = nullptr);
 PropertyResult contactEnergy(const simulation::Scenario& sc, const simulation::RunResult& run,
-                             const model::RobotModel* plant = nullptr);
+                             model::RobotWorkspace* plant = nullptr);
 
 // Structural checks of the model along the trajectory (every `stride`-th tick) and at
 // `random_configs` configurations inside the joint limits (fixed seed): skew symmetry of
@@ -86,7 +85,7 @@ struct StructuralChecks {
   PropertyResult mass_matrix_pd;  // value = smallest eigenvalue of M (kg·m²), limit 0
 };
 StructuralChecks structuralChecks(const simulation::Scenario& sc, const simulation::RunResult& run,
-                                  const model::RobotModel& robot, int stride = 20,
+                                  model::RobotWorkspace& robot, int stride = 20,
                                   int random_configs = 100,
                                   const CoriolisMatrixFn& coriolis_matrix = nullptr);
 

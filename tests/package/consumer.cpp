@@ -19,7 +19,8 @@ int main(int argc, char** argv) {
   }
   try {
     const auto arm = ecpd::model::loadRobotModel(ecpd::bundledFile(ecpd::kBundledUrdf), {});
-    const Eigen::MatrixXd M = arm->massMatrix(Eigen::VectorXd::Zero(arm->dof()));
+    ecpd::model::RobotWorkspace workspace(*arm);
+    const Eigen::MatrixXd M = workspace.massMatrix(Eigen::VectorXd::Zero(arm->dof()));
     std::printf("dof %d\nM_diag", arm->dof());
     for (int i = 0; i < M.rows(); ++i) std::printf(" %.10g", M(i, i));
     const auto scenario = ecpd::simulation::loadScenario(argv[1]);
