@@ -25,15 +25,10 @@ class ArkodeIntegrator final : public detail::SundialsIntegrator {
     setMem(mem);
     detail::check(ERKStepSetErrHandlerFn(mem, detail::errorHandler, callbacks()),
                   "ERKStepSetErrHandlerFn", name());
-    detail::check(ERKStepSetUserData(mem, callbacks()), "ERKStepSetUserData", name());
     detail::check(ERKStepSetTableNum(mem, kTable), "ERKStepSetTableNum", name());
-    detail::check(ERKStepSStolerances(mem, tol.rtol, tol.atol), "ERKStepSStolerances", name());
-    detail::check(ERKStepSetMaxNumSteps(mem, kMaxStepsPerAdvance), "ERKStepSetMaxNumSteps", name());
-    if (eventCount() > 0) {
-      detail::check(ERKStepRootInit(mem, eventCount(), detail::rootCallback), "ERKStepRootInit",
-                    name());
-      detail::check(ERKStepSetNoInactiveRootWarn(mem), "ERKStepSetNoInactiveRootWarn", name());
-    }
+    setUp("ERKStep", ERKStepSetUserData, ERKStepSStolerances, ERKStepSetMaxNumSteps, tol,
+          kMaxStepsPerAdvance);
+    setUpEvents("ERKStep", ERKStepRootInit, ERKStepSetNoInactiveRootWarn);
   }
 
   ~ArkodeIntegrator() override {

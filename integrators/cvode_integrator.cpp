@@ -29,9 +29,8 @@ class CvodeIntegrator final : public detail::SundialsIntegrator {
                   "CVodeSetErrHandlerFn", name());
     // Initialised once at a placeholder state; reset() re-initialises with the real one.
     detail::check(CVodeInit(mem, detail::rhsCallback, 0.0, y()), "CVodeInit", name());
-    detail::check(CVodeSetUserData(mem, callbacks()), "CVodeSetUserData", name());
-    detail::check(CVodeSStolerances(mem, tol.rtol, tol.atol), "CVodeSStolerances", name());
-    detail::check(CVodeSetMaxNumSteps(mem, kMaxStepsPerAdvance), "CVodeSetMaxNumSteps", name());
+    setUp("CVode", CVodeSetUserData, CVodeSStolerances, CVodeSetMaxNumSteps, tol,
+          kMaxStepsPerAdvance);
     if (bdf_) {
       // CVodeInit already attached a Newton solver; it needs the dense linear solver. No
       // Jacobian function is set, so CVODE uses its difference-quotient approximation.
@@ -49,14 +48,7 @@ class CvodeIntegrator final : public detail::SundialsIntegrator {
       detail::check(CVodeSetNonlinearSolver(mem, nonlinear_solver_), "CVodeSetNonlinearSolver",
                     name());
     }
-    if (eventCount() > 0) {
-      // Root functions persist across CVodeReInit.
-      detail::check(CVodeRootInit(mem, eventCount(), detail::rootCallback), "CVodeRootInit",
-                    name());
-      // An event function that is exactly 0 at a restart point is expected (a contact that
-      // just closed), not worth a warning.
-      detail::check(CVodeSetNoInactiveRootWarn(mem), "CVodeSetNoInactiveRootWarn", name());
-    }
+    setUpEvents("CVode", CVodeRootInit, CVodeSetNoInactiveRootWarn);
   }
 
   ~CvodeIntegrator() override {

@@ -97,6 +97,26 @@ SundialsIntegrator::SundialsIntegrator(Method method, OdeSystem& system)
 
 SundialsIntegrator::~SundialsIntegrator() = default;
 
+void SundialsIntegrator::setUp(const char* prefix, int (*set_user_data)(void*, void*),
+                               int (*ss_tolerances)(void*, sunrealtype, sunrealtype),
+                               int (*set_max_num_steps)(void*, long), const Tolerances& tol,
+                               long max_steps) {
+  const std::string p = prefix;
+  check(set_user_data(mem_, &callbacks_), (p + "SetUserData").c_str(), name_);
+  check(ss_tolerances(mem_, tol.rtol, tol.atol), (p + "SStolerances").c_str(), name_);
+  check(set_max_num_steps(mem_, max_steps), (p + "SetMaxNumSteps").c_str(), name_);
+}
+
+void SundialsIntegrator::setUpEvents(
+    const char* prefix,
+    int (*root_init)(void*, int, int (*)(sunrealtype, N_Vector, sunrealtype*, void*)),
+    int (*set_no_inactive_root_warn)(void*)) {
+  if (n_events_ <= 0) return;
+  const std::string p = prefix;
+  check(root_init(mem_, n_events_, rootCallback), (p + "RootInit").c_str(), name_);
+  check(set_no_inactive_root_warn(mem_), (p + "SetNoInactiveRootWarn").c_str(), name_);
+}
+
 void SundialsIntegrator::keepCounters() {
   const Statistics s = counters();
   done_.steps += s.steps;

@@ -72,6 +72,21 @@ class SundialsIntegrator : public Integrator {
   virtual Statistics counters() const = 0;  // the solver's, since its last (Re)Init
   void keepCounters();
 
+  // The set-up calls both solvers make alike, each through its own functions (the same
+  // signatures, names that differ in the prefix: CVodeSetUserData, ERKStepSetUserData, …);
+  // prefix names them in a failure. After the solver's Init: the callbacks as user data, the
+  // tolerances, and the step limit per call of the solver.
+  void setUp(const char* prefix, int (*set_user_data)(void*, void*),
+             int (*ss_tolerances)(void*, sunrealtype, sunrealtype),
+             int (*set_max_num_steps)(void*, long), const Tolerances& tol, long max_steps);
+  // For a system with events: root finding on them (CVODE keeps it across CVodeReInit), without
+  // the warning for an event function that is exactly 0 at a restart point (a contact that just
+  // closed: expected, not worth a warning).
+  void setUpEvents(const char* prefix,
+                   int (*root_init)(void*, int,
+                                    int (*)(sunrealtype, N_Vector, sunrealtype*, void*)),
+                   int (*set_no_inactive_root_warn)(void*));
+
   // The solver memory the wrapper created (and frees in its own destructor).
   void setMem(void* mem) { mem_ = mem; }
   void* mem() const { return mem_; }
