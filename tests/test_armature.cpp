@@ -303,18 +303,13 @@ TEST(ArmatureCampaign, FileEntriesWithTheirOwnOverridesAndTheirRefusals) {
     }
     return std::string();
   };
-  EXPECT_NE(
-      rejection("[{file: sim-adaptive-15N.yaml, sets: []}]").find("scenarios[0].sets: unknown key"),
-      std::string::npos);
-  EXPECT_NE(rejection("[{file: sim-adaptive-15N.yaml, set: name=x}]")
-                .find("scenarios[0].set: expected a list"),
-            std::string::npos);
-  EXPECT_NE(
-      rejection("[{file: [a], set: []}]").find("scenarios[0].file: expected a scenario file name"),
-      std::string::npos);
-  EXPECT_NE(rejection("[{file: sim-adaptive-15N.yaml, set: [model.armature=-2]}]")
-                .find("model.armature: -2"),
-            std::string::npos);
+  const std::pair<const char*, const char*> refused[] = {
+      {"[{file: sim-adaptive-15N.yaml, sets: []}]", "scenarios[0].sets: unknown key"},
+      {"[{file: sim-adaptive-15N.yaml, set: name=x}]", "scenarios[0].set: expected a list"},
+      {"[{file: [a], set: []}]", "scenarios[0].file: expected a scenario file name"},
+      {"[{file: sim-adaptive-15N.yaml, set: [model.armature=-2]}]", "model.armature: -2"}};
+  for (const auto& [yaml, expected] : refused)
+    EXPECT_NE(rejection(yaml).find(expected), std::string::npos) << yaml;
 }
 
 }  // namespace

@@ -110,19 +110,24 @@ TEST_F(BadInput, JointVectorsOfTheWrongLength) {
   expectRejected("model --gravity 0,-9.81", "--gravity: 2 values, expected 3");
 }
 
-TEST_F(BadInput, UnphysicalInertiaNeedsTheExplicitRepair) {
+// A two-joint chain base → a → b: a is 1 kg with 0.01 kg·m² about each axis, b is the link given.
+std::string twoJointChain(const testing::TestLink& b) {
   testing::TestJoint j1{"j1", "revolute", "base", "a"},
       j2{"j2", "revolute", "a", "b", Eigen::Vector3d(0.3, 0, 0)};
+  return testing::UrdfWriter()
+      .link({"base"})
+      .link({"a", 1.0, Eigen::Vector3d(0.1, 0, 0), Eigen::Vector3d::Zero(),
+             Eigen::Vector3d(0.01, 0.01, 0.01).asDiagonal()})
+      .link(b)
+      .joint(j1)
+      .joint(j2)
+      .str();
+}
+
+TEST_F(BadInput, UnphysicalInertiaNeedsTheExplicitRepair) {
   const std::string urdf = write(
-      "triangle.urdf", testing::UrdfWriter()
-                           .link({"base"})
-                           .link({"a", 1.0, Eigen::Vector3d(0.1, 0, 0), Eigen::Vector3d::Zero(),
-                                  Eigen::Vector3d(0.01, 0.01, 0.01).asDiagonal()})
-                           .link({"b", 1.0, Eigen::Vector3d(0.1, 0, 0), Eigen::Vector3d::Zero(),
-                                  Eigen::Vector3d(0.01, 0.01, 0.03).asDiagonal()})
-                           .joint(j1)
-                           .joint(j2)
-                           .str());
+      "triangle.urdf", twoJointChain({"b", 1.0, Eigen::Vector3d(0.1, 0, 0), Eigen::Vector3d::Zero(),
+                                      Eigen::Vector3d(0.01, 0.01, 0.03).asDiagonal()}));
   expectRejected("model --urdf " + urdf + " --base base --tip b",
                  "link 'b' (moving body with 1 lumped link(s)): composite principal moments");
   const ProgramRun repaired =
@@ -132,17 +137,7 @@ TEST_F(BadInput, UnphysicalInertiaNeedsTheExplicitRepair) {
 }
 
 TEST_F(BadInput, MasslessEndOfTheChain) {
-  testing::TestJoint j1{"j1", "revolute", "base", "a"},
-      j2{"j2", "revolute", "a", "b", Eigen::Vector3d(0.3, 0, 0)};
-  const std::string urdf = write(
-      "massless.urdf", testing::UrdfWriter()
-                           .link({"base"})
-                           .link({"a", 1.0, Eigen::Vector3d(0.1, 0, 0), Eigen::Vector3d::Zero(),
-                                  Eigen::Vector3d(0.01, 0.01, 0.01).asDiagonal()})
-                           .link({"b"})
-                           .joint(j1)
-                           .joint(j2)
-                           .str());
+  const std::string urdf = write("massless.urdf", twoJointChain({"b"}));
   expectRejected("model --urdf " + urdf + " --base base --tip b",
                  "joint 'j2' moves no mass or inertia");
 }

@@ -22,17 +22,8 @@
 #include "model/simbody_guard.h"
 #include "model/urdf_chain.h"
 
+namespace ecpd::integrators {
 namespace {
-
-using ecpd::integrators::EventCrossing;
-using ecpd::integrators::IntegrationFailure;
-using ecpd::integrators::Integrator;
-using ecpd::integrators::makeOdeIntegrator;
-using ecpd::integrators::Method;
-using ecpd::integrators::OdeSystem;
-using ecpd::integrators::Statistics;
-using ecpd::integrators::Tolerances;
-using ecpd::integrators::toString;
 
 const double kPi = std::acos(-1.0);
 const std::vector<Method> kAdaptive = {Method::CvodeBdf, Method::CvodeAdams, Method::ArkodeErk};
@@ -172,43 +163,49 @@ std::vector<double> advanceWithRestarts(Integrator& integ, double t_end, double 
 // 8e-10 / 1e-10 / 3e-13, hence the tolerances and the bound here.
 constexpr double kRestartRtol = 1e-12, kRestartAtol = 1e-14, kRestartBound = 5e-9;
 
-TEST_P(AnyMethod, RestartsEvery1msGiveTheSameSolutionAsOneAdvance) {
+// One advance to t = 0.5 beside an advance restarted every 1 ms (advanceWithRestarts), each on
+// its own oscillator, at the restart tolerances.
+struct RestartComparison {
+  std::vector<double> y_one, y_many, exact;
+  Statistics one, many;
+};
+
+RestartComparison compareRestarts(Method m, bool through_float = false,
+                                  Restart how = Restart::Cold) {
   Oscillator a(kOmega, kZeta), b(kOmega, kZeta);
-  auto one = make(GetParam(), a, kRestartRtol, kRestartAtol);
-  auto many = make(GetParam(), b, kRestartRtol, kRestartAtol);
+  auto one = make(m, a, kRestartRtol, kRestartAtol);
+  auto many = make(m, b, kRestartRtol, kRestartAtol);
   one->reset(0.0, kY0);
-  const std::vector<double> y_one = one->advanceTo(0.5, nullptr);
-  const std::vector<double> y_many = advanceWithRestarts(*many, 0.5, 1e-3);
-  EXPECT_LE(maxAbsDiff(y_one, y_many), kRestartBound);
-  EXPECT_LE(maxAbsDiff(y_many, a.exact(0.5, 1.0, 0.0)), kRestartBound);
-  EXPECT_EQ(one->statistics().restarts, 1);
-  EXPECT_EQ(many->statistics().restarts, 501);  // the first reset and one per tick
-  EXPECT_GE(many->statistics().steps, 500);
+  RestartComparison c;
+  c.y_one = one->advanceTo(0.5, nullptr);
+  c.y_many = advanceWithRestarts(*many, 0.5, 1e-3, through_float, how);
+  c.exact = a.exact(0.5, 1.0, 0.0);
+  c.one = one->statistics();
+  c.many = many->statistics();
+  return c;
+}
+
+TEST_P(AnyMethod, RestartsEvery1msGiveTheSameSolutionAsOneAdvance) {
+  const RestartComparison c = compareRestarts(GetParam());
+  EXPECT_LE(maxAbsDiff(c.y_one, c.y_many), kRestartBound);
+  EXPECT_LE(maxAbsDiff(c.y_many, c.exact), kRestartBound);
+  EXPECT_EQ(c.one.restarts, 1);
+  EXPECT_EQ(c.many.restarts, 501);  // the first reset and one per tick
+  EXPECT_GE(c.many.steps, 500);
 }
 
 TEST_P(AnyMethod, StateFedBackThroughFloatBreaksTheRestartComparison) {
   // The twin: the same comparison catches a feedback that loses the state (float: ~6e-8
   // relative per tick).
-  Oscillator a(kOmega, kZeta), b(kOmega, kZeta);
-  auto one = make(GetParam(), a, kRestartRtol, kRestartAtol);
-  auto many = make(GetParam(), b, kRestartRtol, kRestartAtol);
-  one->reset(0.0, kY0);
-  const std::vector<double> y_one = one->advanceTo(0.5, nullptr);
-  const std::vector<double> y_many = advanceWithRestarts(*many, 0.5, 1e-3, true);
-  EXPECT_GT(maxAbsDiff(y_one, y_many), 10 * kRestartBound);
+  const RestartComparison c = compareRestarts(GetParam(), true);
+  EXPECT_GT(maxAbsDiff(c.y_one, c.y_many), 10 * kRestartBound);
 }
 
 // A restart after a jump (the closed loop's tick) is as exact as a cold one for every method.
 TEST_P(AnyMethod, RestartsAfterAJumpEvery1msGiveTheSameSolutionAsOneAdvance) {
-  Oscillator a(kOmega, kZeta), b(kOmega, kZeta);
-  auto one = make(GetParam(), a, kRestartRtol, kRestartAtol);
-  auto many = make(GetParam(), b, kRestartRtol, kRestartAtol);
-  one->reset(0.0, kY0);
-  const std::vector<double> y_one = one->advanceTo(0.5, nullptr);
-  const std::vector<double> y_many =
-      advanceWithRestarts(*many, 0.5, 1e-3, false, Restart::AfterJump);
-  EXPECT_LE(maxAbsDiff(y_one, y_many), kRestartBound);
-  EXPECT_EQ(many->statistics().restarts, 501);
+  const RestartComparison c = compareRestarts(GetParam(), false, Restart::AfterJump);
+  EXPECT_LE(maxAbsDiff(c.y_one, c.y_many), kRestartBound);
+  EXPECT_EQ(c.many.restarts, 501);
 }
 
 // What restartAfterJump buys: ARKODE's ERK keeps its step size, so 1 ms ticks cost about one
@@ -637,3 +634,4 @@ TEST(SundialsIsolation, SimbodyCpodesAndCvodeRunInOneProcess) {
 }
 
 }  // namespace
+}  // namespace ecpd::integrators

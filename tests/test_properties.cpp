@@ -166,12 +166,6 @@ TEST(StructuralChecks, HoldOnTalosAndFailForAWrongC) {
   EXPECT_FALSE(broken.coriolis_consistency.pass);
 }
 
-}  // namespace
-}  // namespace ecpd::verification
-
-namespace ecpd::verification {
-namespace {
-
 TEST(LyapunovIdentity, TheBudgetClosesTheProofsFormulaOnARealRun) {
   // A push, effort limits, friction and a 5 % heavier plant: every term of the budget is at work.
   const simulation::Scenario sc =
@@ -193,12 +187,6 @@ TEST(LyapunovIdentity, TheBudgetClosesTheProofsFormulaOnARealRun) {
   EXPECT_FALSE(lyapunovIdentity(sc, corrupted).pass);
 }
 
-}  // namespace
-}  // namespace ecpd::verification
-
-namespace ecpd::verification {
-namespace {
-
 // Simbody's integrators carry (q, u) only. A sampled run with them once read the budget's
 // quadratures past the end of Simbody's state (a segfault, or garbage budgets); now the run
 // integrates no budget and lyapunov_identity says it was not evaluated.
@@ -217,12 +205,6 @@ TEST(LyapunovIdentity, IsNotEvaluatedWhereTheIntegratorCarriesNoBudget) {
   EXPECT_TRUE(with_budget.budgeted);
   EXPECT_EQ(lyapunovIdentity(bdf, with_budget).detail.find("not evaluated"), std::string::npos);
 }
-
-}  // namespace
-}  // namespace ecpd::verification
-
-namespace ecpd::verification {
-namespace {
 
 // One term of a trace row (J), to sum over a run or to take out of it.
 using Term = std::function<double&(simulation::MutableTraceView&)>;
@@ -273,12 +255,6 @@ TEST(LyapunovIdentity, AccountsForReferenceStepsOnAndBetweenTicks) {
     }
   }
 }
-
-}  // namespace
-}  // namespace ecpd::verification
-
-namespace ecpd::verification {
-namespace {
 
 // The proof's own case: the continuous-time law, no effort limits. V's change over every 1 ms
 // is −q̇ᵀK_d q̇ + ½q_eᵀK̇_p q_e (eq. 4.10) plus the push's and the stops' work, to integration

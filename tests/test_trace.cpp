@@ -68,38 +68,37 @@ bool same(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 // Every field of the view holds the row's bits; names the first that does not.
 template <class View>
 std::string difference(const View& v, const TraceRow& r) {
+  // A field: its name, written once, with its value in the view and in the row.
+#define ECPD_FIELD(name) std::make_pair(#name, std::make_pair(v.name, r.name))
   const std::pair<const char*, std::pair<Eigen::VectorXd, Eigen::VectorXd>> vectors[] = {
-      {"q", {v.q, r.q}},
-      {"qd", {v.qd, r.qd}},
-      {"q_ref", {v.q_ref, r.q_ref}},
-      {"tau", {v.tau, r.tau}},
-      {"kp", {v.kp, r.kp}},
-      {"kd", {v.kd, r.kd}},
-      {"tau_cmd", {v.tau_cmd, r.tau_cmd}}};
+      ECPD_FIELD(q),  ECPD_FIELD(qd), ECPD_FIELD(q_ref),  ECPD_FIELD(tau),
+      ECPD_FIELD(kp), ECPD_FIELD(kd), ECPD_FIELD(tau_cmd)};
   for (const auto& [name, pair] : vectors) {
     if (pair.first.size() != pair.second.size()) return name;
     for (Eigen::Index i = 0; i < pair.first.size(); ++i)
       if (!same(pair.first[i], pair.second[i])) return name;
   }
   const std::pair<const char*, std::pair<double, double>> scalars[] = {
-      {"t", {v.t, r.t}},
-      {"T", {v.T, r.T}},
-      {"U", {v.U, r.U}},
-      {"L", {v.L, r.L}},
-      {"L_ctrl", {v.L_ctrl, r.L_ctrl}},
-      {"r", {v.r, r.r}},
-      {"r_T", {v.r_T, r.r_T}},
-      {"a", {v.a, r.a}},
-      {"b", {v.b, r.b}},
-      {"s", {v.s, r.s}},
-      {"V", {v.V, r.V}},
-      {"Vdot_formula", {v.Vdot_formula, r.Vdot_formula}},
-      {"Vdot_measured", {v.Vdot_measured, r.Vdot_measured}},
-      {"P_ext", {v.P_ext, r.P_ext}},
-      {"stop_energy", {v.stop_energy, r.stop_energy}},
-      {"dV_flow", {v.dV_flow, r.dV_flow}},
-      {"dV_gain", {v.dV_gain, r.dV_gain}},
-      {"dV_reference", {v.dV_reference, r.dV_reference}}};
+      ECPD_FIELD(t),
+      ECPD_FIELD(T),
+      ECPD_FIELD(U),
+      ECPD_FIELD(L),
+      ECPD_FIELD(L_ctrl),
+      ECPD_FIELD(r),
+      ECPD_FIELD(r_T),
+      ECPD_FIELD(a),
+      ECPD_FIELD(b),
+      ECPD_FIELD(s),
+      ECPD_FIELD(V),
+      ECPD_FIELD(Vdot_formula),
+      ECPD_FIELD(Vdot_measured),
+      ECPD_FIELD(P_ext),
+      ECPD_FIELD(stop_energy),
+      ECPD_FIELD(dV_flow),
+      ECPD_FIELD(dV_gain),
+      ECPD_FIELD(dV_reference),
+  };
+#undef ECPD_FIELD
   for (const auto& [name, pair] : scalars)
     if (!same(pair.first, pair.second)) return name;
   for (int b = 0; b < kBudgetTerms; ++b)

@@ -16,10 +16,6 @@
 namespace ecpd::fuzz {
 namespace {
 
-// Files a campaign or tuning file names are looked up beside it: pretend it sits with the
-// bundled scenarios.
-std::string besideTheBundledScenarios() { return bundledFile("scenarios") + "/fuzz-input.yaml"; }
-
 template <class Parse>
 bool refusedOrAccepted(Parse parse) {
   try {
@@ -30,25 +26,28 @@ bool refusedOrAccepted(Parse parse) {
   }
 }
 
+// The target of a file type whose files name others, looked up beside them: parse(text, path)
+// with the path of a file that pretends to sit with the bundled scenarios.
+template <class Parse>
+std::function<bool(const std::string&)> besideTheBundledScenarios(Parse parse) {
+  return [parse](const std::string& text) {
+    return refusedOrAccepted([&] { parse(text, bundledFile("scenarios") + "/fuzz-input.yaml"); });
+  };
+}
+
 }  // namespace
 
 const std::vector<Target>& targets() {
   static const std::vector<Target> all{
-      {"scenario",
-       [](const std::string& text) {
-         return refusedOrAccepted(
-             [&] { simulation::parseScenario(text, besideTheBundledScenarios()); });
-       }},
-      {"campaign",
-       [](const std::string& text) {
-         return refusedOrAccepted(
-             [&] { verification::parseCampaign(text, besideTheBundledScenarios()); });
-       }},
-      {"tuning",
-       [](const std::string& text) {
-         return refusedOrAccepted(
-             [&] { tuning::parseTuningSpec(text, besideTheBundledScenarios()); });
-       }},
+      {"scenario", besideTheBundledScenarios([](const std::string& text, const std::string& path) {
+         simulation::parseScenario(text, path);
+       })},
+      {"campaign", besideTheBundledScenarios([](const std::string& text, const std::string& path) {
+         verification::parseCampaign(text, path);
+       })},
+      {"tuning", besideTheBundledScenarios([](const std::string& text, const std::string& path) {
+         tuning::parseTuningSpec(text, path);
+       })},
       {"urdf",
        [](const std::string& text) {
          return refusedOrAccepted([&] {
