@@ -33,83 +33,48 @@ Fixture& fixture() {
   return f;
 }
 
-void BM_ForwardDynamics(benchmark::State& st) {
-  auto& f = fixture();
-  int i = 0;
-  for (auto _ : st) {
-    benchmark::DoNotOptimize(f.robot.forwardDynamics(f.qs[i], f.qds[i], f.taus[i]));
-    i = (i + 1) % Fixture::kStates;
-  }
+// Times query(f, i), one dynamics query of the fixture's model at state i, at each state in
+// turn.
+template <class Query>
+void timeQuery(benchmark::State& st, const Query& query) {
+  const Fixture& f = fixture();
+  ecpd::bench::atEachStateInTurn(st, Fixture::kStates,
+                                 [&](int i) { benchmark::DoNotOptimize(query(f, i)); });
 }
-BENCHMARK(BM_ForwardDynamics);
 
 // The same with the SRDF's 0.1 kg·m² armature on every joint: (M + A)⁻¹ by a Cholesky solve of
 // the composite-rigid-body M instead of Simbody's articulated-body M⁻¹.
-void BM_ForwardDynamicsWithArmature(benchmark::State& st) {
-  auto& f = fixture();
+const RobotModel& robotWithArmature() {
   static const RobotModel robot = [] {
     ecpd::model::Chain chain =
         ecpd::model::loadUrdfChain(ecpd::bundledFile(ecpd::kBundledUrdf), {});
     for (auto& j : chain.joints) j.armature = 0.1;
     return RobotModel(std::move(chain));
   }();
-  int i = 0;
-  for (auto _ : st) {
-    benchmark::DoNotOptimize(robot.forwardDynamics(f.qs[i], f.qds[i], f.taus[i]));
-    i = (i + 1) % Fixture::kStates;
-  }
+  return robot;
 }
-BENCHMARK(BM_ForwardDynamicsWithArmature);
 
-void BM_MassMatrix(benchmark::State& st) {
-  auto& f = fixture();
-  int i = 0;
-  for (auto _ : st) {
-    benchmark::DoNotOptimize(f.robot.massMatrix(f.qs[i]));
-    i = (i + 1) % Fixture::kStates;
-  }
-}
-BENCHMARK(BM_MassMatrix);
-
-void BM_Gravity(benchmark::State& st) {
-  auto& f = fixture();
-  int i = 0;
-  for (auto _ : st) {
-    benchmark::DoNotOptimize(f.robot.gravity(f.qs[i]));
-    i = (i + 1) % Fixture::kStates;
-  }
-}
-BENCHMARK(BM_Gravity);
-
-void BM_CoriolisVector(benchmark::State& st) {
-  auto& f = fixture();
-  int i = 0;
-  for (auto _ : st) {
-    benchmark::DoNotOptimize(f.robot.coriolis(f.qs[i], f.qds[i]));
-    i = (i + 1) % Fixture::kStates;
-  }
-}
-BENCHMARK(BM_CoriolisVector);
-
-void BM_CoriolisMatrix(benchmark::State& st) {
-  auto& f = fixture();
-  int i = 0;
-  for (auto _ : st) {
-    benchmark::DoNotOptimize(f.robot.coriolisMatrix(f.qs[i], f.qds[i]));
-    i = (i + 1) % Fixture::kStates;
-  }
-}
-BENCHMARK(BM_CoriolisMatrix);
-
-void BM_KineticEnergy(benchmark::State& st) {
-  auto& f = fixture();
-  int i = 0;
-  for (auto _ : st) {
-    benchmark::DoNotOptimize(f.robot.kineticEnergy(f.qs[i], f.qds[i]));
-    i = (i + 1) % Fixture::kStates;
-  }
-}
-BENCHMARK(BM_KineticEnergy);
+// The queries, in this order: name and call.
+const bool kQueriesRegistered = [] {
+  const auto query = [](const char* name, auto call) {
+    benchmark::RegisterBenchmark(name, [call](benchmark::State& st) { timeQuery(st, call); });
+  };
+  query("BM_ForwardDynamics", [](const Fixture& f, int i) {
+    return f.robot.forwardDynamics(f.qs[i], f.qds[i], f.taus[i]);
+  });
+  query("BM_ForwardDynamicsWithArmature", [](const Fixture& f, int i) {
+    return robotWithArmature().forwardDynamics(f.qs[i], f.qds[i], f.taus[i]);
+  });
+  query("BM_MassMatrix", [](const Fixture& f, int i) { return f.robot.massMatrix(f.qs[i]); });
+  query("BM_Gravity", [](const Fixture& f, int i) { return f.robot.gravity(f.qs[i]); });
+  query("BM_CoriolisVector",
+        [](const Fixture& f, int i) { return f.robot.coriolis(f.qs[i], f.qds[i]); });
+  query("BM_CoriolisMatrix",
+        [](const Fixture& f, int i) { return f.robot.coriolisMatrix(f.qs[i], f.qds[i]); });
+  query("BM_KineticEnergy",
+        [](const Fixture& f, int i) { return f.robot.kineticEnergy(f.qs[i], f.qds[i]); });
+  return true;
+}();
 
 // What bounds forward dynamics: Simbody's stages one at a time, on the model's own system.
 void BM_Simbody_RealizeToStage(benchmark::State& st) {
@@ -117,13 +82,11 @@ void BM_Simbody_RealizeToStage(benchmark::State& st) {
   auto& impl = f.robot.impl();
   const auto stage = SimTK::Stage(static_cast<int>(st.range(0)));
   st.SetLabel(stage.getName());
-  int i = 0;
-  for (auto _ : st) {
+  ecpd::bench::atEachStateInTurn(st, Fixture::kStates, [&](int i) {
     for (int k = 0; k < 7; ++k) impl.state.updQ()[k] = f.qs[i][k];
     for (int k = 0; k < 7; ++k) impl.state.updU()[k] = f.qds[i][k];
     impl.system.realize(impl.state, stage);
-    i = (i + 1) % Fixture::kStates;
-  }
+  });
 }
 BENCHMARK(BM_Simbody_RealizeToStage)
     ->Arg(SimTK::Stage::Position)
@@ -138,15 +101,13 @@ void BM_ForwardDynamics_ViaRealizeDynamics(benchmark::State& st) {
   auto& impl = f.robot.impl();
   SimTK::Vector tau(7), udot;
   SimTK::Vector_<SimTK::SpatialVec> A_GB;
-  int i = 0;
-  for (auto _ : st) {
+  ecpd::bench::atEachStateInTurn(st, Fixture::kStates, [&](int i) {
     impl.setPositionAndVelocity(f.qs[i], f.qds[i], SimTK::Stage::Dynamics);
     for (int k = 0; k < 7; ++k) tau[k] = f.taus[i][k];
     impl.gravityForces(impl.state, impl.body_forces);
     impl.matter.calcAccelerationIgnoringConstraints(impl.state, tau, impl.body_forces, udot, A_GB);
     benchmark::DoNotOptimize(udot);
-    i = (i + 1) % Fixture::kStates;
-  }
+  });
 }
 BENCHMARK(BM_ForwardDynamics_ViaRealizeDynamics);
 
@@ -155,23 +116,18 @@ BENCHMARK(BM_ForwardDynamics_ViaRealizeDynamics);
 void BM_PositionKinematicsOnly(benchmark::State& st) {
   auto& f = fixture();
   auto& impl = f.robot.impl();
-  int i = 0;
-  for (auto _ : st) {
-    impl.tree.kinematics(f.qs[i].data(), impl.tree_ws);
-    i = (i + 1) % Fixture::kStates;
-  }
+  ecpd::bench::atEachStateInTurn(
+      st, Fixture::kStates, [&](int i) { impl.tree.kinematics(f.qs[i].data(), impl.tree_ws); });
 }
 BENCHMARK(BM_PositionKinematicsOnly);
 
 void BM_Simbody_PositionKinematicsOnly(benchmark::State& st) {
   auto& f = fixture();
   auto& impl = f.robot.impl();
-  int i = 0;
-  for (auto _ : st) {
+  ecpd::bench::atEachStateInTurn(st, Fixture::kStates, [&](int i) {
     for (int k = 0; k < 7; ++k) impl.state.updQ()[k] = f.qs[i][k];
     impl.matter.realizePositionKinematics(impl.state);
-    i = (i + 1) % Fixture::kStates;
-  }
+  });
 }
 BENCHMARK(BM_Simbody_PositionKinematicsOnly);
 

@@ -16,13 +16,13 @@
 // Run: build/bench/mujoco_bench [--benchmark_filter=...]
 #include <benchmark/benchmark.h>
 
-#include "bench/random_states.h"
 #include <fmt/format.h>
 #include <mujoco/mujoco.h>
 #include <tinyxml.h>
 #include <unistd.h>
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
+#include "bench/random_states.h"
 
 #include <algorithm>
 #include <chrono>
@@ -335,7 +335,6 @@ class MjDynamics : public model::Dynamics {
 // The closed loop on MuJoCo
 // ------------------------------------------------------------------------------------------
 
-
 struct Push {
   const simulation::ForceDisturbance* spec = nullptr;
   int body = -1;  // MuJoCo body
@@ -561,13 +560,11 @@ void BM_MjForward(benchmark::State& st) {
   auto& f = armFixture();
   mjModel* m = f.arm.m.get();
   MjDataPtr d(mj_makeData(m));
-  int i = 0;
-  for (auto _ : st) {
+  ecpd::bench::atEachStateInTurn(st, ArmFixture::kStates, [&](int i) {
     f.set(d.get(), i);
     mj_forward(m, d.get());
     benchmark::DoNotOptimize(d->qacc);
-    i = (i + 1) % ArmFixture::kStates;
-  }
+  });
   st.counters["rel_err_M"] = f.err_M;
   st.counters["rel_err_qdd"] = f.err_qdd;
 }
@@ -575,11 +572,9 @@ BENCHMARK(BM_MjForward);
 
 void BM_EcpdForwardDynamics(benchmark::State& st) {
   auto& f = armFixture();
-  int i = 0;
-  for (auto _ : st) {
+  ecpd::bench::atEachStateInTurn(st, ArmFixture::kStates, [&](int i) {
     benchmark::DoNotOptimize(f.robot.forwardDynamics(f.qs[i], f.qds[i], f.taus[i]));
-    i = (i + 1) % ArmFixture::kStates;
-  }
+  });
 }
 BENCHMARK(BM_EcpdForwardDynamics);
 

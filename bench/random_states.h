@@ -1,6 +1,8 @@
 #pragma once
 // The seeded states the dynamics benchmarks share (model_bench, mujoco_bench), so that the two
-// programs time the same calls: q uniform in each joint's limits, q̇ in ±1.5 rad/s, τ in ±5 N·m.
+// programs time the same calls: q uniform in each joint's limits, q̇ in ±1.5 rad/s, τ in ±5 N·m;
+// and the loop that times a call at each of them in turn.
+#include <benchmark/benchmark.h>
 #include <Eigen/Core>
 #include <random>
 #include <vector>
@@ -30,6 +32,17 @@ inline RandomStates randomStates(const model::Chain& chain, int count, unsigned 
     out.taus.push_back(tau);
   }
   return out;
+}
+
+// One call of body(i) per benchmark iteration, i running through the count states in turn (0, 1,
+// …, count − 1, 0, …): every call meets a new state, so no cache of the last one helps.
+template <class Body>
+void atEachStateInTurn(benchmark::State& st, int count, const Body& body) {
+  int i = 0;
+  for (auto _ : st) {
+    body(i);
+    i = (i + 1) % count;
+  }
 }
 
 }  // namespace ecpd::bench
