@@ -119,13 +119,7 @@ Eigen::VectorXd biasTorquesOfSerialChain(const std::vector<Motion>& S,
     f[i] = bodies[i] * a + crossForce(v, bodies[i] * v);  // I a + v ×* (I v)
     if (!external.empty()) f[i] -= external[i];
   }
-  Eigen::VectorXd tau(n);
-  Motion total = Motion::Zero();
-  for (int i = n - 1; i >= 0; --i) {
-    total += f[i];
-    tau[i] = S[i].dot(total);
-  }
-  return tau;
+  return jointTorquesOfSpatialForces(S, f);  // the inward pass: τ_i = S_iᵀ Σ_{k ≥ i} f_k
 }
 
 double kineticEnergyOfSerialChain(const std::vector<Motion>& S,

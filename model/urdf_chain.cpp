@@ -4,13 +4,17 @@
 #include <fmt/format.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <mutex>
 #include <set>
 #include <sstream>
+#include <string_view>
+#include <utility>
 
 #include "common/errors.h"
 #include "common/input_file.h"
@@ -422,25 +426,20 @@ int xmlNestingDepth(const std::string& xml) {
     const std::size_t at = xml.find(end, from);
     return at == std::string::npos ? n : at + std::strlen(end);
   };
+  // Markup that opens no element (comment, CDATA, processing instruction, declaration) and what
+  // ends each; "<!" last, as it begins the first two.
+  const std::pair<std::string_view, const char*> skipped[] = {
+      {"<!--", "-->"}, {"<![CDATA[", "]]>"}, {"<?", "?>"}, {"<!", ">"}};
   for (std::size_t i = 0; i < n;) {
     if (xml[i] != '<') {
       ++i;
       continue;
     }
-    if (xml.compare(i, 4, "<!--") == 0) {
-      i = skipPast(i + 4, "-->");
-      continue;
-    }
-    if (xml.compare(i, 9, "<![CDATA[") == 0) {
-      i = skipPast(i + 9, "]]>");
-      continue;
-    }
-    if (xml.compare(i, 2, "<?") == 0) {
-      i = skipPast(i + 2, "?>");
-      continue;
-    }
-    if (xml.compare(i, 2, "<!") == 0) {
-      i = skipPast(i + 2, ">");
+    const auto skip = std::find_if(std::begin(skipped), std::end(skipped), [&](const auto& s) {
+      return xml.compare(i, s.first.size(), s.first) == 0;
+    });
+    if (skip != std::end(skipped)) {
+      i = skipPast(i + skip->first.size(), skip->second);
       continue;
     }
     const bool closing = i + 1 < n && xml[i + 1] == '/';
