@@ -13,6 +13,7 @@
 #include <optional>
 #include <string>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 #include "common/errors.h"
@@ -59,6 +60,25 @@ Eigen::VectorXd jointArgument(const RobotModel& robot, const py::handle& value, 
   return v;
 }
 
+template <std::size_t>
+using Handle = py::handle;
+
+template <class Query, std::size_t... I>
+auto overJointVectors(Query query, std::index_sequence<I...>) {
+  return [query](const RobotModel& r, Handle<I>... values) {
+    static constexpr const char* kNames[] = {"q", "qd", "tau"};
+    return query(r, jointArgument(r, values, kNames[I])...);
+  };
+}
+
+// A query of the model over N joint vectors for Python: the arguments, q, qd and tau in this
+// order, checked as the model's joint vectors (jointArgument), then query(model, q, …).
+template <std::size_t N, class Query>
+auto jointQuery(Query query) {
+  static_assert(N >= 1 && N <= 3, "q, qd, tau");
+  return overJointVectors(query, std::make_index_sequence<N>());
+}
+
 Eigen::Vector3d pointArgument(const py::handle& value, const char* name) {
   const Eigen::VectorXd v = vectorArgument(value, name);
   if (v.size() != 3 || !v.allFinite())
@@ -66,6 +86,15 @@ Eigen::Vector3d pointArgument(const py::handle& value, const char* name) {
         fmt::format("{}: {} values, expected 3 finite numbers (x, y, z in m, in the link's frame)",
                     name, v.size()));
   return v;
+}
+
+// A query at a point fixed on a link for Python: (link, point in the link's frame in m, q),
+// checked, then query(model, q, link, point).
+template <class Query>
+auto atAPointOnALink(Query query) {
+  return [query](const RobotModel& r, const std::string& link, py::handle point, py::handle q) {
+    return query(r, jointArgument(r, q, "q"), link, pointArgument(point, "point"));
+  };
 }
 
 std::unique_ptr<RobotModel> makeModel(const std::optional<std::string>& urdf,
@@ -219,55 +248,42 @@ PYBIND11_MODULE(_ecpd, m) {
                                return names;
                              })
       .def_property_readonly("dof", &RobotModel::dof)
-      .def(
-          "mass_matrix",
-          [](const RobotModel& r, py::handle q) { return r.massMatrix(jointArgument(r, q, "q")); },
-          py::arg("q"), "M(q), n×n, kg·m²")
-      .def(
-          "gravity",
-          [](const RobotModel& r, py::handle q) { return r.gravity(jointArgument(r, q, "q")); },
-          py::arg("q"), "G(q), the joint torques that hold the chain against gravity, N·m")
-      .def(
-          "coriolis",
-          [](const RobotModel& r, py::handle q, py::handle qd) {
-            return r.coriolis(jointArgument(r, q, "q"), jointArgument(r, qd, "qd"));
-          },
-          py::arg("q"), py::arg("qd"), "C(q, qd)·qd, Coriolis and centrifugal torques, N·m")
-      .def(
-          "coriolis_matrix",
-          [](const RobotModel& r, py::handle q, py::handle qd) {
-            return r.coriolisMatrix(jointArgument(r, q, "q"), jointArgument(r, qd, "qd"));
-          },
-          py::arg("q"), py::arg("qd"), "the Christoffel-consistent C(q, qd), n×n (Ṁ − 2C skew)")
-      .def(
-          "kinetic_energy",
-          [](const RobotModel& r, py::handle q, py::handle qd) {
-            return r.kineticEnergy(jointArgument(r, q, "q"), jointArgument(r, qd, "qd"));
-          },
-          py::arg("q"), py::arg("qd"), "T = ½ qdᵀ M(q) qd, J")
-      .def(
-          "forward_dynamics",
-          [](const RobotModel& r, py::handle q, py::handle qd, py::handle tau) {
-            return r.forwardDynamics(jointArgument(r, q, "q"), jointArgument(r, qd, "qd"),
-                                     jointArgument(r, tau, "tau"));
-          },
-          py::arg("q"), py::arg("qd"), py::arg("tau"),
-          "qdd from joint torques tau (N·m) under gravity")
-      .def(
-          "jacobian",
-          [](const RobotModel& r, const std::string& link, py::handle point, py::handle q) {
-            return r.pointJacobian(jointArgument(r, q, "q"), link, pointArgument(point, "point"));
-          },
-          py::arg("link"), py::arg("point"), py::arg("q"),
-          "3×n Jacobian of a point fixed on a link (point in the link frame, m): its world "
-          "velocity is J·qd")
-      .def(
-          "point_position",
-          [](const RobotModel& r, const std::string& link, py::handle point, py::handle q) {
-            return r.pointPosition(jointArgument(r, q, "q"), link, pointArgument(point, "point"));
-          },
-          py::arg("link"), py::arg("point"), py::arg("q"),
-          "the world position of a point fixed on a link, m");
+      .def("mass_matrix",
+           jointQuery<1>([](const auto& r, const auto& q) { return r.massMatrix(q); }),
+           py::arg("q"), "M(q), n×n, kg·m²")
+      .def("gravity", jointQuery<1>([](const auto& r, const auto& q) { return r.gravity(q); }),
+           py::arg("q"), "G(q), the joint torques that hold the chain against gravity, N·m")
+      .def("coriolis", jointQuery<2>([](const auto& r, const auto& q, const auto& qd) {
+             return r.coriolis(q, qd);
+           }),
+           py::arg("q"), py::arg("qd"), "C(q, qd)·qd, Coriolis and centrifugal torques, N·m")
+      .def("coriolis_matrix", jointQuery<2>([](const auto& r, const auto& q, const auto& qd) {
+             return r.coriolisMatrix(q, qd);
+           }),
+           py::arg("q"), py::arg("qd"), "the Christoffel-consistent C(q, qd), n×n (Ṁ − 2C skew)")
+      .def("kinetic_energy", jointQuery<2>([](const auto& r, const auto& q, const auto& qd) {
+             return r.kineticEnergy(q, qd);
+           }),
+           py::arg("q"), py::arg("qd"), "T = ½ qdᵀ M(q) qd, J")
+      .def("forward_dynamics",
+           jointQuery<3>([](const auto& r, const auto& q, const auto& qd, const auto& tau) {
+             return r.forwardDynamics(q, qd, tau);
+           }),
+           py::arg("q"), py::arg("qd"), py::arg("tau"),
+           "qdd from joint torques tau (N·m) under gravity")
+      .def("jacobian",
+           atAPointOnALink([](const auto& r, const auto& q, const auto& link, const auto& point) {
+             return r.pointJacobian(q, link, point);
+           }),
+           py::arg("link"), py::arg("point"), py::arg("q"),
+           "3×n Jacobian of a point fixed on a link (point in the link frame, m): its world "
+           "velocity is J·qd")
+      .def("point_position",
+           atAPointOnALink([](const auto& r, const auto& q, const auto& link, const auto& point) {
+             return r.pointPosition(q, link, point);
+           }),
+           py::arg("link"), py::arg("point"), py::arg("q"),
+           "the world position of a point fixed on a link, m");
 
   m.def("_simulate", &simulate, py::arg("scenario"), py::arg("is_path"), py::arg("overrides"),
         py::arg("out"));
