@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "ecpd/version.h"
+#include "reports/json_array.h"
 
 namespace ecpd::reports {
 namespace {
@@ -40,25 +41,23 @@ nlohmann::json modelReportJson(const model::RobotModel& robot, const Eigen::Vect
   out["gravity_m_s2"] = toJson(chain.gravity);
   out["joints"] = chain.jointNames();
   out["armature"] = toJson(robot.armature());  // kg·m² per joint, in M's diagonal
-  nlohmann::json joints = nlohmann::json::array();
-  for (const auto& j : chain.joints)
-    joints.push_back({{"name", j.name},
-                      {"type", model::toString(j.type)},
-                      {"lower", limitJson(j.limits.lower)},
-                      {"upper", limitJson(j.limits.upper)},
-                      {"effort", limitJson(j.limits.effort)},
-                      {"velocity", limitJson(j.limits.velocity)},
-                      {"damping", j.dynamics.damping},
-                      {"friction", j.dynamics.friction},
-                      {"armature", j.armature}});
-  out["joint_details"] = joints;
-  nlohmann::json bodies = nlohmann::json::array();
-  for (const auto& b : chain.bodies)
-    bodies.push_back({{"name", b.name},
-                      {"links", b.links},
-                      {"mass_kg", b.mass.mass},
-                      {"com_m", toJson(b.mass.com)}});
-  out["bodies"] = bodies;
+  out["joint_details"] = jsonArray(chain.joints, [](const model::ChainJoint& j) -> nlohmann::json {
+    return {{"name", j.name},
+            {"type", model::toString(j.type)},
+            {"lower", limitJson(j.limits.lower)},
+            {"upper", limitJson(j.limits.upper)},
+            {"effort", limitJson(j.limits.effort)},
+            {"velocity", limitJson(j.limits.velocity)},
+            {"damping", j.dynamics.damping},
+            {"friction", j.dynamics.friction},
+            {"armature", j.armature}};
+  });
+  out["bodies"] = jsonArray(chain.bodies, [](const model::ChainBody& b) -> nlohmann::json {
+    return {{"name", b.name},
+            {"links", b.links},
+            {"mass_kg", b.mass.mass},
+            {"com_m", toJson(b.mass.com)}};
+  });
   out["moving_mass_kg"] = chain.movingMass();
   out["notes"] = chain.notes;
   out["q"] = toJson(q);

@@ -12,6 +12,7 @@
 #include "ecpd/version.h"
 #include "reports/atomic_file.h"
 #include "reports/html.h"
+#include "reports/json_array.h"
 #include "reports/numeric_csv.h"
 #include "reports/plots.h"
 #include "reports/simulation_output.h"
@@ -123,40 +124,32 @@ nlohmann::json tuningJson(const tuning::TuningSpec& spec, const tuning::TuneOutc
   j["objective"] = {{"start", numberOrNull(r.objective_start)},
                     {"final", numberOrNull(r.objective_final)},
                     {"best", numberOrNull(r.objective_best)}};
-  nlohmann::json feas = nlohmann::json::array();
-  for (const auto& f : o.feasibility)
-    feas.push_back({{"scenario", f.scenario},
-                    {"reachable", f.reachable},
-                    {"joint", f.worst.joint},
-                    {"external_Nm", f.worst.external_Nm},
-                    {"holding_Nm", f.worst.holding_Nm},
-                    {"effort_Nm", f.worst.effort_Nm},
-                    {"margin_Nm", f.worst.margin_Nm},
-                    {"message", f.message}});
-  j["feasibility"] = feas;
-  nlohmann::json cmp = nlohmann::json::array();
-  for (const auto& c : o.comparisons)
-    cmp.push_back({{"scenario", c.scenario},
-                   {"set", c.set},
-                   {"energy_limit_J", c.energy_limit_J},
-                   {"before", runJson(c.before, c.energy_limit_J)},
-                   {"after", runJson(c.after, c.energy_limit_J)}});
-  j["scenarios"] = cmp;
-  nlohmann::json history = nlohmann::json::array();
-  for (const auto& h : r.history)
-    history.push_back({{"iteration", h.iteration},
-                       {"objective", numberOrNull(h.objective)},
-                       {"constraint_violation", numberOrNull(h.constraint_violation)},
-                       {"wall_s", h.wall_s}});
-  j["history"] = history;
-  nlohmann::json evaluations = nlohmann::json::array();
-  for (const auto& e : r.evaluations)
-    evaluations.push_back({{"x", vectorJson(e.x)},
-                           {"objective", numberOrNull(e.objective)},
-                           {"constraints", vectorJson(e.constraints)},
-                           {"purpose", e.purpose},
-                           {"iteration", e.iteration}});
-  j["evaluations"] = evaluations;
+  j["feasibility"] = jsonArray(o.feasibility, [](const auto& f) -> nlohmann::json {
+    return {{"scenario", f.scenario},           {"reachable", f.reachable},
+            {"joint", f.worst.joint},           {"external_Nm", f.worst.external_Nm},
+            {"holding_Nm", f.worst.holding_Nm}, {"effort_Nm", f.worst.effort_Nm},
+            {"margin_Nm", f.worst.margin_Nm},   {"message", f.message}};
+  });
+  j["scenarios"] = jsonArray(o.comparisons, [](const auto& c) -> nlohmann::json {
+    return {{"scenario", c.scenario},
+            {"set", c.set},
+            {"energy_limit_J", c.energy_limit_J},
+            {"before", runJson(c.before, c.energy_limit_J)},
+            {"after", runJson(c.after, c.energy_limit_J)}};
+  });
+  j["history"] = jsonArray(r.history, [](const auto& h) -> nlohmann::json {
+    return {{"iteration", h.iteration},
+            {"objective", numberOrNull(h.objective)},
+            {"constraint_violation", numberOrNull(h.constraint_violation)},
+            {"wall_s", h.wall_s}};
+  });
+  j["evaluations"] = jsonArray(r.evaluations, [](const auto& e) -> nlohmann::json {
+    return {{"x", vectorJson(e.x)},
+            {"objective", numberOrNull(e.objective)},
+            {"constraints", vectorJson(e.constraints)},
+            {"purpose", e.purpose},
+            {"iteration", e.iteration}};
+  });
   return j;
 }
 

@@ -406,6 +406,24 @@ const char* statusName(Ipopt::ApplicationReturnStatus s) {
   return "Unknown_Status";
 }
 
+// The end of "Ipopt stopped after N iterations…" for the statuses that need nothing but the
+// status to explain.
+std::string whyIpoptStopped(Ipopt::ApplicationReturnStatus s) {
+  switch (s) {
+    case Ipopt::Solved_To_Acceptable_Level:
+      return " at a point that meets only its looser 'acceptable' tolerances.";
+    case Ipopt::Search_Direction_Becomes_Too_Small:
+      return " because its search direction became too small, often a sign that the "
+             "finite-difference gradients are dominated by evaluation noise.";
+    case Ipopt::Diverging_Iterates: return " because the iterates diverged.";
+    case Ipopt::Restoration_Failed:
+      return " because its feasibility restoration failed to reduce the constraint violation.";
+    case Ipopt::Invalid_Number_Detected:
+      return " because an evaluation failed or returned a non-finite value.";
+    default: return std::string(" with status ") + statusName(s) + '.';
+  }
+}
+
 std::string describe(Ipopt::ApplicationReturnStatus s, const TuningResult& r,
                      const TunerOptions& o) {
   std::ostringstream m;
@@ -415,22 +433,9 @@ std::string describe(Ipopt::ApplicationReturnStatus s, const TuningResult& r,
     case Ipopt::Solve_Succeeded:
       m << "Ipopt converged to a local optimum within the tolerances" << after << '.';
       break;
-    case Ipopt::Solved_To_Acceptable_Level:
-      m << "Ipopt stopped" << after
-        << " at a point that meets only its looser 'acceptable' tolerances.";
-      break;
     case Ipopt::Infeasible_Problem_Detected:
       m << "Ipopt found no feasible point: it converged to a point of local infeasibility" << after
         << ", so the constraints seem unsatisfiable together within the parameter bounds.";
-      break;
-    case Ipopt::Search_Direction_Becomes_Too_Small:
-      m << "Ipopt stopped" << after
-        << " because its search direction became too small, often a sign that the "
-           "finite-difference "
-           "gradients are dominated by evaluation noise.";
-      break;
-    case Ipopt::Diverging_Iterates:
-      m << "Ipopt stopped" << after << " because the iterates diverged.";
       break;
     case Ipopt::User_Requested_Stop:
       m << "Stopped" << after << " because the wall-time limit of " << o.max_wall_s
@@ -440,15 +445,7 @@ std::string describe(Ipopt::ApplicationReturnStatus s, const TuningResult& r,
       m << "Stopped at the iteration limit (max_iterations = " << o.max_iterations
         << ") before converging.";
       break;
-    case Ipopt::Restoration_Failed:
-      m << "Ipopt stopped" << after
-        << " because its feasibility restoration failed to reduce the constraint violation.";
-      break;
-    case Ipopt::Invalid_Number_Detected:
-      m << "Ipopt stopped" << after
-        << " because an evaluation failed or returned a non-finite value.";
-      break;
-    default: m << "Ipopt stopped" << after << " with status " << statusName(s) << '.'; break;
+    default: m << "Ipopt stopped" << after << whyIpoptStopped(s); break;
   }
   return m.str();
 }
