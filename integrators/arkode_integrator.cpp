@@ -19,7 +19,9 @@ constexpr ARKODE_ERKTableID kTable = ARKODE_DORMAND_PRINCE_7_4_5;
 class ArkodeIntegrator final : public detail::SundialsIntegrator {
  public:
   ArkodeIntegrator(OdeSystem& system, const Tolerances& tol)
-      : SundialsIntegrator(Method::ArkodeErk, system) {
+      : SundialsIntegrator(Method::ArkodeErk, system,
+                           {ERKStepSetStopTime, ERKStepEvolve, ARK_NORMAL, ERKStepGetRootInfo,
+                            ERKStepGetReturnFlagName, ARK_ROOT_RETURN}) {
     void* mem = ERKStepCreate(detail::rhsCallback, 0.0, y(), context());
     if (!mem) throw IntegrationFailure(name() + ": ERKStepCreate failed");
     setMem(mem);
@@ -37,14 +39,6 @@ class ArkodeIntegrator final : public detail::SundialsIntegrator {
   }
 
  private:
-  int setStopTime(double t) override { return ERKStepSetStopTime(mem(), t); }
-  int evolve(double t_end, double* t_reached) override {
-    return ERKStepEvolve(mem(), t_end, y(), t_reached, ARK_NORMAL);
-  }
-  int rootInfo(int* roots) override { return ERKStepGetRootInfo(mem(), roots); }
-  const char* flagName(int flag) const override { return ERKStepGetReturnFlagName(flag); }
-  bool isRootReturn(int flag) const override { return flag == ARK_ROOT_RETURN; }
-
   // After a jump, ERKStepReset: the state and time change, the step-size history and the
   // counters stay (a one-step method needs no history of f, and the next step starts at the
   // size the controller last chose instead of a tiny estimated one). A cold start re-initialises

@@ -20,7 +20,10 @@ constexpr long kMaxStepsPerAdvance = 100000;
 class CvodeIntegrator final : public detail::SundialsIntegrator {
  public:
   CvodeIntegrator(Method method, OdeSystem& system, const Tolerances& tol)
-      : SundialsIntegrator(method, system), bdf_(method == Method::CvodeBdf) {
+      : SundialsIntegrator(method, system,
+                           {CVodeSetStopTime, CVode, CV_NORMAL, CVodeGetRootInfo,
+                            CVodeGetReturnFlagName, CV_ROOT_RETURN}),
+        bdf_(method == Method::CvodeBdf) {
     void* mem = CVodeCreate(bdf_ ? CV_BDF : CV_ADAMS, context());
     if (!mem) throw IntegrationFailure(name() + ": CVodeCreate failed");
     setMem(mem);
@@ -60,14 +63,6 @@ class CvodeIntegrator final : public detail::SundialsIntegrator {
   }
 
  private:
-  int setStopTime(double t) override { return CVodeSetStopTime(mem(), t); }
-  int evolve(double t_end, double* t_reached) override {
-    return CVode(mem(), t_end, y(), t_reached, CV_NORMAL);
-  }
-  int rootInfo(int* roots) override { return CVodeGetRootInfo(mem(), roots); }
-  const char* flagName(int flag) const override { return CVodeGetReturnFlagName(flag); }
-  bool isRootReturn(int flag) const override { return flag == CV_ROOT_RETURN; }
-
   // Multistep: a jump in f invalidates the history, so every restart is a CVodeReInit (which
   // zeroes the counters).
   void reinit(double t0, Start) override {

@@ -85,9 +85,10 @@ std::vector<double> copyOut(N_Vector v) {
 }
 }  // namespace
 
-SundialsIntegrator::SundialsIntegrator(Method method, OdeSystem& system)
+SundialsIntegrator::SundialsIntegrator(Method method, OdeSystem& system, const SolverCalls& calls)
     : Integrator(method, system.size()),
       name_(toString(method)),
+      calls_(calls),
       n_events_(system.eventCount()),
       ctx_(name_) {
   y_ = makeSerialVector(system.size(), ctx_.get(), name_);

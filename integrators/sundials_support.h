@@ -55,17 +55,21 @@ void check(int flag, const char* call, const std::string& method_name);
 // What the CVODE and ARKODE wrappers have in common: the solver memory's context, state vector
 // and callbacks, the restart, the advance loop with its root reports and failures, and the
 // counters summed over re-initialisations. A wrapper supplies its solver's calls.
+// The solver's calls the advance loop makes: CVODE's and ERKStep's have the same signatures.
+struct SolverCalls {
+  int (*set_stop_time)(void* mem, sunrealtype t_stop);
+  int (*evolve)(void* mem, sunrealtype t_end, N_Vector y, sunrealtype* t_reached, int task);
+  int normal_task;  // CV_NORMAL, ARK_NORMAL: to t_end, interpolated past it
+  int (*root_info)(void* mem, int* roots);
+  char* (*flag_name)(long flag);
+  int root_return;  // CV_ROOT_RETURN, ARK_ROOT_RETURN: evolve stopped at a root
+};
+
 class SundialsIntegrator : public Integrator {
  protected:
-  SundialsIntegrator(Method method, OdeSystem& system);
+  SundialsIntegrator(Method method, OdeSystem& system, const SolverCalls& calls);
   ~SundialsIntegrator() override;
 
-  // The solver's calls, on mem() and y().
-  virtual int setStopTime(double t) = 0;
-  virtual int evolve(double t_end, double* t_reached) = 0;  // one-step-to-tout, normal mode
-  virtual int rootInfo(int* roots) = 0;
-  virtual const char* flagName(int flag) const = 0;
-  virtual bool isRootReturn(int flag) const = 0;
   // Re-initialise at t0 from the state already in y(). A solver whose counters restart from
   // zero there calls keepCounters() first.
   virtual void reinit(double t0, Start start) = 0;
@@ -97,6 +101,15 @@ class SundialsIntegrator : public Integrator {
   int eventCount() const { return n_events_; }
 
  private:
+  // The solver's calls, on mem() and y().
+  int setStopTime(double t) { return calls_.set_stop_time(mem_, t); }
+  int evolve(double t_end, double* t_reached) {
+    return calls_.evolve(mem_, t_end, y_.get(), t_reached, calls_.normal_task);
+  }
+  int rootInfo(int* roots) { return calls_.root_info(mem_, roots); }
+  const char* flagName(int flag) const { return calls_.flag_name(flag); }
+  bool isRootReturn(int flag) const { return flag == calls_.root_return; }
+
   void doReset(double t0, const std::vector<double>& y0, Start start) final;
   std::vector<double> doAdvance(double t, double t_end,
                                 std::vector<EventCrossing>* crossings) final;
@@ -104,6 +117,7 @@ class SundialsIntegrator : public Integrator {
   [[noreturn]] void fail(const char* call, double t, int flag);
 
   std::string name_;
+  SolverCalls calls_;
   int n_events_;
   SunContext ctx_;  // before everything made from it: destroyed last
   NVectorPtr y_;
