@@ -54,7 +54,7 @@ const RobotModel& robotWithArmature() {
   return robot;
 }
 
-// The queries, in this order: name and call.
+// The dynamics queries, registered under these names in this order.
 const bool kQueriesRegistered = [] {
   const auto query = [](const char* name, auto call) {
     benchmark::RegisterBenchmark(name, [call](benchmark::State& st) { timeQuery(st, call); });

@@ -60,6 +60,7 @@ Eigen::VectorXd jointArgument(const RobotModel& robot, const py::handle& value, 
   return v;
 }
 
+// jointQuery's binding: one py::handle per index I of the arguments.
 template <std::size_t>
 using Handle = py::handle;
 
