@@ -562,13 +562,11 @@ void BM_MjForward(benchmark::State& st) {
   auto& f = armFixture();
   mjModel* m = f.arm.m.get();
   MjDataPtr d(mj_makeData(m));
-  int i = 0;
-  for (auto _ : st) {
+  ecpd::bench::atEachStateInTurn(st, ArmFixture::kStates, [&](int i) {
     f.set(d.get(), i);
     mj_forward(m, d.get());
     benchmark::DoNotOptimize(d->qacc);
-    i = (i + 1) % ArmFixture::kStates;
-  }
+  });
   st.counters["rel_err_M"] = f.err_M;
   st.counters["rel_err_qdd"] = f.err_qdd;
 }
@@ -576,11 +574,9 @@ BENCHMARK(BM_MjForward);
 
 void BM_EcpdForwardDynamics(benchmark::State& st) {
   auto& f = armFixture();
-  int i = 0;
-  for (auto _ : st) {
+  ecpd::bench::atEachStateInTurn(st, ArmFixture::kStates, [&](int i) {
     benchmark::DoNotOptimize(f.robot.forwardDynamics(f.qs[i], f.qds[i], f.taus[i]));
-    i = (i + 1) % ArmFixture::kStates;
-  }
+  });
 }
 BENCHMARK(BM_EcpdForwardDynamics);
 

@@ -20,7 +20,10 @@ constexpr long kMaxStepsPerAdvance = 100000;
 class CvodeIntegrator final : public detail::SundialsIntegrator {
  public:
   CvodeIntegrator(Method method, OdeSystem& system, const Tolerances& tol)
-      : SundialsIntegrator(method, system), bdf_(method == Method::CvodeBdf) {
+      : SundialsIntegrator(method, system,
+                           {CVodeSetStopTime, CVode, CV_NORMAL, CVodeGetRootInfo,
+                            CVodeGetReturnFlagName, CV_ROOT_RETURN}),
+        bdf_(method == Method::CvodeBdf) {
     void* mem = CVodeCreate(bdf_ ? CV_BDF : CV_ADAMS, context());
     if (!mem) throw IntegrationFailure(name() + ": CVodeCreate failed");
     setMem(mem);
@@ -29,9 +32,8 @@ class CvodeIntegrator final : public detail::SundialsIntegrator {
                   "CVodeSetErrHandlerFn", name());
     // Initialised once at a placeholder state; reset() re-initialises with the real one.
     detail::check(CVodeInit(mem, detail::rhsCallback, 0.0, y()), "CVodeInit", name());
-    detail::check(CVodeSetUserData(mem, callbacks()), "CVodeSetUserData", name());
-    detail::check(CVodeSStolerances(mem, tol.rtol, tol.atol), "CVodeSStolerances", name());
-    detail::check(CVodeSetMaxNumSteps(mem, kMaxStepsPerAdvance), "CVodeSetMaxNumSteps", name());
+    setUp("CVode", CVodeSetUserData, CVodeSStolerances, CVodeSetMaxNumSteps, tol,
+          kMaxStepsPerAdvance);
     if (bdf_) {
       // CVodeInit already attached a Newton solver; it needs the dense linear solver. No
       // Jacobian function is set, so CVODE uses its difference-quotient approximation.
@@ -49,14 +51,7 @@ class CvodeIntegrator final : public detail::SundialsIntegrator {
       detail::check(CVodeSetNonlinearSolver(mem, nonlinear_solver_), "CVodeSetNonlinearSolver",
                     name());
     }
-    if (eventCount() > 0) {
-      // Root functions persist across CVodeReInit.
-      detail::check(CVodeRootInit(mem, eventCount(), detail::rootCallback), "CVodeRootInit",
-                    name());
-      // An event function that is exactly 0 at a restart point is expected (a contact that
-      // just closed), not worth a warning.
-      detail::check(CVodeSetNoInactiveRootWarn(mem), "CVodeSetNoInactiveRootWarn", name());
-    }
+    setUpEvents("CVode", CVodeRootInit, CVodeSetNoInactiveRootWarn);
   }
 
   ~CvodeIntegrator() override {
@@ -68,14 +63,6 @@ class CvodeIntegrator final : public detail::SundialsIntegrator {
   }
 
  private:
-  int setStopTime(double t) override { return CVodeSetStopTime(mem(), t); }
-  int evolve(double t_end, double* t_reached) override {
-    return CVode(mem(), t_end, y(), t_reached, CV_NORMAL);
-  }
-  int rootInfo(int* roots) override { return CVodeGetRootInfo(mem(), roots); }
-  const char* flagName(int flag) const override { return CVodeGetReturnFlagName(flag); }
-  bool isRootReturn(int flag) const override { return flag == CV_ROOT_RETURN; }
-
   // Multistep: a jump in f invalidates the history, so every restart is a CVodeReInit (which
   // zeroes the counters).
   void reinit(double t0, Start) override {

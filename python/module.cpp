@@ -13,6 +13,7 @@
 #include <optional>
 #include <string>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 #include "common/errors.h"
@@ -59,6 +60,34 @@ Eigen::VectorXd jointArgument(const RobotModel& robot, const py::handle& value, 
   return v;
 }
 
+// What a Python Model holds: the immutable model and one workspace for its queries (a Python
+// call holds the GIL, so no two threads use the workspace at once).
+struct PyModel {
+  explicit PyModel(std::shared_ptr<const RobotModel> m) : model(std::move(m)), ws(*model) {}
+  std::shared_ptr<const RobotModel> model;
+  ecpd::model::RobotWorkspace ws;
+};
+
+// jointQuery's binding: one py::handle per index I of the arguments.
+template <std::size_t>
+using Handle = py::handle;
+
+template <class Query, std::size_t... I>
+auto overJointVectors(Query query, std::index_sequence<I...>) {
+  return [query](PyModel& p, Handle<I>... values) {
+    static constexpr const char* kNames[] = {"q", "qd", "tau"};
+    return query(p.ws, jointArgument(*p.model, values, kNames[I])...);
+  };
+}
+
+// A query of the model over N joint vectors for Python: the arguments, q, qd and tau in this
+// order, checked as the model's joint vectors (jointArgument), then query(workspace, q, …).
+template <std::size_t N, class Query>
+auto jointQuery(Query query) {
+  static_assert(N >= 1 && N <= 3, "q, qd, tau");
+  return overJointVectors(query, std::make_index_sequence<N>());
+}
+
 Eigen::Vector3d pointArgument(const py::handle& value, const char* name) {
   const Eigen::VectorXd v = vectorArgument(value, name);
   if (v.size() != 3 || !v.allFinite())
@@ -68,13 +97,14 @@ Eigen::Vector3d pointArgument(const py::handle& value, const char* name) {
   return v;
 }
 
-// What a Python Model holds: the immutable model and one workspace for its queries (a Python
-// call holds the GIL, so no two threads use the workspace at once).
-struct PyModel {
-  explicit PyModel(std::shared_ptr<const RobotModel> m) : model(std::move(m)), ws(*model) {}
-  std::shared_ptr<const RobotModel> model;
-  ecpd::model::RobotWorkspace ws;
-};
+// A query at a point fixed on a link for Python: (link, point in the link's frame in m, q),
+// checked, then query(workspace, q, link, point).
+template <class Query>
+auto atAPointOnALink(Query query) {
+  return [query](PyModel& p, const std::string& link, py::handle point, py::handle q) {
+    return query(p.ws, jointArgument(*p.model, q, "q"), link, pointArgument(point, "point"));
+  };
+}
 
 std::unique_ptr<PyModel> makeModel(const std::optional<std::string>& urdf, const std::string& base,
                                    const std::string& tip, const py::object& armature,
@@ -228,61 +258,40 @@ PYBIND11_MODULE(_ecpd, m) {
                                return names;
                              })
       .def_property_readonly("dof", [](const PyModel& p) { return p.model->dof(); })
-      .def(
-          "mass_matrix",
-          [](PyModel& p, py::handle q) { return p.ws.massMatrix(jointArgument(*p.model, q, "q")); },
-          py::arg("q"), "M(q), n×n, kg·m²")
-      .def(
-          "gravity",
-          [](PyModel& p, py::handle q) { return p.ws.gravity(jointArgument(*p.model, q, "q")); },
-          py::arg("q"), "G(q), the joint torques that hold the chain against gravity, N·m")
-      .def(
-          "coriolis",
-          [](PyModel& p, py::handle q, py::handle qd) {
-            return p.ws.coriolis(jointArgument(*p.model, q, "q"),
-                                 jointArgument(*p.model, qd, "qd"));
-          },
-          py::arg("q"), py::arg("qd"), "C(q, qd)·qd, Coriolis and centrifugal torques, N·m")
-      .def(
-          "coriolis_matrix",
-          [](PyModel& p, py::handle q, py::handle qd) {
-            return p.ws.coriolisMatrix(jointArgument(*p.model, q, "q"),
-                                       jointArgument(*p.model, qd, "qd"));
-          },
-          py::arg("q"), py::arg("qd"), "the Christoffel-consistent C(q, qd), n×n (Ṁ − 2C skew)")
-      .def(
-          "kinetic_energy",
-          [](PyModel& p, py::handle q, py::handle qd) {
-            return p.ws.kineticEnergy(jointArgument(*p.model, q, "q"),
-                                      jointArgument(*p.model, qd, "qd"));
-          },
-          py::arg("q"), py::arg("qd"), "T = ½ qdᵀ M(q) qd, J")
-      .def(
-          "forward_dynamics",
-          [](PyModel& p, py::handle q, py::handle qd, py::handle tau) {
-            return p.ws.forwardDynamics(jointArgument(*p.model, q, "q"),
-                                        jointArgument(*p.model, qd, "qd"),
-                                        jointArgument(*p.model, tau, "tau"));
-          },
-          py::arg("q"), py::arg("qd"), py::arg("tau"),
-          "qdd from joint torques tau (N·m) under gravity")
-      .def(
-          "jacobian",
-          [](PyModel& p, const std::string& link, py::handle point, py::handle q) {
-            return p.ws.pointJacobian(jointArgument(*p.model, q, "q"), link,
-                                      pointArgument(point, "point"));
-          },
-          py::arg("link"), py::arg("point"), py::arg("q"),
-          "3×n Jacobian of a point fixed on a link (point in the link frame, m): its world "
-          "velocity is J·qd")
-      .def(
-          "point_position",
-          [](PyModel& p, const std::string& link, py::handle point, py::handle q) {
-            return p.ws.pointPosition(jointArgument(*p.model, q, "q"), link,
-                                      pointArgument(point, "point"));
-          },
-          py::arg("link"), py::arg("point"), py::arg("q"),
-          "the world position of a point fixed on a link, m");
+      .def("mass_matrix", jointQuery<1>([](auto& r, const auto& q) { return r.massMatrix(q); }),
+           py::arg("q"), "M(q), n×n, kg·m²")
+      .def("gravity", jointQuery<1>([](auto& r, const auto& q) { return r.gravity(q); }),
+           py::arg("q"), "G(q), the joint torques that hold the chain against gravity, N·m")
+      .def("coriolis",
+           jointQuery<2>([](auto& r, const auto& q, const auto& qd) { return r.coriolis(q, qd); }),
+           py::arg("q"), py::arg("qd"), "C(q, qd)·qd, Coriolis and centrifugal torques, N·m")
+      .def("coriolis_matrix", jointQuery<2>([](auto& r, const auto& q, const auto& qd) {
+             return r.coriolisMatrix(q, qd);
+           }),
+           py::arg("q"), py::arg("qd"), "the Christoffel-consistent C(q, qd), n×n (Ṁ − 2C skew)")
+      .def("kinetic_energy", jointQuery<2>([](auto& r, const auto& q, const auto& qd) {
+             return r.kineticEnergy(q, qd);
+           }),
+           py::arg("q"), py::arg("qd"), "T = ½ qdᵀ M(q) qd, J")
+      .def("forward_dynamics",
+           jointQuery<3>([](auto& r, const auto& q, const auto& qd, const auto& tau) {
+             return r.forwardDynamics(q, qd, tau);
+           }),
+           py::arg("q"), py::arg("qd"), py::arg("tau"),
+           "qdd from joint torques tau (N·m) under gravity")
+      .def("jacobian",
+           atAPointOnALink([](auto& r, const auto& q, const auto& link, const auto& point) {
+             return r.pointJacobian(q, link, point);
+           }),
+           py::arg("link"), py::arg("point"), py::arg("q"),
+           "3×n Jacobian of a point fixed on a link (point in the link frame, m): its world "
+           "velocity is J·qd")
+      .def("point_position",
+           atAPointOnALink([](auto& r, const auto& q, const auto& link, const auto& point) {
+             return r.pointPosition(q, link, point);
+           }),
+           py::arg("link"), py::arg("point"), py::arg("q"),
+           "the world position of a point fixed on a link, m");
 
   m.def("_simulate", &simulate, py::arg("scenario"), py::arg("is_path"), py::arg("overrides"),
         py::arg("out"));
