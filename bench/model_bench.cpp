@@ -8,6 +8,7 @@
 #include <random>
 
 #include "common/paths.h"
+#include "model/model_cache.h"
 #include "model/robot_model.h"
 #include "model/simbody_system.h"
 #include "model/urdf_chain.h"
@@ -131,6 +132,35 @@ void BM_Simbody_PositionKinematicsOnly(benchmark::State& st) {
   });
 }
 BENCHMARK(BM_Simbody_PositionKinematicsOnly);
+
+// What a run pays for its model: before issue 10 every run parsed the URDF and built its models
+// (BM_ParseAndBuildModel); now it takes the shared one (BM_SharedModel: the file read and
+// compared) and makes a workspace, whose Simbody system is built only if a query needs it
+// (BM_SimbodySystemOfAWorkspace).
+void BM_ParseAndBuildModel(benchmark::State& st) {
+  for (auto _ : st)
+    benchmark::DoNotOptimize(
+        RobotModel(ecpd::model::loadUrdfChain(ecpd::bundledFile(ecpd::kBundledUrdf), {})));
+}
+BENCHMARK(BM_ParseAndBuildModel)->Unit(benchmark::kMicrosecond);
+
+void BM_SharedModel(benchmark::State& st) {
+  for (auto _ : st) {
+    const auto model = ecpd::model::sharedModel(ecpd::bundledFile(ecpd::kBundledUrdf), {});
+    RobotWorkspace ws(*model);
+    benchmark::DoNotOptimize(ws.dof());
+  }
+}
+BENCHMARK(BM_SharedModel)->Unit(benchmark::kMicrosecond);
+
+void BM_SimbodySystemOfAWorkspace(benchmark::State& st) {
+  auto& f = fixture();
+  for (auto _ : st) {
+    RobotWorkspace ws(f.model);
+    benchmark::DoNotOptimize(&ws.simbody());
+  }
+}
+BENCHMARK(BM_SimbodySystemOfAWorkspace)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
