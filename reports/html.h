@@ -20,6 +20,18 @@ inline std::string escapeHtml(const std::string& s) {
   return out;
 }
 
+// Escaped, with a line-break opportunity (<wbr>) after each underscore: a property id such as
+// coriolis_consistency in a narrow column header, so that the scenario × property matrix fits
+// a 1400 px window.
+inline std::string escapeHtmlBreakable(const std::string& s) {
+  std::string out;
+  for (char c : escapeHtml(s)) {
+    out += c;
+    if (c == '_') out += "<wbr>";
+  }
+  return out;
+}
+
 // A name as one segment of a relative URL (a link to a scenario's folder): every byte but
 // the unreserved ones percent-encoded, so that no name reaches outside its folder or starts
 // a query, a fragment or a scheme.

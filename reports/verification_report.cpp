@@ -274,7 +274,7 @@ std::string verdictsSection(const Field& root) {
   // The scenario × property matrix.
   html +=
       "<h2>Scenario × property</h2>\n<table class=\"matrix\"><tr><th>scenario</th><th>role</th>";
-  for (const auto& id : ids) html += "<th>" + escapeHtml(id) + "</th>";
+  for (const auto& id : ids) html += "<th>" + escapeHtmlBreakable(id) + "</th>";
   html += "</tr>\n";
   for (const Field& sc : root["scenarios"].items()) {
     const std::string name = sc["name"].str(), role = sc["role"].str();

@@ -50,45 +50,63 @@ inline std::size_t verdictRowsMatching(const std::string& html,
   return matched;
 }
 
-// The rendered box of every `.panel svg` of the page, in document order: a copy of the page
-// beside it (so that relative links resolve alike) gets a script that writes each box into
-// the DOM, which --dump-dom hands back. `window_width` px wide.
-inline std::vector<Box> renderedPanelBoxes(const fs::path& html, std::string* error = nullptr,
-                                           int window_width = 1400) {
+// What a JavaScript expression evaluates to (as a string) on the page rendered `window_width`
+// px wide: a copy of the page beside it (so that relative links resolve alike) gets a script
+// that writes the value into the DOM, which --dump-dom hands back. Empty, with `error` set,
+// when no value came back.
+inline std::string renderedValue(const fs::path& html, const std::string& expression,
+                                 std::string* error = nullptr, int window_width = 1400) {
   std::string page = slurp(html);
   const std::string script =
-      "<script>(function(){var out=[];document.querySelectorAll('.panel svg').forEach(function(s){"
-      "var r=s.getBoundingClientRect();out.push(r.width.toFixed(1)+'x'+r.height.toFixed(1));});"
-      "var "
-      "p=document.createElement('pre');p.id='ecpd-panel-boxes';p.textContent='BOXES['+out.join(' "
-      "')+']';"
-      "document.body.appendChild(p);})();</script>";
+      "<script>(function(){var p=document.createElement('pre');p.id='ecpd-probe';"
+      "p.textContent='VALUE['+(" +
+      expression + ")+']';document.body.appendChild(p);})();</script>";
   const std::size_t end = page.rfind("</body>");
   page.insert(end == std::string::npos ? page.size() : end, script);
-  const fs::path copy = html.parent_path() / (".boxes-" + html.filename().string());
+  const fs::path copy = html.parent_path() / (".probe-" + html.filename().string());
   std::ofstream(copy, std::ios::binary) << page;
   const reports::BrowserRun run =
       reports::runChromium({fmt::format("--window-size={},3000", window_width), "--dump-dom",
                             reports::fileUrl(copy.string())},
                            120.0, "render " + html.string());
   fs::remove(copy);
-  std::vector<Box> boxes;
-  const std::string marker = "id=\"ecpd-panel-boxes\">BOXES[";
+  const std::string marker = "id=\"ecpd-probe\">VALUE[";
   const std::size_t at = run.out.find(marker),
-                    end_list = at == std::string::npos ? at : run.out.find(']', at);
-  if (end_list == std::string::npos) {
+                    end_value = at == std::string::npos ? at : run.out.find(']', at);
+  if (end_value == std::string::npos) {
     if (error)
-      *error = fmt::format("no boxes in the dumped DOM (exit {}, timed out {}): {}", run.exit_code,
+      *error = fmt::format("no value in the dumped DOM (exit {}, timed out {}): {}", run.exit_code,
                            run.timed_out, run.err);
-    return boxes;
+    return "";
   }
-  std::stringstream list(run.out.substr(at + marker.size(), end_list - at - marker.size()));
+  return run.out.substr(at + marker.size(), end_value - at - marker.size());
+}
+
+// The rendered box of every `.panel svg` of the page, in document order.
+inline std::vector<Box> renderedPanelBoxes(const fs::path& html, std::string* error = nullptr,
+                                           int window_width = 1400) {
+  std::stringstream list(renderedValue(
+      html,
+      "Array.prototype.map.call(document.querySelectorAll('.panel svg'),function(s){"
+      "var r=s.getBoundingClientRect();return r.width.toFixed(1)+'x'+r.height.toFixed(1);})"
+      ".join(' ')",
+      error, window_width));
+  std::vector<Box> boxes;
   for (std::string item; list >> item;) {
     Box b;
     std::sscanf(item.c_str(), "%lfx%lf", &b.width, &b.height);
     boxes.push_back(b);
   }
   return boxes;
+}
+
+// How wide the page lays out in a `window_width` px window (px; wider than the window means a
+// horizontal scroll bar), or −1 when it did not render.
+inline double renderedPageWidth(const fs::path& html, std::string* error = nullptr,
+                                int window_width = 1400) {
+  const std::string v =
+      renderedValue(html, "document.documentElement.scrollWidth", error, window_width);
+  return v.empty() ? -1.0 : std::stod(v);
 }
 
 // How many of the boxes are empty (no width or no height).

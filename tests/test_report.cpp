@@ -61,7 +61,7 @@ const std::string kCampaign =
 // Tag balance of an HTML page with inline SVG: every element opened is closed, in order,
 // except the void elements and self-closed ones. Returns "" or what is wrong.
 std::string unbalancedTags(const std::string& html) {
-  static const std::set<std::string> kVoid{"meta", "br", "hr", "img", "input", "link"};
+  static const std::set<std::string> kVoid{"meta", "br", "hr", "img", "input", "link", "wbr"};
   std::vector<std::string> open;
   for (std::size_t at = html.find('<'); at != std::string::npos; at = html.find('<', at + 1)) {
     if (html.compare(at, 4, "<!--") == 0) {

@@ -57,6 +57,18 @@ TEST(ThesisCampaign, PassesAsRecordedAndReportsFindingsAndClaims) {
   const auto boxes = ecpd::testing_support::renderedPanelBoxes(out / "report.html", &error);
   EXPECT_EQ(boxes.size(), 6 * scenarios) << error;
   EXPECT_EQ(ecpd::testing_support::emptyBoxes(boxes), 0u);
+  // The page fits a 1400 px window: the scenario × property matrix's ids may break after their
+  // underscores. Negative twin: the same page without those break opportunities is wider.
+  EXPECT_LE(ecpd::testing_support::renderedPageWidth(out / "report.html", &error), 1400.0) << error;
+  {
+    std::string unbreakable = html;
+    for (std::size_t at; (at = unbreakable.find("<wbr>")) != std::string::npos;)
+      unbreakable.erase(at, 5);
+    std::ofstream(out / "unbreakable.html", std::ios::binary) << unbreakable;
+    EXPECT_GT(ecpd::testing_support::renderedPageWidth(out / "unbreakable.html", &error), 1400.0)
+        << error;
+    fs::remove(out / "unbreakable.html");
+  }
   EXPECT_TRUE(ecpd::testing_support::screenshot(
       out / "report.html", ecpd::testing_support::artefactDir() / "thesis-campaign-report.png"));
 
