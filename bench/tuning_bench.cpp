@@ -3,12 +3,13 @@
 // threads (their ratio is the parallel speed-up), and — printed before the benchmarks — the
 // central-difference derivative of the energy constraint against β for a range of steps, which
 // is the measurement behind the step rule (TunerOptions::function_relative_error).
-// Run: build/bench/tuning_bench
+// Run: build/bench/tuning_bench [--no-step-study] [Google Benchmark's options]
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
 
 #include <atomic>
 #include <cmath>
+#include <string>
 #include <thread>
 
 #include "common/paths.h"
@@ -92,7 +93,16 @@ BENCHMARK(GradientBatch)
 }  // namespace
 
 int main(int argc, char** argv) {
-  stepStudy();
+  // --no-step-study: the benchmarks only (e.g. one evaluation under valgrind --tool=callgrind).
+  bool step_study = true;
+  for (int i = 1; i < argc; ++i)
+    if (std::string(argv[i]) == "--no-step-study") {
+      step_study = false;
+      for (int k = i; k + 1 < argc; ++k) argv[k] = argv[k + 1];
+      --argc;
+      break;
+    }
+  if (step_study) stepStudy();
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   return 0;

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <cstring>
 
 #include "common/errors.h"
 
@@ -29,17 +30,26 @@ Controller::Controller(ControllerConfig config, const model::Dynamics& dynamics)
   need(config_.upper, "upper limits");
   kp_previous_ = config_.law.kp0;
   qe_previous_ = Eigen::VectorXd::Zero(n);
+  kp_bound_ = config_.law.kp0.cwiseMax(Eigen::VectorXd::Constant(n, config_.law.energy_limit / n));
 }
 
 Eigen::VectorXd Controller::clampReference(const Eigen::VectorXd& q_ref) const {
   return q_ref.cwiseMax(config_.lower).cwiseMin(config_.upper);
 }
 
-Eigen::VectorXd wrappedError(const Eigen::VectorXd& q, const Eigen::VectorXd& q_ref,
-                             const std::vector<bool>& wraps) {
-  Eigen::VectorXd qe = q - q_ref;
+void wrappedError(const Eigen::Ref<const Eigen::VectorXd>& q,
+                  const Eigen::Ref<const Eigen::VectorXd>& q_ref, const std::vector<bool>& wraps,
+                  Eigen::VectorXd& qe) {
+  qe = q - q_ref;
   for (std::size_t i = 0; i < wraps.size() && i < static_cast<std::size_t>(qe.size()); ++i)
     if (wraps[i]) qe[i] = std::remainder(qe[i], 2.0 * M_PI);
+}
+
+Eigen::VectorXd wrappedError(const Eigen::Ref<const Eigen::VectorXd>& q,
+                             const Eigen::Ref<const Eigen::VectorXd>& q_ref,
+                             const std::vector<bool>& wraps) {
+  Eigen::VectorXd qe;
+  wrappedError(q, q_ref, wraps, qe);
   return qe;
 }
 
@@ -58,10 +68,7 @@ double Controller::consistentEnergy(double T, const Eigen::VectorXd& qe) const {
   // [0, 1]. The Illinois variant of regula falsi: bracketing like bisection, superlinear like
   // the secant method (≈ 6–10 evaluations to a relative 1e-14 here, against ≈ 50 bisections).
   const auto f = [&](double L) { return T + potentialEnergy(config_.law, L, qe) - L; };
-  const double n = static_cast<double>(qe.size());
-  const Eigen::VectorXd kp_bound =
-      config_.law.kp0.cwiseMax(Eigen::VectorXd::Constant(qe.size(), config_.law.energy_limit / n));
-  double lo = T, hi = T + 0.5 * qe.dot(kp_bound.cwiseProduct(qe));
+  double lo = T, hi = T + 0.5 * qe.dot(kp_bound_.cwiseProduct(qe));
   double f_lo = f(lo), f_hi = f(hi);
   if (f_lo <= 0.0) return lo;  // no potential energy at all (q_e = 0)
   if (f_hi >= 0.0) return hi;
@@ -102,7 +109,7 @@ ControlUpdate Controller::start(const Eigen::VectorXd& q, const Eigen::VectorXd&
                                 const Eigen::VectorXd& q_ref, Eigen::VectorXd& G) const {
   ControlUpdate u;
   u.q_ref = clampReference(q_ref);
-  u.qe = positionError(q, q_ref);
+  wrappedError(q, u.q_ref, config_.wraps, u.qe);  // positionError(q, q_ref)
   dynamics_.gravityAndKineticEnergy(q, qd, G, u.T);
   if (config_.type == ControllerType::Pd) {  // the baseline: fixed gains, nothing adapts
     u.kp = config_.law.kp0;
@@ -148,19 +155,34 @@ ControlUpdate Controller::tick(const Eigen::VectorXd& q, const Eigen::VectorXd& 
   return u;
 }
 
+namespace {
+
+bool sameBits(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  return a.size() == b.size() &&
+         std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0;
+}
+
+}  // namespace
+
 ControlUpdate Controller::evaluate(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                                    const Eigen::VectorXd& q_ref) const {
+  if (last_.valid && sameBits(q, last_.q) && sameBits(qd, last_.qd) && sameBits(q_ref, last_.q_ref))
+    return last_.u;
   Eigen::VectorXd G;
   ControlUpdate u = start(q, qd, q_ref, G);
-  if (config_.type == ControllerType::Pd) return u;
-  u.L_ctrl = consistentEnergy(u.T, u.qe);
-  const LawTerms law = adaptiveGains(config_.law, u.L_ctrl, u.T, u.qe, qd);
-  u.r = law.r;
-  u.r_T = law.r_T;
-  u.kp = law.kpc;
-  u.kd = law.kdc;
-  u.a = qd.dot(u.kd.cwiseProduct(qd));
-  finish(u, qd, G);
+  if (config_.type != ControllerType::Pd) {
+    u.L_ctrl = consistentEnergy(u.T, u.qe);
+    LawTerms law = adaptiveGains(config_.law, u.L_ctrl, u.T, u.qe, qd);
+    u.r = law.r;
+    u.r_T = law.r_T;
+    u.kp = std::move(law.kpc);
+    u.kd = std::move(law.kdc);
+    u.a = qd.dot(u.kd.cwiseProduct(qd));
+    finish(u, qd, G);
+  }
+  last_.q = q, last_.qd = qd, last_.q_ref = q_ref;  // in place: the sizes stay
+  last_.u = u;
+  last_.valid = true;
   return u;
 }
 

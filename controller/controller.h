@@ -39,9 +39,14 @@ struct ControllerConfig {
 };
 
 // q − q_ref, with the joints where `wraps` is true (continuous joints) taken the short way round,
-// in [−π, π]; an empty `wraps` wraps none.
-Eigen::VectorXd wrappedError(const Eigen::VectorXd& q, const Eigen::VectorXd& q_ref,
+// in [−π, π]; an empty `wraps` wraps none. The second form writes it into `qe` (no allocation
+// once qe has the size: a pass over a trace's rows).
+Eigen::VectorXd wrappedError(const Eigen::Ref<const Eigen::VectorXd>& q,
+                             const Eigen::Ref<const Eigen::VectorXd>& q_ref,
                              const std::vector<bool>& wraps);
+void wrappedError(const Eigen::Ref<const Eigen::VectorXd>& q,
+                  const Eigen::Ref<const Eigen::VectorXd>& q_ref, const std::vector<bool>& wraps,
+                  Eigen::VectorXd& qe);
 
 // Everything one update decided, for the torque and for the trace.
 struct ControlUpdate {
@@ -71,7 +76,11 @@ class Controller {
   // One tick: computes and remembers the gains (sampled mode).
   ControlUpdate tick(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                      const Eigen::VectorXd& q_ref);
-  // The continuous-time law at one instant: stateless (no enforcement, consistent energy).
+  // The continuous-time law at one instant: stateless (no enforcement, consistent energy), a
+  // function of (q, q̇, q_ref) alone. It remembers the last state it was asked about and gives
+  // that answer again for the same state bit for bit (the integrator's root check at an output
+  // instant, the tick there and the energy the step ends with all ask about the same state), so
+  // one Controller serves one thread, like the run that owns it.
   ControlUpdate evaluate(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                          const Eigen::VectorXd& q_ref) const;
 
@@ -88,8 +97,18 @@ class Controller {
 
   ControllerConfig config_;
   const model::Dynamics& dynamics_;
+  // max(K_po, L_lim/n) per joint: U(L) ≤ ½ q_eᵀ diag(kp_bound_) q_e for every r ∈ [0, 1], the
+  // upper end of consistentEnergy's bracket.
+  Eigen::VectorXd kp_bound_;
   Eigen::VectorXd kp_previous_;
   Eigen::VectorXd qe_previous_;
+  // evaluate()'s last state and answer.
+  struct Evaluated {
+    bool valid = false;
+    Eigen::VectorXd q, qd, q_ref;
+    ControlUpdate u;
+  };
+  mutable Evaluated last_;
 };
 
 }  // namespace ecpd::controller

@@ -269,14 +269,25 @@ void summarize(const Scenario& sc, const model::Chain& chain, RunResult& run, bo
   const int n = chain.dof();
   s.max_abs_error_rad = Eigen::VectorXd::Zero(n);
   s.peak_torque_Nm = Eigen::VectorXd::Zero(n);
+  // One pass over the rows (they are in a file: trace.h), without allocating: the peaks, and the
+  // settle joint's error (the short way round for a continuous joint, as the controller's) for
+  // the settle time below.
+  const int j = sc.settle ? chain.jointIndex(sc.settle->joint) : -1;
+  struct SettleSample {
+    double t, error, q_ref;
+  };
+  std::vector<SettleSample> settle;
+  if (j >= 0) settle.reserve(run.trace.size());
+  Eigen::VectorXd qe(n);
   for (const auto& row : run.trace) {
     s.peak_energy_J = std::max(s.peak_energy_J, row.L);
     s.peak_kinetic_J = std::max(s.peak_kinetic_J, row.T);
     s.peak_potential_J = std::max(s.peak_potential_J, row.U);
     s.peak_stop_energy_J = std::max(s.peak_stop_energy_J, row.stop_energy);
-    s.max_abs_error_rad = s.max_abs_error_rad.cwiseMax(
-        controller::wrappedError(row.q, row.q_ref, sc.wraps).cwiseAbs());
+    controller::wrappedError(row.q, row.q_ref, sc.wraps, qe);
+    s.max_abs_error_rad = s.max_abs_error_rad.cwiseMax(qe.cwiseAbs());
     s.peak_torque_Nm = s.peak_torque_Nm.cwiseMax(row.tau.cwiseAbs());
+    if (j >= 0) settle.push_back({row.t, qe[j], row.q_ref[j]});
   }
   // Time above the limit from the located crossings (alternately up and down).
   std::sort(s.limit_crossings_s.begin(), s.limit_crossings_s.end());
@@ -294,28 +305,22 @@ void summarize(const Scenario& sc, const model::Chain& chain, RunResult& run, bo
   if (above) s.time_over_limit_s += t_end - since;
   if (started_above && !s.first_limit_crossing_s) s.first_limit_crossing_s = 0.0;
 
-  if (sc.settle && !run.trace.empty()) {
-    const int j = chain.jointIndex(sc.settle->joint);
-    // The settle joint's error, the short way round for a continuous joint (as the controller's).
-    const auto jointError = [&](const auto& row) {
-      return controller::wrappedError(row.q, row.q_ref, sc.wraps)[j];
-    };
+  if (j >= 0 && !settle.empty()) {
     const double from = sc.lastDisturbanceEnd();
     const double onset = sc.disturbances.empty() ? 0.0 : sc.disturbances.front().start;
     double deflection = 0.0;
-    for (const auto& row : run.trace)
-      if (row.t >= onset) deflection = std::max(deflection, std::abs(jointError(row)));
+    for (const auto& row : settle)
+      if (row.t >= onset) deflection = std::max(deflection, std::abs(row.error));
     // The last time the joint is outside its band, after the last disturbance ended.
     std::optional<double> last_outside;
     bool any = false;
-    for (const auto& row : run.trace) {
+    for (const auto& row : settle) {
       if (row.t < from) continue;
       any = true;
-      const double band =
-          sc.settle->relative_to == SettleRelativeTo::Deflection
-              ? sc.settle->band * deflection
-              : sc.settle->band * (row.q_ref[j] != 0.0 ? std::abs(row.q_ref[j]) : 1.0);
-      if (std::abs(jointError(row)) > band) last_outside = row.t;
+      const double band = sc.settle->relative_to == SettleRelativeTo::Deflection
+                              ? sc.settle->band * deflection
+                              : sc.settle->band * (row.q_ref != 0.0 ? std::abs(row.q_ref) : 1.0);
+      if (std::abs(row.error) > band) last_outside = row.t;
     }
     if (any) {
       if (!last_outside)

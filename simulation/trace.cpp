@@ -9,6 +9,7 @@
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
+#include <new>
 #include <stdexcept>
 #include <vector>
 
@@ -21,7 +22,8 @@ namespace {
 
 constexpr std::size_t kAlign = 8;         // doubles: 64 bytes
 constexpr std::size_t kWindowShift = 20;  // 1 MiB chunks stay mapped around the last row read
-constexpr std::size_t kFirstMapping = 1u << 20;  // bytes
+constexpr std::size_t kFirstMapping = 1u << 20;   // bytes
+constexpr std::size_t kBufferBytes = 256u << 10;  // rows go to the file this many bytes at a time
 
 std::size_t aligned(std::size_t doubles) { return (doubles + kAlign - 1) / kAlign * kAlign; }
 
@@ -89,24 +91,29 @@ Trace::~Trace() { release(); }
 
 void Trace::release() noexcept {
   if (map_) ::munmap(map_, mapped_);
-  seal();
+  closeFile();
   map_ = nullptr;
   mapped_ = 0;
-  fd_ = -1;
   rows_ = 0;
+  written_ = 0;
+  buffer_.reset();
 }
+
+void Trace::FreeBuffer::operator()(double* p) const noexcept { std::free(p); }
 
 Trace::Trace(const Trace& other) : reserved_(other.reserved_) {
   layout_ = other.layout_;
   if (other.rows_ == 0) return;
   open();
-  // In pieces, dropping the source's pages behind, like any other pass over it.
+  // In pieces, dropping the source's pages behind, like any other pass over it; a piece lies
+  // in the source's file or in its buffer, not across both.
   const std::size_t per =
       std::max<std::size_t>(1, (std::size_t{1} << kWindowShift) / other.rowBytes());
-  for (std::size_t k = 0; k < other.rows_; k += per) {
-    const std::size_t n = std::min(per, other.rows_ - k);
-    appendBytes(other.row(k), n * rowBytes());
-    rows_ += n;
+  for (std::size_t k = 0; k < other.rows_;) {
+    const std::size_t end = k < other.written_ ? other.written_ : other.rows_;
+    const std::size_t n = std::min(per, end - k);
+    writeRows(other.row(k), n);
+    k += n;
   }
 }
 
@@ -122,8 +129,10 @@ Trace::Trace(Trace&& o) noexcept
       map_(o.map_),
       mapped_(o.mapped_),
       rows_(o.rows_),
+      written_(o.written_),
+      buffer_(std::move(o.buffer_)),
       reserved_(o.reserved_) {
-  o.fd_ = -1, o.map_ = nullptr, o.mapped_ = 0, o.rows_ = 0;
+  o.fd_ = -1, o.map_ = nullptr, o.mapped_ = 0, o.rows_ = 0, o.written_ = 0;
 }
 
 Trace& Trace::operator=(Trace&& o) noexcept {
@@ -131,9 +140,9 @@ Trace& Trace::operator=(Trace&& o) noexcept {
   release();
   layout_ = o.layout_, fd_ = o.fd_, folder_ = std::move(o.folder_), map_ = o.map_,
   mapped_ = o.mapped_;
-  rows_ = o.rows_, reserved_ = o.reserved_;
+  rows_ = o.rows_, written_ = o.written_, buffer_ = std::move(o.buffer_), reserved_ = o.reserved_;
   window_.store(~std::size_t{0}, std::memory_order_relaxed);
-  o.fd_ = -1, o.map_ = nullptr, o.mapped_ = 0, o.rows_ = 0;
+  o.fd_ = -1, o.map_ = nullptr, o.mapped_ = 0, o.rows_ = 0, o.written_ = 0;
   return *this;
 }
 
@@ -152,18 +161,30 @@ void Trace::open() {
   }
 }
 
-void Trace::appendBytes(const void* data, std::size_t bytes) {
-  const std::size_t at = rows_ * rowBytes();
-  const char* p = static_cast<const char*>(data);
+void Trace::writeRows(const double* data, std::size_t rows) {
+  const std::size_t at = written_ * rowBytes(), bytes = rows * rowBytes();
+  const char* p = reinterpret_cast<const char*>(data);
   for (std::size_t done = 0; done < bytes;) {
     const ssize_t wrote = ::pwrite(fd_, p + done, bytes - done, static_cast<off_t>(at + done));
     if (wrote < 0) {
       if (errno == EINTR) continue;
+      // The rows the file took whole stay; the rest (a partial row, the buffer) go.
+      written_ += done / rowBytes();
+      rows_ = written_;
+      mapAtLeast(written_ * rowBytes());
       fail(folder_, fmt::format("writing failed after {} rows", rows_), errno);
     }
     done += static_cast<std::size_t>(wrote);
   }
+  written_ += rows;
+  rows_ = std::max(rows_, written_);
   mapAtLeast(at + bytes);
+}
+
+void Trace::flush() {
+  if (written_ == rows_) return;
+  const std::size_t rows = rows_ - written_;
+  writeRows(buffer_.get(), rows);
 }
 
 void Trace::mapAtLeast(std::size_t bytes) {
@@ -177,9 +198,15 @@ void Trace::mapAtLeast(std::size_t bytes) {
   window_.store(~std::size_t{0}, std::memory_order_relaxed);
 }
 
-void Trace::seal() noexcept {
+void Trace::closeFile() noexcept {
   if (fd_ >= 0) ::close(fd_);
   fd_ = -1;
+}
+
+void Trace::seal() {
+  if (fd_ >= 0) flush();
+  closeFile();
+  buffer_.reset();  // its memory too
 }
 
 void Trace::push_back(const TraceRow& row) {
@@ -202,12 +229,18 @@ void Trace::push_back(const TraceRow& row) {
       throw std::logic_error(fmt::format("Trace::push_back: {} has {} values, the trace's rows {}",
                                          kVectorNames[i], vectorOf(row, i).size(),
                                          layout_.length[i]));
-  thread_local std::vector<double> buffer;
-  buffer.assign(layout_.stride, 0.0);
+  const std::size_t per_buffer = std::max<std::size_t>(1, kBufferBytes / rowBytes());
+  if (rows_ - written_ == per_buffer) flush();
+  if (!buffer_) {
+    buffer_.reset(
+        static_cast<double*>(std::aligned_alloc(kAlign * sizeof(double), per_buffer * rowBytes())));
+    if (!buffer_) throw std::bad_alloc();
+  }
+  double* const out = buffer_.get() + (rows_ - written_) * layout_.stride;
+  std::fill(out, out + layout_.stride, 0.0);
   for (int i = 0; i < TraceLayout::kVectors; ++i) {
     const Eigen::VectorXd& v = vectorOf(row, i);
-    std::copy(v.data(), v.data() + v.size(),
-              buffer.begin() + static_cast<std::ptrdiff_t>(layout_.vector[i]));
+    std::copy(v.data(), v.data() + v.size(), out + layout_.vector[i]);
   }
   const double scalars[TraceLayout::kScalars] = {row.t,
                                                  row.T,
@@ -227,15 +260,16 @@ void Trace::push_back(const TraceRow& row) {
                                                  row.dV_flow,
                                                  row.dV_gain,
                                                  row.dV_reference};
-  double* at = buffer.data() + layout_.scalars;
+  double* at = out + layout_.scalars;
   std::copy(scalars, scalars + TraceLayout::kScalars, at);
   std::copy(row.budget, row.budget + kBudgetTerms, at + TraceLayout::kScalars);
-  appendBytes(buffer.data(), rowBytes());
   ++rows_;
 }
 
 double* Trace::row(std::size_t k) const {
   if (k >= rows_) throw std::out_of_range(fmt::format("Trace: row {} of {}", k, rows_));
+  if (k >= written_)  // not in the file yet
+    return buffer_.get() + (k - written_) * layout_.stride;
   const std::size_t offset = k * rowBytes();
   // Keep the pages within a chunk of this row mapped and let the kernel have the others back:
   // on a shared file mapping MADV_DONTNEED drops only the mapping, never the content (a later

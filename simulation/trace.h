@@ -8,6 +8,11 @@
 // a row starts on a 64-byte boundary, as Eigen's own vectors do, so that Eigen reduces a mapped
 // vector in the same order as a VectorXd and the results stay the same bit for bit.
 //
+// Rows are appended to a buffer of 256 KiB first and written to the file a buffer at a time
+// (one write call for ~370 rows of 7 joints, not one a row: the tuner's 10,001-row runs spent
+// 14 % of their time in write calls); the rows still in the buffer are read from it. seal()
+// writes what is left.
+//
 // The kernel keeps the pages read in the page cache; the trace drops its own mapping of the
 // pages more than 1 MiB away from the last row it handed out, so a pass over a long trace
 // costs about 3 MiB of the process's memory, not the trace's size.
@@ -19,6 +24,7 @@
 
 #include <atomic>
 #include <cstddef>
+#include <memory>
 #include <string>
 #include <type_traits>
 
@@ -149,16 +155,18 @@ class Trace {
   Trace& operator=(Trace&& other) noexcept;
 
   // Appends a row: its vectors must have the lengths of the first row's. Throws ResourceError
-  // (common/errors.h) if the file cannot be created or written (a full disk).
+  // (common/errors.h) if the file cannot be created or written (a full disk); the trace then
+  // holds the rows the file took whole.
   void push_back(const TraceRow& row);
   // Says how many rows will follow: their disk space is claimed when the first row comes
   // (fallocate), so that a full disk is found before the run rather than at its end.
   void reserve(std::size_t rows) { reserved_ = rows; }
 
-  // Closes the file, which lives on in the mapping until the trace goes: a finished run holds
-  // no file descriptor (a campaign keeps all of its runs). A push_back after it copies the rows
-  // to a new file first.
-  void seal() noexcept;
+  // Writes the buffered rows and closes the file, which lives on in the mapping until the trace
+  // goes: a finished run holds no file descriptor and no buffer (a campaign keeps all of its
+  // runs). A push_back after it copies the rows to a new file first. Throws ResourceError as
+  // push_back does.
+  void seal();
 
   std::size_t size() const { return rows_; }
   bool empty() const { return rows_ == 0; }
@@ -179,16 +187,25 @@ class Trace {
  private:
   double* row(std::size_t k) const;
   void open();
-  void appendBytes(const void* data, std::size_t bytes);
+  // Writes `rows` whole rows at the end of the file's rows (written_), then maps them.
+  void writeRows(const double* data, std::size_t rows);
+  void flush();  // the buffered rows to the file
   void mapAtLeast(std::size_t bytes);
+  void closeFile() noexcept;
   void release() noexcept;
 
   TraceLayout layout_;
   int fd_ = -1;
-  std::string folder_;      // where the file is (for messages)
-  double* map_ = nullptr;   // the shared mapping of the file
-  std::size_t mapped_ = 0;  // bytes mapped (may exceed the file's size)
-  std::size_t rows_ = 0;
+  std::string folder_;       // where the file is (for messages)
+  double* map_ = nullptr;    // the shared mapping of the file
+  std::size_t mapped_ = 0;   // bytes mapped (may exceed the file's size)
+  std::size_t rows_ = 0;     // in the file and the buffer
+  std::size_t written_ = 0;  // in the file: rows [written_, rows_) are in buffer_
+  struct FreeBuffer {
+    void operator()(double* p) const noexcept;
+  };
+  // 256 KiB of rows, each on a 64-byte boundary as in the file.
+  std::unique_ptr<double[], FreeBuffer> buffer_;
   std::size_t reserved_ = 0;
   mutable std::atomic<std::size_t> window_{~std::size_t{0}};  // the 1 MiB chunk last handed out
 };

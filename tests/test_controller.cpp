@@ -295,5 +295,36 @@ TEST(ControllerTick, ContinuousJointsTakeTheShortestAngle) {
   EXPECT_NEAR(qe[1], 6.0, 1e-15);
 }
 
+// evaluate() remembers its last state: asked again about the same state (bit for bit) it gives
+// what a fresh controller computes there, and any other state, even one ulp away, is computed
+// afresh.
+TEST(ContinuousLaw, TheSameStateGivesTheSameAnswerAndAnotherOneIsComputedAfresh) {
+  ToyDynamics plant;
+  ControllerConfig c = handConfig(ControllerType::Adaptive);
+  c.rate_hz = 0.0;
+  const Eigen::VectorXd q = v2(0.3, -0.2), qd = v2(0.3, 0.1), q_ref = v2(0, 0);
+  Eigen::VectorXd qd_ulp = qd;
+  qd_ulp[0] = std::nextafter(qd[0], 1.0);
+  const auto same = [](const ControlUpdate& a, const ControlUpdate& b) {
+    return a.tau == b.tau && a.tau_cmd == b.tau_cmd && a.kp == b.kp && a.kd == b.kd &&
+           a.L_ctrl == b.L_ctrl && a.L == b.L && a.U == b.U && a.r == b.r && a.r_T == b.r_T &&
+           a.a == b.a;
+  };
+  const auto fresh = [&](const Eigen::VectorXd& qd_at) {
+    return Controller(c, plant).evaluate(q, qd_at, q_ref);
+  };
+  Controller law(c, plant);
+  const ControlUpdate first = law.evaluate(q, qd, q_ref);
+  EXPECT_TRUE(same(first, fresh(qd)));
+  EXPECT_TRUE(same(law.evaluate(q, qd, q_ref), first));  // asked again
+  // The twin: one ulp of q̇ away is another answer (checked against a fresh controller, whose
+  // answer does differ from the first one's), and then the first state again.
+  const ControlUpdate ulp = law.evaluate(q, qd_ulp, q_ref);
+  ASSERT_FALSE(same(fresh(qd_ulp), first));
+  EXPECT_TRUE(same(ulp, fresh(qd_ulp)));
+  EXPECT_TRUE(same(law.evaluate(q, qd, q_ref), first));
+  EXPECT_FALSE(same(law.evaluate(q, qd, v2(0.1, 0)), first));  // another reference
+}
+
 }  // namespace
 }  // namespace ecpd::controller

@@ -172,6 +172,21 @@ std::size_t openFiles() {
   return n;
 }
 
+// The last rows wait in a buffer until it fills or the trace is sealed: they read back the
+// same before and after, and a change made through a view while they wait goes to the file.
+TEST(Trace, RowsStillInTheBufferReadBackAndReachTheFileWhenSealed) {
+  std::mt19937_64 rng(19);
+  Trace trace;
+  std::vector<TraceRow> rows;
+  for (int k = 0; k < 1000; ++k) rows.push_back(randomRow(7, rng)), trace.push_back(rows.back());
+  for (std::size_t k = 0; k < rows.size(); ++k) ASSERT_EQ(difference(trace[k], rows[k]), "");
+  trace.back().L = -rows.back().L;  // a buffered row
+  trace.seal();
+  for (std::size_t k = 0; k + 1 < rows.size(); ++k) ASSERT_EQ(difference(trace[k], rows[k]), "");
+  EXPECT_EQ(difference(trace.back(), rows.back()), "L");  // the twin: the change stayed
+  EXPECT_EQ(trace.back().L, -rows.back().L);
+}
+
 TEST(Trace, ASealedTraceHoldsNoFileAndStaysReadableAndExtensible) {
   std::mt19937_64 rng(18);
   const std::size_t before = openFiles();

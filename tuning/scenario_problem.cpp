@@ -3,8 +3,8 @@
 #include <fmt/format.h>
 
 #include "common/errors.h"
+#include "controller/controller.h"
 #include "model/urdf_chain.h"
-#include "verification/properties.h"
 
 #include <algorithm>
 #include <cmath>
@@ -44,11 +44,15 @@ std::vector<double> measuresOf(const simulation::Scenario& sc, const simulation:
   const double t_start = sc.disturbances.empty() ? 0.0 : sc.disturbances.front().start;
   const int j = settleJoint(sc, run);
   std::vector<double> L, deflection, torque;
+  L.reserve(tr.size());
+  deflection.reserve(tr.size());
+  torque.reserve(tr.size() * run.joints.size());
   double settle = 0.0;
+  Eigen::VectorXd qe;
   for (std::size_t k = 0; k < tr.size(); ++k) {
     const auto& row = tr[k];
     L.push_back(row.L);
-    const Eigen::VectorXd qe = verification::positionError(sc, row);
+    controller::wrappedError(row.q, row.q_ref, sc.wraps, qe);  // verification::positionError
     const double e2 = j >= 0 ? qe[j] * qe[j] : qe.squaredNorm();
     if (row.t >= t_start && row.t <= t_end) deflection.push_back(std::sqrt(e2 + 1e-12));
     if (row.t >= t_end && k + 1 < tr.size()) settle += (row.t - t_end) * e2 * (tr[k + 1].t - row.t);
