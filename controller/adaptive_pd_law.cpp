@@ -13,8 +13,14 @@ double dissipation(double energy, double alpha, double beta) {
 
 LawTerms adaptiveGains(const LawParameters& law, double L, double T, const Eigen::VectorXd& qe,
                        const Eigen::VectorXd& qd) {
-  const double n = static_cast<double>(qe.size());
   LawTerms t;
+  adaptiveGains(law, L, T, qe, qd, t);
+  return t;
+}
+
+void adaptiveGains(const LawParameters& law, double L, double T, const Eigen::VectorXd& qe,
+                   const Eigen::VectorXd& qd, LawTerms& t) {
+  const double n = static_cast<double>(qe.size());
   t.r = dissipation(L, law.alpha, law.beta);    // (3.8)
   t.r_T = dissipation(T, law.alpha, law.beta);  // (3.23)
   const double one_minus_r = 1.0 - t.r;
@@ -29,7 +35,6 @@ LawTerms adaptiveGains(const LawParameters& law, double L, double T, const Eigen
   t.d2 = 1.0 / (1.0 + one_minus_r * qd.array().square());  // (3.18)
   t.d3 = (1.0 - t.r_T) * law.kd_max;                       // (3.24)
   t.kdc = t.d1.cwiseProduct(t.d2) + t.d3;                  // (3.25)
-  return t;
 }
 
 double potentialEnergy(const LawParameters& law, double L, const Eigen::VectorXd& qe) {

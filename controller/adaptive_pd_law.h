@@ -43,9 +43,12 @@ struct LawTerms {
 };
 
 // Appendix A.1 for total energy L (J), kinetic energy T (J), position error q_e = q − q_r
-// (rad) and joint velocity q̇ (rad/s).
+// (rad) and joint velocity q̇ (rad/s). The second form fills `terms` in place (no allocation once
+// its vectors have the size: the continuous-time law evaluates it at every right-hand side).
 LawTerms adaptiveGains(const LawParameters& law, double L, double T, const Eigen::VectorXd& qe,
                        const Eigen::VectorXd& qd);
+void adaptiveGains(const LawParameters& law, double L, double T, const Eigen::VectorXd& qe,
+                   const Eigen::VectorXd& qd, LawTerms& terms);
 
 // U = ½ q_eᵀ K_pc(L) q_e (eq. 3.22 with 3.9–3.12) for a trial total energy L: the function the
 // consistent energy feedback solves L = T + U(L) with, without forming the other terms.

@@ -172,11 +172,11 @@ ControlUpdate Controller::evaluate(const Eigen::VectorXd& q, const Eigen::Vector
   ControlUpdate u = start(q, qd, q_ref, G);
   if (config_.type != ControllerType::Pd) {
     u.L_ctrl = consistentEnergy(u.T, u.qe);
-    LawTerms law = adaptiveGains(config_.law, u.L_ctrl, u.T, u.qe, qd);
-    u.r = law.r;
-    u.r_T = law.r_T;
-    u.kp = std::move(law.kpc);
-    u.kd = std::move(law.kdc);
+    adaptiveGains(config_.law, u.L_ctrl, u.T, u.qe, qd, terms_);
+    u.r = terms_.r;
+    u.r_T = terms_.r_T;
+    u.kp = terms_.kpc;
+    u.kd = terms_.kdc;
     u.a = qd.dot(u.kd.cwiseProduct(qd));
     finish(u, qd, G);
   }

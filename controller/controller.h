@@ -109,6 +109,7 @@ class Controller {
     ControlUpdate u;
   };
   mutable Evaluated last_;
+  mutable LawTerms terms_;  // evaluate()'s, reused
 };
 
 }  // namespace ecpd::controller
