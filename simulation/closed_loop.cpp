@@ -148,8 +148,11 @@ class ClosedLoopOde : public integrators::OdeSystem {
   // L with the held gains against a given reference (a tick's end sees the reference it held).
   double energyAgainst(const Eigen::VectorXd& q_ref, const Eigen::VectorXd& q,
                        const Eigen::VectorXd& qd) const {
-    if (!controller_.sampled())
-      return plant_.kineticEnergy(q, qd) + controller_.evaluate(q, qd, q_ref).U;
+    if (!controller_.sampled()) {
+      // The law's T is the plant's when they share the model (no mass_scale): not computed twice.
+      const controller::ControlUpdate u = controller_.evaluate(q, qd, q_ref);
+      return (&plant_ == &controller_model_ ? u.T : plant_.kineticEnergy(q, qd)) + u.U;
+    }
     const Eigen::VectorXd qe = controller_.positionError(q, q_ref);
     return plant_.kineticEnergy(q, qd) + 0.5 * qe.dot(kp_held_.cwiseProduct(qe));
   }
