@@ -1,5 +1,6 @@
 #include "reports/simulation_output.h"
 
+#include <fmt/compile.h>
 #include <fmt/format.h>
 
 #include <cmath>
@@ -27,7 +28,8 @@ void put(fmt::memory_buffer& b, double x, bool first = false) {
   if (std::isnan(x))
     fmt::format_to(std::back_inserter(b), "nan");
   else
-    fmt::format_to(std::back_inserter(b), "{:.10g}", x);
+    fmt::format_to(std::back_inserter(b), FMT_COMPILE("{:.10g}"),
+                   x);  // parsed once, at compile time
 }
 
 // The CSVs in pieces of about 1 MiB, handed to `sink` (a string, or a file being written), so

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "common/input_file.h"
+#include "common/parallel.h"
 #include "ecpd/version.h"
 #include "reports/atomic_file.h"
 #include "reports/simulation_output.h"
@@ -158,11 +159,14 @@ nlohmann::json verificationJson(const verification::Campaign& campaign,
 
 void writeVerification(const std::string& dir, const verification::Campaign& campaign,
                        const verification::CampaignOutcome& outcome) {
-  for (const auto& o : outcome.scenarios) {
+  // Each scenario's folder on its own (the CSVs' formatting is most of the time), one per core,
+  // as the report's panels are drawn.
+  parallelFor(outcome.scenarios.size(), 0, [&](std::size_t i) {
+    const auto& o = outcome.scenarios[i];
     const std::string folder = dir + "/" + o.scenario.name;
     prepareOutputDirectory(folder);
     writeSimulation(folder, o.scenario, o.run);
-  }
+  });
   writeFileAtomically(dir + "/verification.json",
                       verificationJson(campaign, outcome).dump(2) + "\n");
   // The report is always built from the files just written, as `ecpd report DIR` builds it.

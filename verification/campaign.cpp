@@ -8,7 +8,9 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -21,8 +23,12 @@
 namespace ecpd::verification {
 namespace {
 
-PropertyResult integratorAgreement(const simulation::Scenario& sc, const simulation::RunResult& run,
-                                   double tolerance) {
+// The second, independent integration for integrator_agreement: rk4 at the control rate for
+// sampled control, cvode-adams for the continuous-time law, arkode-erk when the run itself is
+// rk4. It integrates the motion without the power budget: only q is compared, and the budget's
+// quadratures would only ride along (on the continuous-time law they cost two more evaluations
+// of the law per right-hand side).
+simulation::Scenario secondRunOf(const simulation::Scenario& sc) {
   simulation::Scenario second = sc;
   if (sc.method == integrators::Method::Rk4)
     second.method = integrators::Method::ArkodeErk;
@@ -30,7 +36,13 @@ PropertyResult integratorAgreement(const simulation::Scenario& sc, const simulat
     second.method = integrators::Method::Rk4;
   else
     second.method = integrators::Method::CvodeAdams;
-  const simulation::RunResult other = simulation::runScenario(second);
+  return second;
+}
+constexpr bool kSecondRunBudget = false;
+
+PropertyResult integratorAgreement(const simulation::Scenario& sc, const simulation::RunResult& run,
+                                   const simulation::Scenario& second,
+                                   const simulation::RunResult& other, double tolerance) {
   double worst = 0.0, at = 0.0;
   const std::size_t rows = std::min(run.trace.size(), other.trace.size());
   for (std::size_t i = 0; i < rows; ++i) {
@@ -47,6 +59,21 @@ PropertyResult integratorAgreement(const simulation::Scenario& sc, const simulat
       integrators::toString(second.method), integrators::toString(sc.method), worst, at,
       other.summary.failure.empty() ? "" : "; the second run failed: " + other.summary.failure);
   return p;
+}
+
+// A run's expected CPU cost, relative: the pool takes the longest jobs first so that its
+// threads end together (only the order of the jobs depends on it, never a result). Per
+// simulated second, measured on the bundled campaign (thread CPU time, 2 cores): about 0.05 s
+// for an error-controlled method on the 1 kHz loop, 0.03 s on the continuous-time law, 0.02 s
+// for rk4 at the control rate, and 3–5 times more with the URDF's smoothed Coulomb friction,
+// whose stiff mode sets the step (ARCHITECTURE.md, Performance).
+double expectedCost(const simulation::Scenario& sc) {
+  double per_second = sc.controller.rate_hz > 0.0 ? 0.05 : 0.03;
+  if (sc.method == integrators::Method::Rk4)
+    per_second = 0.02;
+  else if (sc.joint_friction)
+    per_second *= 4.0;
+  return sc.duration * per_second;
 }
 
 }  // namespace
@@ -160,28 +187,22 @@ Campaign parseCampaign(const std::string& text, const std::string& path,
 
 namespace {
 
-ScenarioOutcome runOne(const simulation::Scenario& sc, double agreement) {
+// The primary run and every property but integrator_agreement, which needs the second run
+// too (slot 8, filled by runCampaign).
+ScenarioOutcome runOne(const simulation::Scenario& sc) {
   ScenarioOutcome o;
   o.scenario = sc;
   o.run = simulation::runScenario(sc);
   const model::RobotModel robot(simulation::modelChain(sc));
   const StructuralChecks structural = structuralChecks(sc, o.run, robot);
-  o.properties = {energyBound(sc, o.run),
-                  lyapunovIdentity(sc, o.run),
-                  stabilityCondition(sc, o.run),
-                  structural.skew_symmetry,
-                  structural.coriolis_consistency,
-                  structural.mass_matrix_pd,
-                  gainPositivity(sc, o.run),
-                  convergence(sc, o.run),
-                  integratorAgreement(sc, o.run, agreement),
-                  contactEnergy(sc, o.run)};
-  for (const auto& p : o.properties) {
-    const auto e = sc.expect.find(p.id);
-    o.expected.push_back(e == sc.expect.end() ? simulation::Expect{} : e->second);
-  }
+  o.properties = {
+      energyBound(sc, o.run),    lyapunovIdentity(sc, o.run),     stabilityCondition(sc, o.run),
+      structural.skew_symmetry,  structural.coriolis_consistency, structural.mass_matrix_pd,
+      gainPositivity(sc, o.run), convergence(sc, o.run),          PropertyResult{},
+      contactEnergy(sc, o.run)};
   return o;
 }
+constexpr std::size_t kAgreementSlot = 8;
 
 }  // namespace
 
@@ -203,14 +224,49 @@ CampaignOutcome runCampaign(const Campaign& campaign, unsigned threads,
   double agreement = 1e-4;
   if (auto it = campaign.thresholds.find("integrator_agreement"); it != campaign.thresholds.end())
     if (auto v = it->second.find("tolerance_rad"); v != it->second.end()) agreement = v->second;
-  // Scenarios are independent (each builds its own model, controller and integrator), so they
-  // run on a small pool; every outcome lands in its own slot, so the result does not depend on
-  // the scheduling.
-  std::vector<ScenarioOutcome> outcomes(campaign.scenarios.size());
-  parallelFor(outcomes.size(), threads, [&](std::size_t i) {
-    outcomes[i] = runOne(campaign.scenarios[i], agreement);
-    if (finished) finished(campaign.scenarios[i].name);
-  });  // first failure rethrown
+  // Scenarios are independent (each builds its own model, controller and integrator), and so
+  // are a scenario's two runs: 2n jobs on a small pool, the expected longest first. Every result
+  // lands in its own slot, so the outcome does not depend on the scheduling.
+  const std::size_t n = campaign.scenarios.size();
+  std::vector<ScenarioOutcome> outcomes(n);
+  std::vector<simulation::Scenario> seconds;
+  for (const auto& sc : campaign.scenarios) seconds.push_back(secondRunOf(sc));
+  std::vector<simulation::RunResult> second_runs(n);
+  std::vector<std::size_t> order(2 * n);  // job j < n: scenario j's primary; j ≥ n: its second
+  for (std::size_t j = 0; j < order.size(); ++j) order[j] = j;
+  const auto cost = [&](std::size_t j) {
+    return expectedCost(j < n ? campaign.scenarios[j] : seconds[j - n]);
+  };
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return cost(a) > cost(b); });
+  std::vector<std::atomic<int>> jobs_left(n);
+  for (auto& left : jobs_left) left = 2;
+  std::vector<std::exception_ptr> errors(2 * n);
+  parallelFor(order.size(), threads, [&](std::size_t k) {
+    const std::size_t j = order[k], i = j % n;
+    try {
+      if (j < n)
+        outcomes[i] = runOne(campaign.scenarios[i]);
+      else
+        second_runs[i] = simulation::runScenario(seconds[i], {}, kSecondRunBudget);
+    } catch (...) {
+      errors[j] = std::current_exception();
+    }
+    if (--jobs_left[i] == 0 && finished) finished(campaign.scenarios[i].name);
+  });
+  // The first failure in the campaign's order (the primary runs', then the second runs'),
+  // whatever order the jobs ran in.
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+  for (std::size_t i = 0; i < n; ++i) {
+    ScenarioOutcome& o = outcomes[i];
+    o.properties[kAgreementSlot] =
+        integratorAgreement(o.scenario, o.run, seconds[i], second_runs[i], agreement);
+    for (const auto& p : o.properties) {
+      const auto e = o.scenario.expect.find(p.id);
+      o.expected.push_back(e == o.scenario.expect.end() ? simulation::Expect{} : e->second);
+    }
+  }
 
   CampaignOutcome out;
   for (auto& o : outcomes) {
