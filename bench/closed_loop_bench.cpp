@@ -20,7 +20,7 @@ namespace {
 
 using namespace ecpd;
 
-const char* kMethods[] = {"cvode-bdf",   "cvode-adams",    "arkode-erk", "arkode-imex",
+const char* kMethods[] = {"cvode-bdf",   "cvode-adams",    "arkode-erk",
                           "simbody-rkm", "simbody-cpodes", "rk4"};
 
 simulation::Scenario scenario(const std::vector<std::string>& extra) {

@@ -21,8 +21,7 @@ endforeach()
 add_library(ecpd_integrators_sundials OBJECT
   sundials_support.cpp
   cvode_integrator.cpp
-  arkode_integrator.cpp
-  arkode_imex_integrator.cpp)
+  arkode_integrator.cpp)
 target_include_directories(ecpd_integrators_sundials PRIVATE ${CMAKE_SOURCE_DIR})
 
 set(ECPD_SUNDIALS_PRELINKED ${CMAKE_CURRENT_BINARY_DIR}/sundials_private.o)

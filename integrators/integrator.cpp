@@ -12,11 +12,10 @@ namespace ecpd::integrators {
 
 namespace {
 // The one table of names: toString, methodFromString and the error message all read it.
-constexpr std::array<std::pair<Method, const char*>, 7> kNames{{
+constexpr std::array<std::pair<Method, const char*>, 6> kNames{{
     {Method::CvodeBdf, "cvode-bdf"},
     {Method::CvodeAdams, "cvode-adams"},
     {Method::ArkodeErk, "arkode-erk"},
-    {Method::ArkodeImex, "arkode-imex"},
     {Method::SimbodyRkm, "simbody-rkm"},
     {Method::SimbodyCpodes, "simbody-cpodes"},
     {Method::Rk4, "rk4"},
@@ -62,9 +61,6 @@ std::unique_ptr<Integrator> makeOdeIntegrator(Method method, OdeSystem& system,
     case Method::ArkodeErk:
       checkTolerances(method, tolerances);
       return makeArkodeIntegrator(system, tolerances);
-    case Method::ArkodeImex:
-      checkTolerances(method, tolerances);
-      return makeArkodeImexIntegrator(system, tolerances);
     case Method::Rk4: return std::make_unique<Rk4Integrator>(system, fixed_step);
     case Method::SimbodyRkm:
     case Method::SimbodyCpodes:

@@ -21,15 +21,12 @@ enum class Method {
   CvodeBdf,    // SUNDIALS CVODE, variable-order BDF with Newton iteration, dense linear solver
   CvodeAdams,  // SUNDIALS CVODE, variable-order Adams–Moulton with fixed-point iteration
   ArkodeErk,   // SUNDIALS ARKODE ERKStep, adaptive explicit Runge–Kutta (Dormand–Prince 5(4))
-  ArkodeImex,  // SUNDIALS ARKODE ARKStep, additive Runge–Kutta: the system's stiff part
-               // (OdeSystem::stiffPart) implicit, the rest explicit (ARK4(3)7L[2]SA₁)
   SimbodyRkm,  // Simbody's RungeKuttaMersonIntegrator (drives a SimTK::System, see plant)
   SimbodyCpodes,  // Simbody's CPodesIntegrator (BDF)
   Rk4,            // classic fixed-step 4th-order Runge–Kutta, step h (a reference)
 };
 
-// "cvode-bdf" | "cvode-adams" | "arkode-erk" | "arkode-imex" | "simbody-rkm" |
-// "simbody-cpodes" | "rk4".
+// "cvode-bdf" | "cvode-adams" | "arkode-erk" | "simbody-rkm" | "simbody-cpodes" | "rk4".
 std::string toString(Method method);
 Method methodFromString(const std::string& name);  // throws InputError listing the names
 bool isErrorControlled(Method method);             // every method but rk4
@@ -85,7 +82,7 @@ class Integrator {
   long restarts_ = 0;
 };
 
-// The integrators over a plain OdeSystem: CvodeBdf, CvodeAdams, ArkodeErk, ArkodeImex, Rk4 (step
+// The integrators over a plain OdeSystem: CvodeBdf, CvodeAdams, ArkodeErk, Rk4 (step
 // fixed_step, which must be > 0 for Rk4). The Simbody methods need the plant's Simbody
 // system and are made by the plant.
 std::unique_ptr<Integrator> makeOdeIntegrator(Method method, OdeSystem& system,

@@ -2,7 +2,6 @@
 // What the integrators integrate: dy/dt = f(t, y) with optional event functions g(t, y) whose
 // zero crossings are located (root finding). The closed loop's plant implements it; the
 // integrators know nothing of robots.
-#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -17,20 +16,6 @@ class OdeSystem {
   // Number of event functions (0: no root finding) and their values g_i(t, y).
   virtual int eventCount() const { return 0; }
   virtual void events(double /*t*/, const double* /*y*/, double* /*g*/) {}
-
-  // The split f = f_E + f_I that arkode-imex integrates: f_I implicitly, f_E = f − f_I
-  // explicitly, so the ODE is f whatever the split. A system with a stiff mode puts it in f_I
-  // (cheap to evaluate, with its Jacobian); by default f_I = 0. The other methods never ask.
-  // A segment of the integration starts at (t, y) (every reset and restart): the system may fix
-  // something of its split there (the closed loop freezes M⁻¹), which holds until the next one.
-  virtual void beginStiffSegment(double /*t*/, const double* /*y*/) {}
-  // f_I(t, y), size() values.
-  virtual void stiffPart(double /*t*/, const double* /*y*/, double* f_stiff) {
-    std::fill(f_stiff, f_stiff + size(), 0.0);
-  }
-  // ∂f_I/∂y at (t, y) into `jacobian`, size()×size() in column-major order, which the caller
-  // has zeroed.
-  virtual void stiffJacobian(double /*t*/, const double* /*y*/, double* /*jacobian*/) {}
 };
 
 // Error control: the local error of each component i is kept below rtol·|y_i| + atol.

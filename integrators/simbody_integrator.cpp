@@ -121,7 +121,7 @@ std::unique_ptr<Integrator> makeSimbodyIntegrator(Method method, const model::Ro
     throw InputError(
         fmt::format("integrator.method: {} integrates Simbody's own system, which carries no "
                     "armature; with model.armature or model.srdf use cvode-bdf, cvode-adams, "
-                    "arkode-erk, arkode-imex or rk4",
+                    "arkode-erk or rk4",
                     toString(method)));
   return std::make_unique<SimbodyIntegrator>(method, plant, events, tolerances);
 }

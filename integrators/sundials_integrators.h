@@ -20,11 +20,4 @@ std::unique_ptr<Integrator> makeCvodeIntegrator(Method method, OdeSystem& system
 // step-size controller's history; reset() is an ERKStepReInit.
 std::unique_ptr<Integrator> makeArkodeIntegrator(OdeSystem& system, const Tolerances& tolerances);
 
-// ARKODE ARKStep with the ARK4(3)7L[2]SA₁ pair (Kennedy & Carpenter): f_E = f − f_I explicit,
-// the system's stiff part f_I implicit (Newton, dense direct solver, the system's Jacobian of
-// f_I). One-step like ERKStep: a restart after a jump keeps the step size. A system without a
-// stiff part (f_I = 0) is integrated by the explicit table alone, with trivial solves.
-std::unique_ptr<Integrator> makeArkodeImexIntegrator(OdeSystem& system,
-                                                     const Tolerances& tolerances);
-
 }  // namespace ecpd::integrators

@@ -23,53 +23,33 @@ NVectorPtr makeSerialVector(int n, SUNContext ctx, const std::string& method_nam
   return v;
 }
 
-namespace {
-// Runs a call of the system for a C callback. Once the system has thrown, fails every call
-// without calling it again. Needed: measured with SUNDIALS 6.4, CVODE's fixed-point (Adams)
-// iteration treats a failing f as a convergence failure and retries with a smaller step,
-// indefinitely if f fails only beyond some time (100000 tiny steps up to it, 83000 throws);
-// failing every retry ends the step after the maximum number of convergence failures.
-template <class Call>
-int guarded(void* user_data, Call call) {
+int rhsCallback(double t, N_Vector y, N_Vector ydot, void* user_data) {
   auto* state = static_cast<CallbackState*>(user_data);
+  // Once the system has thrown, fail every call without calling it again. Needed: measured
+  // with SUNDIALS 6.4, CVODE's fixed-point (Adams) iteration treats a failing f as a
+  // convergence failure and retries with a smaller step, indefinitely if f fails only beyond
+  // some time (100000 tiny steps up to it, 83000 throws); failing every retry ends the step
+  // after the maximum number of convergence failures.
   if (state->pending) return -1;
   try {
-    call(*state->system, *state);
+    state->system->derivative(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
     return 0;
   } catch (...) {
     state->pending = std::current_exception();
     return -1;  // negative: unrecoverable, the solver stops and returns
   }
 }
-}  // namespace
-
-int rhsCallback(double t, N_Vector y, N_Vector ydot, void* user_data) {
-  return guarded(user_data, [&](OdeSystem& system, CallbackState&) {
-    system.derivative(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
-  });
-}
 
 int rootCallback(double t, N_Vector y, double* g, void* user_data) {
-  return guarded(user_data, [&](OdeSystem& system, CallbackState&) {
-    system.events(t, N_VGetArrayPointer(y), g);
-  });
-}
-
-int explicitRhsCallback(double t, N_Vector y, N_Vector ydot, void* user_data) {
-  return guarded(user_data, [&](OdeSystem& system, CallbackState& state) {
-    const double* in = N_VGetArrayPointer(y);
-    double* out = N_VGetArrayPointer(ydot);
-    state.stiff.resize(static_cast<std::size_t>(system.size()));
-    system.derivative(t, in, out);
-    system.stiffPart(t, in, state.stiff.data());
-    for (std::size_t i = 0; i < state.stiff.size(); ++i) out[i] -= state.stiff[i];
-  });
-}
-
-int stiffRhsCallback(double t, N_Vector y, N_Vector ydot, void* user_data) {
-  return guarded(user_data, [&](OdeSystem& system, CallbackState&) {
-    system.stiffPart(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
-  });
+  auto* state = static_cast<CallbackState*>(user_data);
+  if (state->pending) return -1;
+  try {
+    state->system->events(t, N_VGetArrayPointer(y), g);
+    return 0;
+  } catch (...) {
+    state->pending = std::current_exception();
+    return -1;
+  }
 }
 
 void errorHandler(int error_code, const char* module, const char* function, char* msg,

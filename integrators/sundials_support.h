@@ -40,15 +40,11 @@ NVectorPtr makeSerialVector(int n, SUNContext ctx, const std::string& method_nam
 struct CallbackState {
   OdeSystem* system = nullptr;
   std::exception_ptr pending;
-  std::string last_error;     // the solver's last error message, for the IntegrationFailure
-  std::vector<double> stiff;  // f_I for explicitRhsCallback (size() values once used)
+  std::string last_error;  // the solver's last error message, for the IntegrationFailure
 };
 
 int rhsCallback(double t, N_Vector y, N_Vector ydot, void* user_data);
 int rootCallback(double t, N_Vector y, double* g, void* user_data);
-// The IMEX split (OdeSystem::stiffPart): f_E = f − f_I and f_I.
-int explicitRhsCallback(double t, N_Vector y, N_Vector ydot, void* user_data);
-int stiffRhsCallback(double t, N_Vector y, N_Vector ydot, void* user_data);
 // Keeps the message instead of SUNDIALS's default of printing it to stderr.
 void errorHandler(int error_code, const char* module, const char* function, char* msg,
                   void* user_data);

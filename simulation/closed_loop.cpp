@@ -2,8 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <Eigen/Cholesky>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -48,8 +46,6 @@ class ClosedLoopOde : public integrators::OdeSystem {
     kp_held_ = Eigen::VectorXd::Zero(n_);
     kd_held_ = Eigen::VectorXd::Zero(n_);
     tau_cmd_held_ = Eigen::VectorXd::Zero(n_);
-    W_ = Eigen::MatrixXd::Zero(n_, n_);
-    tau_p_ = Eigen::VectorXd::Zero(n_);
   }
 
   // (q, q̇), then — sampled control — the budget's quadratures ∫ P dt, one per BudgetTerm.
@@ -136,35 +132,6 @@ class ClosedLoopOde : public integrators::OdeSystem {
     pointForcesInto(t, forces);  // reuses the vector's storage
   }
 
-  // The IMEX split (arkode-imex): f_I = (0, W τ_p(q, q̇)) with τ_p the passive torques (URDF
-  // friction and the stops, joint by joint) and W = M⁻¹ at the segment's start, held over the
-  // segment; the explicit part f − f_I keeps the rest, including τ_p through M(q)⁻¹ − W. The
-  // friction's tanh (slope up to 100 N·m·s/rad at rest, ~5·10⁴ s⁻¹ through the light wrist's
-  // M⁻¹) and the stops' spring-damper are the stiff modes; everything else is not.
-  void beginStiffSegment(double, const double* y) override {
-    W_ = plant_.massMatrix(Eigen::Map<const Eigen::VectorXd>(y, n_))
-             .llt()
-             .solve(Eigen::MatrixXd::Identity(n_, n_));
-  }
-  void stiffPart(double, const double* y, double* f) override {
-    for (int i = 0; i < n_; ++i) tau_p_[i] = passiveTorque(i, y[i], y[n_ + i]);
-    std::fill(f, f + size(), 0.0);
-    Eigen::Map<Eigen::VectorXd>(f + n_, n_).noalias() = W_ * tau_p_;
-  }
-  // ∂f_I/∂q_j = W e_j ∂τ_p,j/∂q_j and ∂f_I/∂q̇_j = W e_j ∂τ_p,j/∂q̇_j (τ_p,j depends on joint j
-  // only; W is held).
-  void stiffJacobian(double, const double* y, double* jac) override {
-    const int rows = size();
-    for (int j = 0; j < n_; ++j) {
-      double d_q = 0.0, d_qd = 0.0;
-      passiveTorqueSlopes(j, y[j], y[n_ + j], d_q, d_qd);
-      for (int i = 0; i < n_; ++i) {
-        jac[j * rows + n_ + i] = W_(i, j) * d_q;
-        jac[(n_ + j) * rows + n_ + i] = W_(i, j) * d_qd;
-      }
-    }
-  }
-
   // g = L − L_lim with the gains held over the tick (sampled) or the law's (continuous).
   void events(double t, const double* y, double* g) override {
     const Eigen::Map<const Eigen::VectorXd> q(y, n_), qd(y + n_, n_);
@@ -190,24 +157,7 @@ class ClosedLoopOde : public integrators::OdeSystem {
   // Friction (URDF <dynamics>, when enabled) and the joint-limit stops, added to tau.
   void addPassiveTorques(const Eigen::Ref<const Eigen::VectorXd>& q,
                          const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::VectorXd& tau) const {
-    for (int i = 0; i < n_; ++i) tau[i] += passiveTorque(i, q[i], qd[i]);
-  }
-  double passiveTorque(int i, double q, double qd) const {
-    return frictionTorque(i, qd) + stopTorque(i, q, qd);
-  }
-  // ∂τ_p,i/∂q_i and ∂τ_p,i/∂q̇_i (the stops' where they push, 0 where clipped).
-  void passiveTorqueSlopes(int i, double q, double qd, double& d_q, double& d_qd) const {
-    d_q = 0.0;
-    d_qd = 0.0;
-    if (sc_.joint_friction) {
-      const model::JointDynamics& d = plant_.chain().joints[i].dynamics;
-      const double th = std::tanh(qd / kCoulombSmoothing);
-      d_qd -= d.damping + d.friction * (1.0 - th * th) / kCoulombSmoothing;
-    }
-    if (sc_.joint_stops && stopTorque(i, q, qd) != 0.0) {
-      d_q -= stops_.stiffness;
-      d_qd -= stops_.damping;
-    }
+    for (int i = 0; i < n_; ++i) tau[i] += frictionTorque(i, qd[i]) + stopTorque(i, q[i], qd[i]);
   }
 
   double frictionTorque(int i, double qd) const {
@@ -301,9 +251,6 @@ class ClosedLoopOde : public integrators::OdeSystem {
   Eigen::VectorXd tau_held_, tau_cmd_held_, kp_held_, kd_held_, q_ref_held_;
   // Scratch of derivative() and powers() (sized once, reused).
   Eigen::VectorXd q_, qd_, tau_, qdd_, G_ctrl_, G_plant_, qe_;
-  // The IMEX split's M⁻¹, held over a segment, and its passive torques.
-  Eigen::MatrixXd W_;
-  Eigen::VectorXd tau_p_;
   std::vector<model::PointForce> forces_;
   controller::ControlUpdate law_;
 };

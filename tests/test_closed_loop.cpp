@@ -162,28 +162,6 @@ TEST(ClosedLoop, UrdfFrictionDissipatesTheFreeArmsEnergy) {
 namespace ecpd::simulation {
 namespace {
 
-// arkode-imex takes the URDF friction and the stops implicitly (closed_loop.cpp's split): on
-// the hardware-like PD run it follows arkode-erk to well within the tolerance's reach with far
-// fewer steps, since the explicit method's step is bound by the friction's stiff mode
-// (~5·10⁴ s⁻¹ through the wrist's M⁻¹). The twin: without the friction that bound goes, and
-// the explicit method no longer takes more steps than the IMEX one by that factor.
-TEST(ClosedLoop, ImexTakesTheFrictionImplicitlyAndAgreesWithTheExplicitMethod) {
-  auto run = [](const std::string& method, const std::string& friction) {
-    return runScenario(loadScenario(
-        bundled("scenarios/hw-pd-gradual.yaml"),
-        {"duration=0.5", "integrator.method=" + method, "model.joint_friction=" + friction}));
-  };
-  const RunResult erk = run("arkode-erk", "urdf"), imex = run("arkode-imex", "urdf");
-  ASSERT_TRUE(erk.summary.failure.empty()) << erk.summary.failure;
-  ASSERT_TRUE(imex.summary.failure.empty()) << imex.summary.failure;
-  EXPECT_LT(maxJointDifference(erk, imex), 1e-6);
-  EXPECT_GT(erk.summary.integrator.steps, 2 * imex.summary.integrator.steps)
-      << erk.summary.integrator.steps << " against " << imex.summary.integrator.steps;
-  const RunResult erk_free = run("arkode-erk", "none"), imex_free = run("arkode-imex", "none");
-  EXPECT_LT(erk_free.summary.integrator.steps, 2 * imex_free.summary.integrator.steps)
-      << erk_free.summary.integrator.steps << " against " << imex_free.summary.integrator.steps;
-}
-
 TEST(ClosedLoop, AReferenceStepMovesTheReferenceAndTheArmFollows) {
   const RunResult run = runScenario(
       parseScenario(kHold, "hold.yaml",

@@ -35,10 +35,9 @@ using ecpd::integrators::Tolerances;
 using ecpd::integrators::toString;
 
 const double kPi = std::acos(-1.0);
-const std::vector<Method> kAdaptive = {Method::CvodeBdf, Method::CvodeAdams, Method::ArkodeErk,
-                                       Method::ArkodeImex};
+const std::vector<Method> kAdaptive = {Method::CvodeBdf, Method::CvodeAdams, Method::ArkodeErk};
 const std::vector<Method> kAll = {Method::CvodeBdf, Method::CvodeAdams, Method::ArkodeErk,
-                                  Method::ArkodeImex, Method::Rk4};
+                                  Method::Rk4};
 
 std::string nameOf(const testing::TestParamInfo<Method>& info) {
   std::string s = toString(info.param);
@@ -63,14 +62,6 @@ class Oscillator : public OdeSystem {
   void events(double, const double* y, double* g) override {
     if (events_ > 0) g[0] = y[0];
     if (events_ > 1) g[1] = y[0] + 2.0;
-  }
-  // arkode-imex's split: the damping implicit, the spring explicit.
-  void stiffPart(double, const double* y, double* f) override {
-    f[0] = 0.0;
-    f[1] = -2.0 * zeta_ * omega_ * y[1];
-  }
-  void stiffJacobian(double, const double*, double* jac) override {
-    jac[1 * 2 + 1] = -2.0 * zeta_ * omega_;
   }
   // The closed form for ζ < 1 from (x0, v0) at t = 0.
   std::vector<double> exact(double t, double x0, double v0) const {
@@ -232,8 +223,6 @@ TEST(RestartAfterJump, KeepsTheOneStepMethodsStepSizeAndNotTheMultistepMethods) 
   };
   EXPECT_LT(steps(Method::ArkodeErk, Restart::AfterJump),
             0.6 * steps(Method::ArkodeErk, Restart::Cold));
-  EXPECT_LT(steps(Method::ArkodeImex, Restart::AfterJump),
-            0.6 * steps(Method::ArkodeImex, Restart::Cold));
   EXPECT_EQ(steps(Method::CvodeBdf, Restart::AfterJump), steps(Method::CvodeBdf, Restart::Cold));
   EXPECT_EQ(steps(Method::CvodeAdams, Restart::AfterJump),
             steps(Method::CvodeAdams, Restart::Cold));
@@ -562,8 +551,8 @@ TEST(Failure, TheBlowUpMessageCheckRejectsAMessageWithoutTime) {
 // 7. Names and the factory
 
 TEST(Names, RoundTripAndErrorControl) {
-  for (Method m : {Method::CvodeBdf, Method::CvodeAdams, Method::ArkodeErk, Method::ArkodeImex,
-                   Method::SimbodyRkm, Method::SimbodyCpodes, Method::Rk4}) {
+  for (Method m : {Method::CvodeBdf, Method::CvodeAdams, Method::ArkodeErk, Method::SimbodyRkm,
+                   Method::SimbodyCpodes, Method::Rk4}) {
     EXPECT_EQ(ecpd::integrators::methodFromString(toString(m)), m);
     EXPECT_EQ(ecpd::integrators::isErrorControlled(m), m != Method::Rk4);
   }
@@ -578,8 +567,8 @@ TEST(Names, ABadNameIsAnInputErrorListingTheValidNames) {
   } catch (const ecpd::InputError& e) {
     const std::string what = e.what();
     EXPECT_NE(what.find("'cvode'"), std::string::npos) << what;
-    for (const char* name : {"cvode-bdf", "cvode-adams", "arkode-erk", "arkode-imex", "simbody-rkm",
-                             "simbody-cpodes", "rk4"}) {
+    for (const char* name :
+         {"cvode-bdf", "cvode-adams", "arkode-erk", "simbody-rkm", "simbody-cpodes", "rk4"}) {
       EXPECT_NE(what.find(name), std::string::npos) << name << " missing in: " << what;
     }
   }
