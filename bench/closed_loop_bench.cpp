@@ -140,6 +140,32 @@ void registerConvergence() {
   }
 }
 
+// The hardware-like runs with the URDF friction (stiff: its smoothed Coulomb term), as written
+// (with the power budget, as `ecpd verify` runs them) with cvode-bdf — which takes the closed
+// loop's analytic Jacobian of the friction and stops there — and with arkode-erk. The chaotic
+// dead-band motion is compared by its peak energy, not tick by tick.
+void friction(benchmark::State& st, const std::string& file, const char* method) {
+  const simulation::Scenario sc = simulation::loadScenario(
+      bundledFile("scenarios/" + file + ".yaml"), {std::string("integrator.method=") + method});
+  simulation::RunResult run;
+  for (auto _ : st) run = simulation::runScenario(sc);
+  st.counters["steps"] = static_cast<double>(run.summary.integrator.steps);
+  st.counters["rhs"] = static_cast<double>(run.summary.integrator.rhs_evaluations);
+  st.counters["peak_L_J"] = run.summary.peak_energy_J;
+  st.counters["failed"] = run.summary.failure.empty() ? 0 : 1;
+}
+
+void registerFriction() {
+  for (const std::string file : {"hw-pd-gradual", "hw-adaptive-gradual", "hw-adaptive-sudden"})
+    for (const char* m : {"cvode-bdf", "arkode-erk"})
+      benchmark::RegisterBenchmark(("Friction/" + file + "/" + m).c_str(),
+                                   [file, m](benchmark::State& st) { friction(st, file, m); })
+          ->Iterations(1)
+          ->Unit(benchmark::kMillisecond)
+          ->UseRealTime()
+          ->MeasureProcessCPUTime();
+}
+
 // One sampled controller tick on TALOS: energies, gains, enforcement, torque.
 void BM_ControllerTick(benchmark::State& st) {
   const model::RobotModel robot(model::loadUrdfChain(bundledFile(kBundledUrdf), {}));
@@ -171,6 +197,7 @@ BENCHMARK(BM_ControllerTick)->Arg(0)->Arg(1)->Arg(2);
 int main(int argc, char** argv) {
   registerAll();
   registerConvergence();
+  registerFriction();
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

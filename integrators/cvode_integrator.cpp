@@ -17,6 +17,21 @@ namespace {
 // closed loop advances by a millisecond; this is generous and still ends a runaway.
 constexpr long kMaxStepsPerAdvance = 100000;
 
+// The system's own (approximate) Jacobian, through the callbacks' guard.
+int jacobianCallback(double t, N_Vector y, N_Vector, SUNMatrix jacobian, void* user_data, N_Vector,
+                     N_Vector, N_Vector) {
+  auto* state = static_cast<detail::CallbackState*>(user_data);
+  if (state->pending) return -1;
+  try {
+    SUNMatZero(jacobian);
+    state->system->jacobian(t, N_VGetArrayPointer(y), SM_DATA_D(jacobian));
+    return 0;
+  } catch (...) {
+    state->pending = std::current_exception();
+    return -1;
+  }
+}
+
 class CvodeIntegrator final : public detail::SundialsIntegrator {
  public:
   CvodeIntegrator(Method method, OdeSystem& system, const Tolerances& tol)
@@ -33,14 +48,16 @@ class CvodeIntegrator final : public detail::SundialsIntegrator {
     detail::check(CVodeSStolerances(mem, tol.rtol, tol.atol), "CVodeSStolerances", name());
     detail::check(CVodeSetMaxNumSteps(mem, kMaxStepsPerAdvance), "CVodeSetMaxNumSteps", name());
     if (bdf_) {
-      // CVodeInit already attached a Newton solver; it needs the dense linear solver. No
-      // Jacobian function is set, so CVODE uses its difference-quotient approximation.
+      // CVodeInit already attached a Newton solver; it needs the dense linear solver, and the
+      // system's Jacobian where it has one (else CVODE's difference-quotient approximation).
       matrix_ = SUNDenseMatrix(size(), size(), context());
       if (!matrix_) throw IntegrationFailure(name() + ": SUNDenseMatrix failed");
       linear_solver_ = SUNLinSol_Dense(y(), matrix_, context());
       if (!linear_solver_) throw IntegrationFailure(name() + ": SUNLinSol_Dense failed");
       detail::check(CVodeSetLinearSolver(mem, linear_solver_, matrix_), "CVodeSetLinearSolver",
                     name());
+      if (system.hasJacobian())
+        detail::check(CVodeSetJacFn(mem, jacobianCallback), "CVodeSetJacFn", name());
     } else {
       // Adams for non-stiff systems: functional iteration, no Jacobian (m = 0: no Anderson
       // acceleration).

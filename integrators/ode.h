@@ -16,6 +16,12 @@ class OdeSystem {
   // Number of event functions (0: no root finding) and their values g_i(t, y).
   virtual int eventCount() const { return 0; }
   virtual void events(double /*t*/, const double* /*y*/, double* /*g*/) {}
+  // An approximate Jacobian ∂f/∂y for cvode-bdf's Newton iteration, holding at least the stiff
+  // terms (Newton converges on an approximation; the error test keeps the accuracy). Without
+  // one (the default) CVODE builds it by difference quotients, size() evaluations of f each.
+  virtual bool hasJacobian() const { return false; }
+  // Into `jacobian`, size()×size() in column-major order, which the caller has zeroed.
+  virtual void jacobian(double /*t*/, const double* /*y*/, double* /*jacobian*/) {}
 };
 
 // Error control: the local error of each component i is kept below rtol·|y_i| + atol.

@@ -7,8 +7,8 @@
 
 namespace ecpd::integrators {
 
-// CVODE: BDF with Newton iteration and a dense direct linear solver (difference-quotient
-// Jacobian over the states that feed back: a system's quadratures have zero columns), or
+// CVODE: BDF with Newton iteration and a dense direct linear solver (the system's Jacobian
+// where it has one, OdeSystem::hasJacobian; else difference quotients), or
 // Adams–Moulton with fixed-point iteration (no matrix). Both multistep: every restart, after a
 // jump included, is a CVodeReInit (history and step size discarded).
 // method: CvodeBdf or CvodeAdams. Keeps a reference to `system`, which must outlive it.

@@ -13,4 +13,8 @@ disturbances:
      magnitude: -18, start: 2.8, end: 6.3, profile: ramp}
 duration: 12.0
 settle: {joint: arm_right_1_joint, band: 0.05, relative_to: reference}
-integrator: {method: arkode-erk, rtol: 1.0e-8, atol: 1.0e-10}
+# cvode-bdf with the closed loop's analytic Jacobian of the friction and stops: the smoothed
+# Coulomb friction's stiff mode (~5e4 1/s on the wrist) bounds arkode-erk's step; measured on
+# this file, 0.68x (PD) and 0.88x (adaptive) arkode-erk's CPU time, 4.4x and 3.2x fewer
+# right-hand sides (ARCHITECTURE.md, Performance).
+integrator: {method: cvode-bdf, rtol: 1.0e-8, atol: 1.0e-10}

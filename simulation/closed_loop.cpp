@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <Eigen/Cholesky>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -132,6 +134,28 @@ class ClosedLoopOde : public integrators::OdeSystem {
     pointForcesInto(t, forces);  // reuses the vector's storage
   }
 
+  // cvode-bdf's Jacobian on the sampled loop with the URDF friction: the torque is held over
+  // the tick, so the stiff terms are the passive torques' (the Coulomb friction's slope, up to
+  // 100 N·m·s/rad at rest, ~5·10⁴ s⁻¹ through the wrist's M⁻¹, and the stops'). The
+  // approximation is ∂q/∂q̇ = I and ∂q̈/∂(q_j, q̇_j) = M⁻¹ e_j ∂τ_p,j/∂(q_j, q̇_j); the slower
+  // terms (gravity, Coriolis, ∂M⁻¹/∂q) are left out. Measured on hw-adaptive-gradual: 480,666
+  // right-hand sides against 897,304 with difference quotients (ARCHITECTURE.md, Performance).
+  bool hasJacobian() const override { return controller_.sampled() && sc_.joint_friction; }
+  void jacobian(double, const double* y, double* jac) override {
+    const Eigen::Map<const Eigen::VectorXd> q(y, n_);
+    const Eigen::MatrixXd W = plant_.massMatrix(q).llt().solve(Eigen::MatrixXd::Identity(n_, n_));
+    const int rows = size();
+    for (int j = 0; j < n_; ++j) {
+      jac[(n_ + j) * rows + j] = 1.0;
+      double d_q = 0.0, d_qd = 0.0;
+      passiveTorqueSlopes(j, y[j], y[n_ + j], d_q, d_qd);
+      for (int i = 0; i < n_; ++i) {
+        jac[j * rows + n_ + i] = W(i, j) * d_q;
+        jac[(n_ + j) * rows + n_ + i] = W(i, j) * d_qd;
+      }
+    }
+  }
+
   // g = L − L_lim with the gains held over the tick (sampled) or the law's (continuous).
   void events(double t, const double* y, double* g) override {
     const Eigen::Map<const Eigen::VectorXd> q(y, n_), qd(y + n_, n_);
@@ -158,6 +182,22 @@ class ClosedLoopOde : public integrators::OdeSystem {
   void addPassiveTorques(const Eigen::Ref<const Eigen::VectorXd>& q,
                          const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::VectorXd& tau) const {
     for (int i = 0; i < n_; ++i) tau[i] += frictionTorque(i, qd[i]) + stopTorque(i, q[i], qd[i]);
+  }
+
+  // ∂τ_p,i/∂q_i and ∂τ_p,i/∂q̇_i of joint i's passive torque (friction + stop; the stop's
+  // where it pushes, 0 where it is clipped).
+  void passiveTorqueSlopes(int i, double q, double qd, double& d_q, double& d_qd) const {
+    d_q = 0.0;
+    d_qd = 0.0;
+    if (sc_.joint_friction) {
+      const model::JointDynamics& d = plant_.chain().joints[i].dynamics;
+      const double th = std::tanh(qd / kCoulombSmoothing);
+      d_qd -= d.damping + d.friction * (1.0 - th * th) / kCoulombSmoothing;
+    }
+    if (stopTorque(i, q, qd) != 0.0) {
+      d_q -= stops_.stiffness;
+      d_qd -= stops_.damping;
+    }
   }
 
   double frictionTorque(int i, double qd) const {

@@ -162,6 +162,30 @@ TEST(ClosedLoop, UrdfFrictionDissipatesTheFreeArmsEnergy) {
 namespace ecpd::simulation {
 namespace {
 
+// With the URDF friction on a sampled law, cvode-bdf's Newton iteration takes the closed loop's
+// analytic Jacobian of the friction and the stops (closed_loop.cpp): it follows arkode-erk on
+// the hardware-like PD run, with no difference-quotient evaluations (2n + 8 = 22 per Jacobian,
+// one at least after every tick's restart). The twin: without the friction CVODE builds its
+// Jacobian by difference quotients again, and the evaluations per step show it.
+TEST(ClosedLoop, BdfUsesTheFrictionJacobianAndAgreesWithTheExplicitMethod) {
+  auto run = [](const std::string& method, const std::string& friction) {
+    return runScenario(loadScenario(
+        bundled("scenarios/hw-pd-gradual.yaml"),
+        {"duration=0.5", "integrator.method=" + method, "model.joint_friction=" + friction}));
+  };
+  const auto perStep = [](const RunResult& r) {
+    return static_cast<double>(r.summary.integrator.rhs_evaluations) / r.summary.integrator.steps;
+  };
+  const RunResult erk = run("arkode-erk", "urdf"), bdf = run("cvode-bdf", "urdf");
+  ASSERT_TRUE(erk.summary.failure.empty()) << erk.summary.failure;
+  ASSERT_TRUE(bdf.summary.failure.empty()) << bdf.summary.failure;
+  EXPECT_LT(maxJointDifference(erk, bdf), 1e-6);
+  EXPECT_LT(perStep(bdf), 5.0);  // Newton iterations and a restart per tick: 2.4 measured
+  const RunResult bdf_free = run("cvode-bdf", "none");
+  ASSERT_TRUE(bdf_free.summary.failure.empty()) << bdf_free.summary.failure;
+  EXPECT_GT(perStep(bdf_free), 5.0);  // the difference quotients come back: 12.7 measured
+}
+
 TEST(ClosedLoop, AReferenceStepMovesTheReferenceAndTheArmFollows) {
   const RunResult run = runScenario(
       parseScenario(kHold, "hold.yaml",

@@ -548,6 +548,73 @@ TEST(Failure, TheBlowUpMessageCheckRejectsAMessageWithoutTime) {
 }
 
 // ---------------------------------------------------------------------------------------
+// 6b. cvode-bdf with the system's Jacobian
+
+// x'' = −ω² x − c x' with c = 1e4 s⁻¹ (overdamped: modes ≈ −c and −ω²/c), with its Jacobian
+// exact, missing the stiff damping term, or absent (CVODE's difference quotients).
+class StiffDamper : public OdeSystem {
+ public:
+  enum class Jacobian { Exact, MissingDamping, None };
+  explicit StiffDamper(Jacobian jacobian) : jacobian_(jacobian) {}
+  int size() const override { return 2; }
+  void derivative(double, const double* y, double* ydot) override {
+    ydot[0] = y[1];
+    ydot[1] = -kW * kW * y[0] - kC * y[1];
+  }
+  bool hasJacobian() const override { return jacobian_ != Jacobian::None; }
+  void jacobian(double, const double*, double* jac) override {  // column-major 2×2
+    jac[1] = -kW * kW;                                          // ∂ẋ₂/∂x₁
+    jac[2] = 1.0;                                               // ∂ẋ₁/∂x₂
+    jac[3] = jacobian_ == Jacobian::Exact ? -kC : 0.0;          // ∂ẋ₂/∂x₂
+  }
+  // From (1, 0) at t = 0: x = (λ₂ e^{λ₁t} − λ₁ e^{λ₂t}) / (λ₂ − λ₁).
+  static double exactX(double t) {
+    const double d = std::sqrt(kC * kC - 4 * kW * kW);
+    const double l1 = 0.5 * (-kC + d), l2 = 0.5 * (-kC - d);
+    return (l2 * std::exp(l1 * t) - l1 * std::exp(l2 * t)) / (l2 - l1);
+  }
+  static constexpr double kW = 2.0 * 3.141592653589793, kC = 1e4;
+
+ private:
+  Jacobian jacobian_;
+};
+
+struct StiffRun {
+  double error;
+  Statistics stats;
+};
+StiffRun runStiffBdf(StiffDamper::Jacobian jacobian) {
+  StiffDamper system(jacobian);
+  auto integ = make(Method::CvodeBdf, system, 1e-8, 1e-10);
+  integ->reset(0.0, kY0);
+  double err = 0.0;
+  for (int k = 1; k <= 10; ++k) {
+    const double t = 0.1 * k;
+    err = std::max(err, std::abs(integ->advanceTo(t, nullptr)[0] - StiffDamper::exactX(t)));
+  }
+  return {err, integ->statistics()};
+}
+
+// The system's Jacobian replaces the difference quotients (size() evaluations of f each): the
+// same accuracy with fewer evaluations.
+TEST(BdfJacobian, TheSystemsJacobianSavesTheDifferenceQuotientsAtTheSameAccuracy) {
+  const StiffRun exact = runStiffBdf(StiffDamper::Jacobian::Exact);
+  const StiffRun quotients = runStiffBdf(StiffDamper::Jacobian::None);
+  EXPECT_LE(exact.error, 1e-6);
+  EXPECT_LE(quotients.error, 1e-6);
+  EXPECT_LT(exact.stats.rhs_evaluations, quotients.stats.rhs_evaluations);
+}
+
+// The twin: a Jacobian without the stiff term leaves Newton a fixed-point iteration that
+// converges only for steps below ~1/c, so CVODE pays in steps: the Jacobian is really used.
+TEST(BdfJacobian, AJacobianMissingTheStiffTermCostsManyMoreSteps) {
+  const StiffRun exact = runStiffBdf(StiffDamper::Jacobian::Exact);
+  const StiffRun missing = runStiffBdf(StiffDamper::Jacobian::MissingDamping);
+  EXPECT_GT(missing.stats.steps, 5 * exact.stats.steps)
+      << missing.stats.steps << " against " << exact.stats.steps;
+}
+
+// ---------------------------------------------------------------------------------------
 // 7. Names and the factory
 
 TEST(Names, RoundTripAndErrorControl) {
