@@ -25,6 +25,6 @@ duration: 12.0
 settle: {joint: arm_right_1_joint, band: 0.05, relative_to: reference}
 # cvode-bdf with the closed loop's analytic Jacobian of the friction and stops: the smoothed
 # Coulomb friction's stiff mode (~5e4 1/s on the wrist) bounds arkode-erk's step; measured on
-# this file, 0.68x (PD) and 0.88x (adaptive) arkode-erk's CPU time, 4.4x and 3.2x fewer
+# this file, 0.60-0.68x (PD) and 0.82-0.88x (adaptive) arkode-erk's CPU time, 4.4x and 3.2x fewer
 # right-hand sides (ARCHITECTURE.md, Performance).
 integrator: {method: cvode-bdf, rtol: 1.0e-8, atol: 1.0e-10}
