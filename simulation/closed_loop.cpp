@@ -312,9 +312,9 @@ void summarize(const Scenario& sc, const model::Chain& chain, RunResult& run, bo
   const int n = chain.dof();
   s.max_abs_error_rad = Eigen::VectorXd::Zero(n);
   s.peak_torque_Nm = Eigen::VectorXd::Zero(n);
-  // One pass over the rows (they are in a file: trace.h), without allocating: the peaks, and the
-  // settle joint's error (the short way round for a continuous joint, as the controller's) for
-  // the settle time below.
+  // One pass over the rows (they are in a file: trace.h), allocating nothing per row: the peaks,
+  // and the settle joint's error (the short way round for a continuous joint, as the
+  // controller's) for the settle time below.
   const int j = sc.settle ? chain.jointIndex(sc.settle->joint) : -1;
   struct SettleSample {
     double t, error, q_ref;

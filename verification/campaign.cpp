@@ -23,6 +23,8 @@
 namespace ecpd::verification {
 namespace {
 
+constexpr const char* kAgreementId = "integrator_agreement";
+
 // The second, independent integration for integrator_agreement: rk4 at the control rate for
 // sampled control, cvode-adams for the continuous-time law, arkode-erk when the run itself is
 // rk4. It integrates the motion without the power budget: only q is compared, and the budget's
@@ -52,7 +54,7 @@ PropertyResult integratorAgreement(const simulation::Scenario& sc, const simulat
       at = run.trace[i].t;
     }
   }
-  PropertyResult p{"integrator_agreement", sc.name, false, worst, tolerance, ""};
+  PropertyResult p{kAgreementId, sc.name, false, worst, tolerance, ""};
   p.pass = other.summary.failure.empty() && rows == run.trace.size() && worst <= tolerance;
   p.detail = fmt::format(
       "{} against {}: largest joint difference {:.3g} rad at t = {:.3f} s{}",
@@ -188,7 +190,7 @@ Campaign parseCampaign(const std::string& text, const std::string& path,
 namespace {
 
 // The primary run and every property but integrator_agreement, which needs the second run
-// too (slot 8, filled by runCampaign).
+// too: its place in the list holds only its id until runCampaign fills it.
 ScenarioOutcome runOne(const simulation::Scenario& sc) {
   ScenarioOutcome o;
   o.scenario = sc;
@@ -196,14 +198,18 @@ ScenarioOutcome runOne(const simulation::Scenario& sc) {
   const std::shared_ptr<const model::RobotModel> model = simulation::controllerModel(sc);
   model::RobotWorkspace robot(*model);
   const StructuralChecks structural = structuralChecks(sc, o.run, robot);
-  o.properties = {
-      energyBound(sc, o.run),    lyapunovIdentity(sc, o.run),     stabilityCondition(sc, o.run),
-      structural.skew_symmetry,  structural.coriolis_consistency, structural.mass_matrix_pd,
-      gainPositivity(sc, o.run), convergence(sc, o.run),          PropertyResult{},
-      contactEnergy(sc, o.run)};
+  o.properties = {energyBound(sc, o.run),
+                  lyapunovIdentity(sc, o.run),
+                  stabilityCondition(sc, o.run),
+                  structural.skew_symmetry,
+                  structural.coriolis_consistency,
+                  structural.mass_matrix_pd,
+                  gainPositivity(sc, o.run),
+                  convergence(sc, o.run),
+                  PropertyResult{kAgreementId, sc.name, false, 0.0, 0.0, ""},
+                  contactEnergy(sc, o.run)};
   return o;
 }
-constexpr std::size_t kAgreementSlot = 8;
 
 }  // namespace
 
@@ -261,8 +267,9 @@ CampaignOutcome runCampaign(const Campaign& campaign, unsigned threads,
     if (e) std::rethrow_exception(e);
   for (std::size_t i = 0; i < n; ++i) {
     ScenarioOutcome& o = outcomes[i];
-    o.properties[kAgreementSlot] =
-        integratorAgreement(o.scenario, o.run, seconds[i], second_runs[i], agreement);
+    *std::find_if(o.properties.begin(), o.properties.end(), [](const PropertyResult& p) {
+      return p.id == kAgreementId;
+    }) = integratorAgreement(o.scenario, o.run, seconds[i], second_runs[i], agreement);
     for (const auto& p : o.properties) {
       const auto e = o.scenario.expect.find(p.id);
       o.expected.push_back(e == o.scenario.expect.end() ? simulation::Expect{} : e->second);
