@@ -29,7 +29,8 @@ const tuning::TuningSpec& spec() {
 
 double smoothPeak(const std::vector<double>& x) {
   const auto sc = tuning::withParameters(spec().training[0], spec(), x);
-  return tuning::measuresOf(sc, simulation::runScenario(sc, {}, false),
+  // As the tuner runs it (tuning/scenario_problem.cpp): no budget, no located crossings.
+  return tuning::measuresOf(sc, simulation::runScenario(sc, {}, false, false),
                             spec().smooth_max_sharpness)[tuning::kSmoothPeakEnergy];
 }
 
@@ -73,7 +74,7 @@ void GradientBatch(benchmark::State& st) {
       for (std::size_t j = next++; j < jobs.size(); j = next++) {
         const auto sc =
             tuning::withParameters(spec().training[jobs[j].second], spec(), jobs[j].first);
-        benchmark::DoNotOptimize(simulation::runScenario(sc, {}, false));
+        benchmark::DoNotOptimize(simulation::runScenario(sc, {}, false, false));
       }
     };
     std::vector<std::thread> pool;

@@ -34,7 +34,13 @@ Controller::Controller(ControllerConfig config, model::Dynamics& dynamics)
 }
 
 Eigen::VectorXd Controller::clampReference(const Eigen::VectorXd& q_ref) const {
-  return q_ref.cwiseMax(config_.lower).cwiseMin(config_.upper);
+  Eigen::VectorXd out;
+  clampReference(q_ref, out);
+  return out;
+}
+
+void Controller::clampReference(const Eigen::VectorXd& q_ref, Eigen::VectorXd& out) const {
+  out = q_ref.cwiseMax(config_.lower).cwiseMin(config_.upper);
 }
 
 void wrappedError(const Eigen::Ref<const Eigen::VectorXd>& q,
@@ -99,16 +105,15 @@ void Controller::finish(ControlUpdate& u, const Eigen::VectorXd& qd,
   // Eq. 2.16 / A.1.3: τ = −K_p q_e − K_d q̇_e + G(q). The reference is a step (q̇_r = 0 between
   // steps), so q̇_e = q̇.
   u.tau_cmd = -u.kp.cwiseProduct(u.qe) - u.kd.cwiseProduct(qd) + G;
-  u.tau = config_.torque_limits
-              ? Eigen::VectorXd(
-                    u.tau_cmd.cwiseMax(-config_.effort_limit).cwiseMin(config_.effort_limit))
-              : u.tau_cmd;
+  if (config_.torque_limits)
+    u.tau = u.tau_cmd.cwiseMax(-config_.effort_limit).cwiseMin(config_.effort_limit);
+  else
+    u.tau = u.tau_cmd;
 }
 
-ControlUpdate Controller::start(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                                const Eigen::VectorXd& q_ref, Eigen::VectorXd& G) {
-  ControlUpdate u;
-  u.q_ref = clampReference(q_ref);
+void Controller::start(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                       const Eigen::VectorXd& q_ref, Eigen::VectorXd& G, ControlUpdate& u) {
+  clampReference(q_ref, u.q_ref);
   wrappedError(q, u.q_ref, config_.wraps, u.qe);  // positionError(q, q_ref)
   dynamics_.gravityAndKineticEnergy(q, qd, G, u.T);
   if (config_.type == ControllerType::Pd) {  // the baseline: fixed gains, nothing adapts
@@ -117,14 +122,14 @@ ControlUpdate Controller::start(const Eigen::VectorXd& q, const Eigen::VectorXd&
     finish(u, qd, G);
     u.L_ctrl = u.L;
   }
-  return u;
 }
 
 ControlUpdate Controller::tick(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                                const Eigen::VectorXd& q_ref) {
   if (!sampled()) return evaluate(q, qd, q_ref);
   Eigen::VectorXd G;
-  ControlUpdate u = start(q, qd, q_ref, G);
+  ControlUpdate u;
+  start(q, qd, q_ref, G, u);
   if (config_.type == ControllerType::Pd) return u;
   u.L_ctrl = config_.energy_feedback == EnergyFeedback::Previous
                  ? u.T + 0.5 * u.qe.dot(kp_previous_.cwiseProduct(u.qe))
@@ -164,12 +169,14 @@ bool sameBits(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
 
 }  // namespace
 
-ControlUpdate Controller::evaluate(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                                   const Eigen::VectorXd& q_ref) {
+const ControlUpdate& Controller::evaluate(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                          const Eigen::VectorXd& q_ref) {
   if (last_.valid && sameBits(q, last_.q) && sameBits(qd, last_.qd) && sameBits(q_ref, last_.q_ref))
     return last_.u;
-  Eigen::VectorXd G;
-  ControlUpdate u = start(q, qd, q_ref, G);
+  // Computed in place: once the vectors have their sizes, an evaluation allocates nothing.
+  last_.valid = false;  // until it is complete (the model may throw on a non-finite state)
+  ControlUpdate& u = last_.u;
+  start(q, qd, q_ref, G_, u);
   if (config_.type != ControllerType::Pd) {
     u.L_ctrl = consistentEnergy(u.T, u.qe);
     adaptiveGains(config_.law, u.L_ctrl, u.T, u.qe, qd, terms_);
@@ -178,10 +185,9 @@ ControlUpdate Controller::evaluate(const Eigen::VectorXd& q, const Eigen::Vector
     u.kp = terms_.kpc;
     u.kd = terms_.kdc;
     u.a = qd.dot(u.kd.cwiseProduct(qd));
-    finish(u, qd, G);
+    finish(u, qd, G_);
   }
   last_.q = q, last_.qd = qd, last_.q_ref = q_ref;  // in place: the sizes stay
-  last_.u = u;
   last_.valid = true;
   return u;
 }

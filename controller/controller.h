@@ -81,17 +81,19 @@ class Controller {
   // that answer again for the same state bit for bit (the integrator's root check at an output
   // instant, the tick there and the energy the step ends with all ask about the same state), so
   // one Controller serves one thread, like the run that owns it.
-  ControlUpdate evaluate(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                         const Eigen::VectorXd& q_ref);
+  // The answer stays valid until the next call of evaluate().
+  const ControlUpdate& evaluate(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                const Eigen::VectorXd& q_ref);
 
   // The position error with the reference clamped (continuous joints wrapped to [−π, π)).
   Eigen::VectorXd positionError(const Eigen::VectorXd& q, const Eigen::VectorXd& q_ref) const;
   Eigen::VectorXd clampReference(const Eigen::VectorXd& q_ref) const;
+  void clampReference(const Eigen::VectorXd& q_ref, Eigen::VectorXd& out) const;  // in place
 
  private:
-  // The reference, the error, T and G; for the PD baseline the whole update.
-  ControlUpdate start(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                      const Eigen::VectorXd& q_ref, Eigen::VectorXd& G);
+  // The reference, the error, T and G into u; for the PD baseline the whole update.
+  void start(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& q_ref,
+             Eigen::VectorXd& G, ControlUpdate& u);
   double consistentEnergy(double T, const Eigen::VectorXd& qe) const;
   void finish(ControlUpdate& u, const Eigen::VectorXd& qd, const Eigen::VectorXd& G) const;
 
@@ -109,7 +111,8 @@ class Controller {
     ControlUpdate u;
   };
   Evaluated last_;
-  LawTerms terms_;  // evaluate()'s, reused
+  LawTerms terms_;     // evaluate()'s, reused
+  Eigen::VectorXd G_;  // evaluate()'s G(q), reused
 };
 
 }  // namespace ecpd::controller

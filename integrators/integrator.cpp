@@ -96,14 +96,19 @@ void Integrator::restartAfterJump(double t0, const std::vector<double>& y0) {
   start(t0, y0, ready_ ? Start::AfterJump : Start::Cold);
 }
 
-std::vector<double> Integrator::advanceTo(double t_end, std::vector<EventCrossing>* crossings) {
+std::vector<double> Integrator::advanceTo(double t_end, std::vector<EventCrossing>* crossings,
+                                          double smooth_until) {
   if (!ready_) throw std::logic_error(toString(method_) + ": advanceTo before reset");
   if (!std::isfinite(t_end) || t_end < t_)
     throw std::invalid_argument(toString(method_) + ": advanceTo(" + std::to_string(t_end) +
                                 ") is before the current time " + std::to_string(t_));
+  if (!(smooth_until >= t_end))
+    throw std::invalid_argument(toString(method_) + ": advanceTo(" + std::to_string(t_end) +
+                                ") with the right-hand side smooth only until " +
+                                std::to_string(smooth_until));
   if (t_end == t_) return y_;
   ready_ = false;  // until the method returns: a failure leaves it to be reset
-  std::vector<double> y = doAdvance(t_, t_end, crossings);
+  std::vector<double> y = doAdvance(t_, t_end, smooth_until, crossings);
   if (static_cast<int>(y.size()) != size_)
     throw std::logic_error(toString(method_) + ": advance returned a state of the wrong size");
   y_ = std::move(y);

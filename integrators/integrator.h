@@ -56,7 +56,16 @@ class Integrator {
   // past them). Throws IntegrationFailure with the time and the method's reason; an exception
   // thrown by the system's derivative() or events() propagates unchanged. After either, reset()
   // before advancing again.
-  std::vector<double> advanceTo(double t_end, std::vector<EventCrossing>* crossings);
+  std::vector<double> advanceTo(double t_end, std::vector<EventCrossing>* crossings) {
+    return advanceTo(t_end, crossings, t_end);
+  }
+  // The same where the right-hand side is known to stay smooth up to smooth_until ≥ t_end (the
+  // continuous-time law between switches: its output instants are not events). A method with
+  // dense output (CVODE, ARKODE) may then step past t_end and give y(t_end) from its
+  // interpolant, accurate to its local error; the others stop at t_end as above. The
+  // integration must not go beyond smooth_until without a restart.
+  std::vector<double> advanceTo(double t_end, std::vector<EventCrossing>* crossings,
+                                double smooth_until);
   // Work since construction, summed over restarts.
   Statistics statistics() const;
 
@@ -65,8 +74,9 @@ class Integrator {
   enum class Start { Cold, AfterJump };
   // y0 has size() values; t0 is finite.
   virtual void doReset(double t0, const std::vector<double>& y0, Start start) = 0;
-  // From the current time t to t_end > t (both finite); returns y(t_end) (size() values).
-  virtual std::vector<double> doAdvance(double t, double t_end,
+  // From the current time t to t_end > t (both finite); returns y(t_end) (size() values). The
+  // right-hand side is smooth up to smooth_until ≥ t_end (see advanceTo).
+  virtual std::vector<double> doAdvance(double t, double t_end, double smooth_until,
                                         std::vector<EventCrossing>* crossings) = 0;
   // Steps, evaluations and failures; restarts are counted here, by the interface.
   virtual Statistics doStatistics() const = 0;

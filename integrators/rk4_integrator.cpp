@@ -47,7 +47,7 @@ void Rk4Integrator::step(double t, double h) {
   stats_.rhs_evaluations += 4;
 }
 
-std::vector<double> Rk4Integrator::doAdvance(double, double t_end,
+std::vector<double> Rk4Integrator::doAdvance(double, double t_end, double,
                                              std::vector<EventCrossing>* crossings) {
   // Step ends are t_start + k·h rather than a running sum, so that round-off does not
   // accumulate over the interval; the last step ends on t_end exactly.

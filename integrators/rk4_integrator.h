@@ -19,7 +19,7 @@ class Rk4Integrator final : public Integrator {
   // t_end (skipped if what remains is below 1e-12·h). Events: a sign change of g_i between two
   // step ends is located by linear interpolation of g_i between them (error O(h²), a
   // reference method needs no better). A non-finite state throws IntegrationFailure.
-  std::vector<double> doAdvance(double t, double t_end,
+  std::vector<double> doAdvance(double t, double t_end, double smooth_until,
                                 std::vector<EventCrossing>* crossings) override;
   Statistics doStatistics() const override { return stats_; }
   void step(double t, double h);  // y_ ← RK4 step from (t, y_) of size h

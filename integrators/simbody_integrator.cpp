@@ -56,7 +56,8 @@ class SimbodyIntegrator : public Integrator {
     if (!g_.empty()) events_.events(t_, y_.data(), g_.data());
   }
 
-  std::vector<double> doAdvance(double, double t_end,
+  // Simbody's integrators stop at t_end whatever the smoothness beyond it.
+  std::vector<double> doAdvance(double, double t_end, double,
                                 std::vector<EventCrossing>* crossings) override {
     std::vector<double> g_new(g_.size());
     while (t_ < t_end) {

@@ -162,14 +162,16 @@ void SundialsIntegrator::fail(const char* call, double t, int flag) {
   throw IntegrationFailure(out.str());
 }
 
-std::vector<double> SundialsIntegrator::doAdvance(double t, double t_end,
+std::vector<double> SundialsIntegrator::doAdvance(double t, double t_end, double smooth_until,
                                                   std::vector<EventCrossing>* crossings) {
   if (fresh_ && belowTimeResolution(t, t_end)) {
     reinit(t_end,
            Start::Cold);  // the solver would refuse this first step; y does not change measurably
     return copyOut(y_.get());
   }
-  check(setStopTime(t_end), "set the stop time", name_);
+  // The solver never steps past the stop time; short of it, its normal mode steps past t_end
+  // and interpolates y(t_end) (CV_NORMAL, ARK_NORMAL).
+  check(setStopTime(smooth_until), "set the stop time", name_);
   for (;;) {
     double t_reached = t;
     const int flag = evolve(t_end, &t_reached);

@@ -111,7 +111,7 @@ class SundialsIntegrator : public Integrator {
   bool isRootReturn(int flag) const { return flag == calls_.root_return; }
 
   void doReset(double t0, const std::vector<double>& y0, Start start) final;
-  std::vector<double> doAdvance(double t, double t_end,
+  std::vector<double> doAdvance(double t, double t_end, double smooth_until,
                                 std::vector<EventCrossing>* crossings) final;
   Statistics doStatistics() const final;
   [[noreturn]] void fail(const char* call, double t, int flag);

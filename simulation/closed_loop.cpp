@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <memory>
 
 #include "common/errors.h"
@@ -28,14 +29,15 @@ class ClosedLoopOde : public integrators::OdeSystem {
  public:
   ClosedLoopOde(const Scenario& sc, model::RobotWorkspace& plant,
                 model::RobotWorkspace& controller_model, controller::Controller& controller,
-                const StopModel& stops, bool integrate_budget)
+                const StopModel& stops, bool integrate_budget, bool locate_crossings)
       : sc_(sc),
         plant_(plant),
         controller_model_(controller_model),
         controller_(controller),
         stops_(stops),
         n_(plant.dof()),
-        budget_(integrate_budget) {
+        budget_(integrate_budget),
+        locate_crossings_(locate_crossings) {
     for (const auto& d : sc.disturbances) {
       Applied a;
       a.spec = &d;
@@ -53,14 +55,15 @@ class ClosedLoopOde : public integrators::OdeSystem {
   // (q, q̇), then — sampled control — the budget's quadratures ∫ P dt, one per BudgetTerm.
   int size() const override { return 2 * n_ + (budget_ ? kBudgetTerms : 0); }
   bool budgeted() const { return budget_; }
-  int eventCount() const override { return 1; }
+  // g = L − L_lim, when the crossings are to be located.
+  int eventCount() const override { return locate_crossings_ ? 1 : 0; }
 
   // Called several times per step: the state goes into the members q_ and qd_, and every
   // intermediate into a member, so that a right-hand side allocates nothing in the sampled case.
   void derivative(double t, const double* y, double* ydot) override {
     q_ = Eigen::Map<const Eigen::VectorXd>(y, n_);
     qd_ = Eigen::Map<const Eigen::VectorXd>(y + n_, n_);
-    appliedForces(t, q_, qd_, tau_, forces_, &law_);  // the law's update is reused by the budget
+    appliedForces(t, q_, qd_, tau_, forces_, budget_ ? &law_ : nullptr);  // reused by the budget
     plant_.forwardDynamics(q_, qd_, tau_, forces_, qdd_);
     std::copy(y + n_, y + 2 * n_, ydot);
     std::copy(qdd_.data(), qdd_.data() + n_, ydot + n_);
@@ -126,9 +129,9 @@ class ClosedLoopOde : public integrators::OdeSystem {
     if (controller_.sampled()) {
       tau = tau_held_;
     } else {
-      controller::ControlUpdate u = controller_.evaluate(q, qd, q_ref_held_);
+      const controller::ControlUpdate& u = controller_.evaluate(q, qd, q_ref_held_);
       tau = u.tau;
-      if (law) *law = std::move(u);
+      if (law) *law = u;  // in place: the sizes stay
     }
     addPassiveTorques(q, qd, tau);
     pointForcesInto(t, forces);  // reuses the vector's storage
@@ -174,7 +177,7 @@ class ClosedLoopOde : public integrators::OdeSystem {
                        const Eigen::VectorXd& qd) {
     if (!controller_.sampled()) {
       // The law's T is the plant's when they share the model (no mass_scale): not computed twice.
-      const controller::ControlUpdate u = controller_.evaluate(q, qd, q_ref);
+      const controller::ControlUpdate& u = controller_.evaluate(q, qd, q_ref);
       return (&plant_ == &controller_model_ ? u.T : plant_.kineticEnergy(q, qd)) + u.U;
     }
     const Eigen::VectorXd qe = controller_.positionError(q, q_ref);
@@ -290,6 +293,7 @@ class ClosedLoopOde : public integrators::OdeSystem {
   StopModel stops_;
   int n_;
   bool budget_;
+  bool locate_crossings_;
   std::vector<Applied> applied_;
   Eigen::VectorXd tau_held_, tau_cmd_held_, kp_held_, kd_held_, q_ref_held_;
   // Scratch of derivative() and powers() (sized once, reused).
@@ -305,6 +309,14 @@ std::vector<double> switchTimesOf(const Scenario& sc) {
   for (const auto& s : sc.reference_steps) times.push_back(s.t);
   std::sort(times.begin(), times.end());
   return times;
+}
+
+// The continuous-time law's right-hand side is smooth from t to the next switch after it (or
+// the run's end): the output instants between are not events, and the integrator may step
+// across them (Integrator::advanceTo's smooth_until).
+double smoothUntil(const std::vector<double>& switches, double t, double t_final) {
+  const auto next = std::upper_bound(switches.begin(), switches.end(), t);
+  return next == switches.end() ? t_final : std::min(*next, t_final);
 }
 
 void summarize(const Scenario& sc, const model::Chain& chain, RunResult& run, bool started_above) {
@@ -398,7 +410,8 @@ const char* budgetTermName(int term) {
   return term >= 0 && term < kBudgetTerms ? names[term] : "?";
 }
 
-RunResult runScenario(const Scenario& sc, const StopModel& stops, bool power_budget) {
+RunResult runScenario(const Scenario& sc, const StopModel& stops, bool power_budget,
+                      bool locate_crossings) {
   const auto wall_start = std::chrono::steady_clock::now();
   // The controller's model and the plant share the armature; mass_scale scales the plant's
   // link masses only (the rotors are the actuators', not the links').
@@ -417,7 +430,7 @@ RunResult runScenario(const Scenario& sc, const StopModel& stops, bool power_bud
   // The budget's quadratures ride along as extra ODE states, but not with Simbody's
   // integrators, which integrate Simbody's (q, u) and nothing else.
   const bool budgeted = power_budget && !simbody_method;
-  ClosedLoopOde ode(sc, plant, nominal, controller, stops, budgeted);
+  ClosedLoopOde ode(sc, plant, nominal, controller, stops, budgeted, locate_crossings);
   const double dt = sc.outputPeriod();
   std::unique_ptr<integrators::Integrator> integrator;
   if (simbody_method) {
@@ -442,6 +455,7 @@ RunResult runScenario(const Scenario& sc, const StopModel& stops, bool power_bud
 
   const std::vector<double> switches = switchTimesOf(sc);
   const long ticks = sc.ticks();
+  const double t_final = static_cast<double>(ticks) * dt;
   std::vector<integrators::EventCrossing> crossings;
   Eigen::VectorXd kp_before = sc.controller.law.kp0;
   double V_before = 0.0, L_before_tick = 0.0;
@@ -524,7 +538,10 @@ RunResult runScenario(const Scenario& sc, const StopModel& stops, bool power_bud
         }
         ode.holdReference(sc.referenceAt(stops_here[i]));
         crossings.clear();
-        y = integrator->advanceTo(stops_here[i + 1], &crossings);
+        y = integrator->advanceTo(stops_here[i + 1], &crossings,
+                                  controller.sampled()
+                                      ? stops_here[i + 1]
+                                      : smoothUntil(switches, stops_here[i], t_final));
         for (const auto& c : crossings) run.summary.limit_crossings_s.push_back(c.t);
       }
     } catch (const integrators::IntegrationFailure& e) {
@@ -556,6 +573,12 @@ RunResult runScenario(const Scenario& sc, const StopModel& stops, bool power_bud
   run.trace.push_back(row);
   run.trace.seal();
   summarize(sc, nominal.chain(), run, started_above);
+  if (!locate_crossings) {  // the crossings at the ticks alone would give a wrong time over the limit
+    run.summary.crossings_located = false;
+    run.summary.limit_crossings_s.clear();
+    run.summary.time_over_limit_s = std::numeric_limits<double>::quiet_NaN();
+    run.summary.first_limit_crossing_s.reset();
+  }
   run.summary.integrator = integrator->statistics();
   run.summary.wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();

@@ -103,6 +103,33 @@ TEST(ClosedLoop, EnergyCrossingsOfThePdBaselineAreLocated) {
   EXPECT_GT(run.summary.time_over_limit_s, 0.0);
 }
 
+// The tuner's runs skip the event function (its measures use the rows alone): the motion and
+// every row are the same bit for bit, and the summary says the crossings are not known instead
+// of giving a time over the limit from the ticks alone. The twin is the located run itself,
+// which crosses the limit. On the continuous-time law, where the root check costs a law
+// evaluation at every step.
+TEST(ClosedLoop, WithoutLocatedCrossingsTheRowsAreTheSameAndTheTimeOverTheLimitIsUnknown) {
+  const Scenario sc = loadScenario(bundled("scenarios/ideal-elbow-pd-30N.yaml"), {"duration=2.0"});
+  const RunResult located = runScenario(sc, {}, false),
+                  unlocated = runScenario(sc, {}, false, false);
+  ASSERT_TRUE(located.summary.failure.empty() && unlocated.summary.failure.empty());
+  ASSERT_EQ(located.trace.size(), unlocated.trace.size());
+  for (std::size_t i = 0; i < located.trace.size(); ++i) {
+    ASSERT_EQ(located.trace[i].q, unlocated.trace[i].q) << "row " << i;
+    ASSERT_EQ(located.trace[i].L, unlocated.trace[i].L) << "row " << i;
+  }
+  EXPECT_EQ(located.summary.integrator.steps, unlocated.summary.integrator.steps);
+  EXPECT_TRUE(located.summary.crossings_located);
+  EXPECT_FALSE(located.summary.limit_crossings_s.empty());
+  EXPECT_GT(located.summary.time_over_limit_s, 0.0);
+  EXPECT_FALSE(unlocated.summary.crossings_located);
+  EXPECT_TRUE(unlocated.summary.limit_crossings_s.empty());
+  EXPECT_TRUE(std::isnan(unlocated.summary.time_over_limit_s));
+  EXPECT_FALSE(unlocated.summary.first_limit_crossing_s.has_value());
+  EXPECT_EQ(located.summary.integrator.rhs_evaluations,
+            unlocated.summary.integrator.rhs_evaluations);
+}
+
 }  // namespace
 }  // namespace ecpd::simulation
 

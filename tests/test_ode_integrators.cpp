@@ -235,7 +235,8 @@ TEST_P(AnyMethod, TheInterfaceRefusesMisuse) {
   integ->reset(1.0, kY0);
   EXPECT_THROW(integ->advanceTo(0.5, nullptr), std::invalid_argument);  // backwards
   EXPECT_THROW(integ->advanceTo(std::nan(""), nullptr), std::invalid_argument);
-  EXPECT_EQ(integ->advanceTo(1.0, nullptr), kY0);  // no time passes
+  EXPECT_THROW(integ->advanceTo(1.5, nullptr, 1.4), std::invalid_argument);  // smooth too briefly
+  EXPECT_EQ(integ->advanceTo(1.0, nullptr), kY0);                            // no time passes
   EXPECT_NO_THROW(integ->advanceTo(1.001, nullptr));
   EXPECT_EQ(integ->statistics().restarts, 1);
 }
@@ -442,6 +443,50 @@ TEST(AdvanceTo, TheBeyondCheckCatchesAnIntegratorThatStepsPastAndInterpolates) {
   EXPECT_GT(system.max_t, t_end + 1e-12);
   EXPECT_NEAR(y_end[1], t_end, 1e-13);                  // the clock alone does not show it
   EXPECT_GT(std::abs(y_end[0] - (t_end - t0)), 1e-10);  // the jump does
+}
+
+// Output instants inside a stretch where the right-hand side is smooth (the continuous-time
+// law's rows between switches): advanceTo(t_out, …, smooth_until) lets CVODE and ARKODE step
+// across them and interpolate, but never past smooth_until.
+TEST_P(AnyMethod, OutputsInsideASmoothStretchNeverEvaluateBeyondItsEnd) {
+  const double t0 = 0.1, t_jump = 0.4337;
+  JumpAfter system(t_jump);
+  auto integ = make(GetParam(), system, 1e-10, 1e-12, 1e-2);
+  integ->reset(t0, {0.0, t0});
+  for (double t_out = 0.15; t_out < t_jump; t_out += 0.05) {
+    const std::vector<double> y = integ->advanceTo(t_out, nullptr, t_jump);
+    EXPECT_NEAR(y[1], t_out, 1e-9);  // the clock: y(t_out), interpolated or not
+    EXPECT_NEAR(y[0], t_out - t0, 1e-9);
+  }
+  const std::vector<double> y = integ->advanceTo(t_jump, nullptr, t_jump);
+  EXPECT_LE(system.max_t, t_jump + 1e-12);  // the twin: TheBeyondCheckCatches… above
+  EXPECT_NEAR(y[0], t_jump - t0, 1e-10);
+}
+
+// The outputs every millisecond of a smooth run: stopping at each (a smooth_until of the output
+// itself) against interpolating them. The same accuracy against the closed form; the methods
+// with dense output take far fewer steps when they may interpolate, rk4 the same steps.
+TEST_P(AnyMethod, InterpolatedOutputsCostFewerStepsAtTheSameAccuracy) {
+  const auto run = [&](bool interpolate, double& error) {
+    Oscillator osc(kOmega, kZeta);
+    auto integ = make(GetParam(), osc, 1e-10, 1e-12, 1e-3);
+    integ->reset(0.0, kY0);
+    error = 0.0;
+    for (int k = 1; k <= 2000; ++k) {
+      const double t = 1e-3 * k;
+      const std::vector<double> y = integ->advanceTo(t, nullptr, interpolate ? 2.0 : t);
+      error = std::max(error, maxAbsDiff(y, osc.exact(t, 1.0, 0.0)));
+    }
+    return integ->statistics().steps;
+  };
+  double stop_error = 0.0, interpolated_error = 0.0;
+  const long stopping = run(false, stop_error), interpolating = run(true, interpolated_error);
+  EXPECT_LE(stop_error, 1e-7);
+  EXPECT_LE(interpolated_error, 1e-7);
+  if (GetParam() == Method::Rk4)
+    EXPECT_EQ(interpolating, stopping);  // fixed steps, landing on each output
+  else
+    EXPECT_LT(2 * interpolating, stopping);
 }
 
 TEST_P(AnyMethod, AnIntervalBelowTheTimeResolutionIsAcceptedAndIntegrationContinues) {

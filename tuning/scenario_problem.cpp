@@ -139,8 +139,11 @@ ScenarioTuningProblem::ScenarioTuningProblem(const TuningSpec& spec, std::vector
 std::vector<double> ScenarioTuningProblem::evaluateCase(const std::vector<double>& x,
                                                         std::size_t k) const {
   const simulation::Scenario sc = withParameters(spec_.training[k], spec_, x);
-  // No power budget: the tuner needs the motion only (the re-verification integrates it).
-  return measuresOf(sc, simulation::runScenario(sc, {}, false), spec_.smooth_max_sharpness);
+  // The motion only: no power budget (the re-verification integrates it), and no located
+  // crossings of the limit (the measures take the smooth peak of the rows' L).
+  constexpr bool kPowerBudget = false, kLocateCrossings = false;
+  return measuresOf(sc, simulation::runScenario(sc, {}, kPowerBudget, kLocateCrossings),
+                    spec_.smooth_max_sharpness);
 }
 
 double ScenarioTuningProblem::objective(const std::vector<double>&,
