@@ -21,6 +21,15 @@ foreach(cfg RELEASE RELWITHDEBINFO MINSIZEREL)
   string(REPLACE "-DNDEBUG" "" CMAKE_CXX_FLAGS_${cfg} "${CMAKE_CXX_FLAGS_${cfg}}")
 endforeach()
 string(REPLACE "-O3" "-O2" CMAKE_CXX_FLAGS_RELEASE "${CMAKE_CXX_FLAGS_RELEASE}")
+# The closed loop's right-hand side at -O3 in Release builds: the position kinematics, the
+# articulated-body pass and the law, whose fixed-size Eigen products (6×6 · 6, 3×3 · 3×3) GCC
+# inlines at -O3 and not at -O2. Measured (callgrind, `ecpd simulate
+# scenarios/sim-elbow-pd-15N.yaml`): 0.81× the instructions, the trace byte-identical (no
+# fast-math: IEEE results do not depend on the optimisation level; x86-64 has no FMA to fuse).
+function(ecpd_hot_path)
+  set_source_files_properties(${ARGN} DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+                              PROPERTIES COMPILE_OPTIONS "$<$<CONFIG:Release>:-O3>")
+endfunction()
 
 add_compile_options(-Wall -Wextra)
 # libFuzzer programs for the parsers (tests/fuzz; README, "Fuzzing"): a clang build with
