@@ -124,11 +124,12 @@ void Controller::start(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
   }
 }
 
-ControlUpdate Controller::tick(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                               const Eigen::VectorXd& q_ref) {
+const ControlUpdate& Controller::tick(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                      const Eigen::VectorXd& q_ref) {
   if (!sampled()) return evaluate(q, qd, q_ref);
-  Eigen::VectorXd G;
-  ControlUpdate u;
+  // In place: every field the type of law sets is set again at every tick.
+  ControlUpdate& u = ticked_;
+  Eigen::VectorXd& G = G_;
   start(q, qd, q_ref, G, u);
   if (config_.type == ControllerType::Pd) return u;
   u.L_ctrl = config_.energy_feedback == EnergyFeedback::Previous

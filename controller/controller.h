@@ -73,9 +73,10 @@ class Controller {
 
   // Before the first tick the robot holds its nominal gains and the error is that at q.
   void reset(const Eigen::VectorXd& q, const Eigen::VectorXd& q_ref);
-  // One tick: computes and remembers the gains (sampled mode).
-  ControlUpdate tick(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                     const Eigen::VectorXd& q_ref);
+  // One tick: computes and remembers the gains (sampled mode); the continuous-time law's
+  // evaluate() otherwise. The answer stays valid until the next call of tick() or evaluate().
+  const ControlUpdate& tick(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                            const Eigen::VectorXd& q_ref);
   // The continuous-time law at one instant: stateless (no enforcement, consistent energy), a
   // function of (q, q̇, q_ref) alone. It remembers the last state it was asked about and gives
   // that answer again for the same state bit for bit (the integrator's root check at an output
@@ -111,8 +112,9 @@ class Controller {
     ControlUpdate u;
   };
   Evaluated last_;
-  LawTerms terms_;     // evaluate()'s, reused
-  Eigen::VectorXd G_;  // evaluate()'s G(q), reused
+  LawTerms terms_;        // evaluate()'s, reused
+  Eigen::VectorXd G_;     // G(q) of the last tick() or evaluate(), reused
+  ControlUpdate ticked_;  // the last sampled tick()'s answer
 };
 
 }  // namespace ecpd::controller

@@ -464,14 +464,25 @@ RunResult runScenario(const Scenario& sc, const StopModel& stops, bool power_bud
   run.trace.reserve(static_cast<std::size_t>(ticks) + 1);
   // A tick's row is appended once its integration has given dV_reference, dV_flow and the
   // budget: at the next tick, or after the loop.
+  // The loop's vectors keep their storage from tick to tick: a row allocates nothing.
   TraceRow row;
+  Eigen::VectorXd q(n), qd(n), kp_dot(n);
+  std::vector<double> quadratures_before, stops_here;
+  std::vector<model::PointForce> pushes;
   for (long k = 0; k <= ticks; ++k) {
-    if (k > 0) run.trace.push_back(row), row = TraceRow();
+    if (k > 0) {
+      run.trace.push_back(row);
+      // What the next tick adds up or may leave unset starts from zero again.
+      row.dV_flow = 0.0;
+      row.dV_reference = 0.0;
+      std::fill(std::begin(row.budget), std::end(row.budget), 0.0);
+    }
     const double t = k * dt;
-    const Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(y.data(), n);
-    const Eigen::VectorXd qd = Eigen::Map<const Eigen::VectorXd>(y.data() + n, n);
+    q = Eigen::Map<const Eigen::VectorXd>(y.data(), n);
+    qd = Eigen::Map<const Eigen::VectorXd>(y.data() + n, n);
     ode.fixDirections(t, q);
-    const controller::ControlUpdate u = controller.tick(q, qd, sc.referenceAt(t));
+    // Valid until the controller is asked again (by the integration below).
+    const controller::ControlUpdate& u = controller.tick(q, qd, sc.referenceAt(t));
     if (controller.sampled()) ode.hold(u);
     row.t = t;
     row.q = q;
@@ -492,8 +503,10 @@ RunResult runScenario(const Scenario& sc, const StopModel& stops, bool power_bud
     row.s = u.s;
     // V = ½ q̇_eᵀ M q̇_e + ½ q_eᵀ K_p q_e (eq. 4.7) with q̇_r = 0: the energy L itself.
     row.V = row.L;
-    const Eigen::VectorXd kp_dot =
-        k == 0 ? Eigen::VectorXd::Zero(n) : Eigen::VectorXd((u.kp - kp_before) / dt);
+    if (k == 0)
+      kp_dot.setZero();
+    else
+      kp_dot = (u.kp - kp_before) / dt;
     row.Vdot_formula =
         -qd.dot(u.kd.cwiseProduct(qd)) + 0.5 * u.qe.dot(kp_dot.cwiseProduct(u.qe));  // (4.10)
     // Backward difference over the last tick, the gain change at this tick included, as the
@@ -502,7 +515,7 @@ RunResult runScenario(const Scenario& sc, const StopModel& stops, bool power_bud
     row.dV_gain = k == 0 || !controller.sampled()
                       ? 0.0
                       : 0.5 * u.qe.dot((u.kp - kp_before).cwiseProduct(u.qe));
-    const std::vector<model::PointForce> pushes = ode.pointForces(t);
+    ode.pointForcesInto(t, pushes);
     row.P_ext = pushes.empty() ? 0.0 : qd.dot(plant.generalizedForce(q, pushes));
     row.stop_energy = ode.stopEnergy(q);
     // A change of the held gains makes L jump at the tick: a crossing located at the tick.
@@ -514,11 +527,11 @@ RunResult runScenario(const Scenario& sc, const StopModel& stops, bool power_bud
     kp_before = u.kp;
     V_before = row.V;
     if (k == ticks) break;
-    const std::vector<double> quadratures_before(y.begin() + 2 * n, y.end());
+    quadratures_before.assign(y.begin() + 2 * n, y.end());
 
     // Integrate to the next tick, restarting at it and at every switch on the way.
     const double t_next = (k + 1) * dt;
-    std::vector<double> stops_here{t};
+    stops_here.assign(1, t);
     for (double s : switches)
       if (s > t && s < t_next) stops_here.push_back(s);
     stops_here.push_back(t_next);
