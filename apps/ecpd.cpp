@@ -235,10 +235,9 @@ int runVerify(const VerifyArgs& args) {
   verification::CampaignOutcome outcome;
   {
     Progress progress("verify " + campaign.name, campaign.scenarios.size(), args.quiet);
-    outcome = verification::runCampaign(campaign, 0,
-                                        [&](const std::string& name) { progress.finished(name); });
+    outcome = reports::runAndWriteVerification(
+        out.staging(), campaign, 0, [&](const std::string& name) { progress.finished(name); });
   }
-  reports::writeVerification(out.staging(), campaign, outcome);
   if (args.pdf) reports::printToPdf(out.staging() + "/report.html", out.staging() + "/report.pdf");
   out.commit();
   int unexpected = 0, total = 0;

@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 
@@ -48,22 +49,25 @@ std::string readInputFile(const std::string& path, const std::string& what, std:
     throw InputError(fmt::format("{}: the {} is {}, larger than the limit of {}",
                                  printableForMessage(path), what, megabytes(st.st_size),
                                  megabytes(limit)));
-  std::string text;
-  text.reserve(static_cast<std::size_t>(st.st_size));
-  char buffer[1 << 16];
+  // Read straight into the text (a trace.csv is megabytes: no copy through a buffer), one byte
+  // more than the size said so that a file that grew meanwhile is seen.
+  std::string text(static_cast<std::size_t>(st.st_size) + 1, '\0');
+  std::size_t have = 0;
   for (;;) {
-    const ssize_t got = ::read(f.fd, buffer, sizeof buffer);
+    if (have == text.size()) text.resize(std::min(limit + 1, 2 * text.size()));
+    const ssize_t got = ::read(f.fd, &text[have], text.size() - have);
     if (got < 0) {
       if (errno == EINTR) continue;
       throw InputError(fmt::format("{}: cannot read the {} ({})", printableForMessage(path), what,
                                    std::strerror(errno)));
     }
     if (got == 0) break;
-    text.append(buffer, static_cast<std::size_t>(got));
-    if (text.size() > limit)  // it grew while we read it
+    have += static_cast<std::size_t>(got);
+    if (have > limit)  // it grew while we read it
       throw InputError(fmt::format("{}: the {} is larger than the limit of {}",
                                    printableForMessage(path), what, megabytes(limit)));
   }
+  text.resize(have);
   return text;
 }
 

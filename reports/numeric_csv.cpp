@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <charconv>
 #include <filesystem>
 #include <fstream>
@@ -72,19 +73,35 @@ NumericCsv parseNumericCsv(const std::string& text, const std::string& path) {
     csv.names.emplace_back(name);
   }
   csv.columns.resize(csv.names.size());
+  const auto rows = static_cast<std::size_t>(std::count(rest.begin(), rest.end(), '\n')) + 1;
+  for (auto& column : csv.columns) column.reserve(rows);
+  const std::size_t width = csv.names.size();
+  auto wrongCount = [&](std::size_t fields) {
+    return InputError(fmt::format("{}: line {}: {} fields, expected {} (one per header column)",
+                                  path, line_number, fields, width));
+  };
   while (nextLine(line)) {
     if (line.empty() && rest.empty()) break;  // the newline ending the last row
-    const auto fields = split(line);
-    if (fields.size() != csv.names.size())
-      throw InputError(fmt::format("{}: line {}: {} fields, expected {} (one per header column)",
-                                   path, line_number, fields.size(), csv.names.size()));
-    for (std::size_t k = 0; k < fields.size(); ++k) {
-      double value = 0.0;
-      if (!parseNumber(fields[k], value))
-        throw InputError(fmt::format("{}: line {}: column '{}' is '{}', expected a number", path,
-                                     line_number, csv.names[k], shown(fields[k])));
-      csv.columns[k].push_back(value);
+    // The fields in place, left to right; a row with too few or too many is named whole.
+    std::size_t k = 0, from = 0;
+    for (;; ++k) {
+      const std::size_t comma = line.find(',', from);
+      const std::string_view field = line.substr(
+          from, comma == std::string_view::npos ? std::string_view::npos : comma - from);
+      if (k < width) {
+        double value = 0.0;
+        if (!parseNumber(field, value)) {
+          if (const std::size_t fields = split(line).size(); fields != width)
+            throw wrongCount(fields);  // the count is what is wrong first
+          throw InputError(fmt::format("{}: line {}: column '{}' is '{}', expected a number", path,
+                                       line_number, csv.names[k], shown(field)));
+        }
+        csv.columns[k].push_back(value);
+      }
+      if (comma == std::string_view::npos) break;
+      from = comma + 1;
     }
+    if (k + 1 != width) throw wrongCount(k + 1);
   }
   return csv;
 }

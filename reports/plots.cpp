@@ -11,8 +11,10 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 #include "common/cleanup.h"
+#include "common/parallel.h"
 
 namespace ecpd::reports {
 namespace {
@@ -230,11 +232,11 @@ std::vector<std::size_t> drawnSamples(const std::vector<double>& x, const std::v
   return kept;
 }
 
-std::string plotSvg(const Panel& panel) { return plotSvgs({panel}).front(); }
+namespace {
 
-std::vector<std::string> plotSvgs(const std::vector<Panel>& panels) {
+// panels[0, count) drawn by one gnuplot process, in order.
+std::vector<std::string> drawInOneProcess(const Panel* panels, std::size_t count) {
   namespace fs = std::filesystem;
-  if (panels.empty()) return {};
   const fs::path tmp = fs::temp_directory_path();
   removeStaleTemporaries(tmp.string(), "ecpd_plot_");
   std::string pattern = (tmp / (temporaryPrefix("ecpd_plot_") + "XXXXXX")).string();
@@ -253,7 +255,7 @@ std::vector<std::string> plotSvgs(const std::vector<Panel>& panels) {
   const int columns = static_cast<int>(std::lround((kPlotRight - kPlotLeft) * kPanelWidthPx));
   const double height_px = (kPlotTop - kPlotBottom) * kPanelHeightPx;
   std::string script;
-  for (std::size_t p = 0; p < panels.size(); ++p) {
+  for (std::size_t p = 0; p < count; ++p) {
     const Panel& panel = panels[p];
     double x_lo = INFINITY, x_hi = -INFINITY, y_lo = INFINITY, y_hi = -INFINITY;
     for (double v : panel.x)
@@ -298,16 +300,33 @@ std::vector<std::string> plotSvgs(const std::vector<Panel>& panels) {
       fmt::format("gnuplot {} 2>{}", (dir / "plot.gp").string(), (dir / "err.txt").string());
   const int rc = std::system(cmd.c_str());
   std::vector<std::string> svgs;
-  for (std::size_t p = 0; p < panels.size(); ++p)
-    svgs.push_back(slurp(dir / fmt::format("out{}.svg", p)));
+  for (std::size_t p = 0; p < count; ++p) svgs.push_back(slurp(dir / fmt::format("out{}.svg", p)));
   const std::string err = slurp(dir / "err.txt");
-  for (std::size_t p = 0; p < panels.size(); ++p) {
+  for (std::size_t p = 0; p < count; ++p) {
     if (rc != 0 || svgs[p].empty())
       throw std::runtime_error("gnuplot could not draw '" + panels[p].title + "': " + err);
     // Inline in HTML: drop the XML prolog and doctype.
     const auto at = svgs[p].find("<svg");
     if (at != std::string::npos) svgs[p] = compactSvg(svgs[p].substr(at));
   }
+  return svgs;
+}
+
+}  // namespace
+
+std::string plotSvg(const Panel& panel) { return plotSvgs({panel}).front(); }
+
+std::vector<std::string> plotSvgs(const std::vector<Panel>& panels, unsigned processes) {
+  if (panels.empty()) return {};
+  if (processes == 0) processes = std::max(1u, std::thread::hardware_concurrency());
+  const std::size_t shares = std::min<std::size_t>(processes, panels.size());
+  // Share k is the panels [k n / shares, (k + 1) n / shares); each SVG lands in its panel's slot.
+  std::vector<std::string> svgs(panels.size());
+  parallelFor(shares, static_cast<unsigned>(shares), [&](std::size_t k) {
+    const std::size_t begin = k * panels.size() / shares, end = (k + 1) * panels.size() / shares;
+    std::vector<std::string> drawn = drawInOneProcess(panels.data() + begin, end - begin);
+    std::move(drawn.begin(), drawn.end(), svgs.begin() + static_cast<std::ptrdiff_t>(begin));
+  });
   return svgs;
 }
 

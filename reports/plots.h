@@ -43,8 +43,11 @@ std::vector<std::size_t> drawnSamples(const std::vector<double>& x, const std::v
 // series is decimated with drawnSamples over the plot area's pixel columns. Throws
 // std::runtime_error naming gnuplot's complaint when it cannot be drawn.
 std::string plotSvg(const Panel& panel);
-// Several panels drawn by one gnuplot process (each after a `reset`; starting gnuplot costs
-// far more than drawing a panel), in order; each SVG as plotSvg gives it.
-std::vector<std::string> plotSvgs(const std::vector<Panel>& panels);
+// Several panels, in order, each SVG as plotSvg gives it. They are drawn by at most
+// `processes` gnuplot processes at once (0 = one per core), each drawing a contiguous share of
+// the panels one after the other (each after a `reset`; starting gnuplot costs far more than
+// drawing a panel, so a page's panels go to a few processes, never one each). What a panel's
+// SVG holds does not depend on the number.
+std::vector<std::string> plotSvgs(const std::vector<Panel>& panels, unsigned processes = 1);
 
 }  // namespace ecpd::reports

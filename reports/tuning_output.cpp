@@ -9,6 +9,7 @@
 
 #include "common/errors.h"
 #include "common/input_file.h"
+#include "common/parallel.h"
 #include "ecpd/version.h"
 #include "reports/atomic_file.h"
 #include "reports/html.h"
@@ -205,12 +206,14 @@ std::string tuningReportFromDirectory(const std::string& dir) {
     std::vector<std::pair<double, double>> pushes;
     NumericCsv before, after;
   };
-  std::vector<Figure> figures;
   const auto& scenarios = need(j, "scenarios", tuning_path, "");
   const auto& listed = need(v, "scenarios", verification_path, "");
-  for (std::size_t k = 0; k < scenarios.size(); ++k) {
+  // Each scenario's two traces read and checked on its own thread, into its slot; the first
+  // error in tuning.json's order is the one reported, whatever the threads.
+  std::vector<Figure> figures(scenarios.size());
+  parallelFor(figures.size(), 0, [&](std::size_t k) {
     const std::string where = fmt::format("scenarios[{}]", k);
-    Figure f;
+    Figure& f = figures[k];
     f.scenario = get<std::string>(scenarios[k], "scenario", tuning_path, where);
     f.set = get<std::string>(scenarios[k], "set", tuning_path, where);
     f.limit = get<double>(scenarios[k], "energy_limit_J", tuning_path, where);
@@ -229,8 +232,7 @@ std::string tuningReportFromDirectory(const std::string& dir) {
       for (const std::string& column :
            {std::string("t"), std::string("L"), "q_" + f.joint, "qref_" + f.joint})
         csv->column(column);  // throws naming the file and the column
-    figures.push_back(std::move(f));
-  }
+  });
 
   std::string params, margins, feasibility, panels, before_after;
   for (const auto& p : need(j, "parameters", tuning_path, ""))
@@ -276,9 +278,16 @@ std::string tuningReportFromDirectory(const std::string& dir) {
     violation.x.push_back(history.x.back());
     violation.series[0].y.push_back(inf.is_null() ? NAN : inf.get<double>());
   }
-  if (!history.x.empty())
-    panels += "<div class=\"panel\">" + plotSvg(history) + "</div><div class=\"panel\">" +
-              plotSvg(violation) + "</div>";
+  // Every panel of the page drawn at once (plotSvgs: a few gnuplot processes side by side),
+  // then placed in order.
+  std::vector<Panel> drawn;
+  const bool converged_panels = !history.x.empty();
+  if (converged_panels) {
+    drawn.push_back(std::move(history));
+    drawn.push_back(std::move(violation));
+  }
+  // Per scenario: the text before its panels, and whether it has any (a run with no rows).
+  std::vector<std::pair<std::string, bool>> sections;
   for (const Figure& f : figures) {
     // Every row of both runs: plotSvg decimates each series for drawing (plots.h).
     const std::size_t rows = std::min(f.before.rows(), f.after.rows());
@@ -309,16 +318,31 @@ std::string tuningReportFromDirectory(const std::string& dir) {
     }
     const std::string before_folder = "before/" + urlSegment(f.scenario),
                       after_folder = "verification/" + urlSegment(f.scenario);
-    before_after += fmt::format(
-        "<h3>{} ({})</h3><p>Drawn at the panels' pixel columns ({}); every sample in <a "
-        "href=\"{}/trace.csv\">the "
-        "start point's trace.csv</a> and <a href=\"{}/trace.csv\">the tuned trace.csv</a>.</p><div "
-        "class=\"panels\">",
-        escapeHtml(f.scenario), escapeHtml(f.set), kDecimationNote, escapeHtml(before_folder),
-        escapeHtml(after_folder));
-    if (rows > 0)
-      before_after += "<div class=\"panel\">" + plotSvg(energy) + "</div><div class=\"panel\">" +
-                      plotSvg(position) + "</div>";
+    sections.emplace_back(
+        fmt::format(
+            "<h3>{} ({})</h3><p>Drawn at the panels' pixel columns ({}); every sample in <a "
+            "href=\"{}/trace.csv\">the "
+            "start point's trace.csv</a> and <a href=\"{}/trace.csv\">the tuned "
+            "trace.csv</a>.</p><div "
+            "class=\"panels\">",
+            escapeHtml(f.scenario), escapeHtml(f.set), kDecimationNote, escapeHtml(before_folder),
+            escapeHtml(after_folder)),
+        rows > 0);
+    if (rows > 0) {
+      drawn.push_back(std::move(energy));
+      drawn.push_back(std::move(position));
+    }
+  }
+  const std::vector<std::string> svg = plotSvgs(drawn, 0);
+  auto pair = [&](std::size_t first) {
+    return "<div class=\"panel\">" + svg[first] + "</div><div class=\"panel\">" + svg[first + 1] +
+           "</div>";
+  };
+  std::size_t next = 0;
+  if (converged_panels) panels = pair(0), next = 2;
+  for (const auto& [head, has_panels] : sections) {
+    before_after += head;
+    if (has_panels) before_after += pair(next), next += 2;
     before_after += "</div>\n";
   }
   const auto& ipopt = need(j, "ipopt", tuning_path, "");
@@ -383,16 +407,22 @@ void writeTuningReportFromDirectory(const std::string& dir) {
 void writeTuning(const std::string& dir, const tuning::TuningSpec& spec,
                  const tuning::TuneOutcome& o) {
   prepareOutputDirectory(dir + "/verification");
-  writeVerification(dir + "/verification", o.campaign, o.verification);
-  for (const auto& c : o.comparisons) {
+  // The re-verification's folders and the before/ folders, all independent: one job each, one
+  // per core.
+  const std::size_t verified = o.verification.scenarios.size();
+  parallelFor(verified + o.comparisons.size(), 0, [&](std::size_t k) {
+    if (k < verified)
+      return writeScenarioFolder(dir + "/verification", o.verification.scenarios[k]);
     // The motion with the start point's parameters (integrated without the power budget, so
     // no budget.csv).
+    const auto& c = o.comparisons[k - verified];
     const std::string folder = dir + "/before/" + c.scenario;
     prepareOutputDirectory(folder);
     writeFileAtomically(folder + "/trace.csv", traceCsv(c.before));
     writeFileAtomically(folder + "/summary.json",
                         summaryJson(c.scenario_before, c.before).dump(2) + "\n");
-  }
+  });
+  writeVerificationSummary(dir + "/verification", o.campaign, o.verification);
   writeFileAtomically(dir + "/tuned.yaml", tunedYaml(spec, o));
   writeFileAtomically(dir + "/tuning.json", tuningJson(spec, o).dump(2) + "\n");
   writeTuningReportFromDirectory(dir);

@@ -157,20 +157,37 @@ nlohmann::json verificationJson(const verification::Campaign& campaign,
   return j;
 }
 
-void writeVerification(const std::string& dir, const verification::Campaign& campaign,
-                       const verification::CampaignOutcome& outcome) {
-  // Each scenario's folder on its own (the CSVs' formatting is most of the time), one per core,
-  // as the report's panels are drawn.
-  parallelFor(outcome.scenarios.size(), 0, [&](std::size_t i) {
-    const auto& o = outcome.scenarios[i];
-    const std::string folder = dir + "/" + o.scenario.name;
-    prepareOutputDirectory(folder);
-    writeSimulation(folder, o.scenario, o.run);
-  });
+void writeScenarioFolder(const std::string& dir, const verification::ScenarioOutcome& o) {
+  const std::string folder = dir + "/" + o.scenario.name;
+  prepareOutputDirectory(folder);
+  writeSimulation(folder, o.scenario, o.run);
+}
+
+void writeVerificationSummary(const std::string& dir, const verification::Campaign& campaign,
+                              const verification::CampaignOutcome& outcome) {
   writeFileAtomically(dir + "/verification.json",
                       verificationJson(campaign, outcome).dump(2) + "\n");
   // The report is always built from the files just written, as `ecpd report DIR` builds it.
   writeReportFromDirectory(dir);
+}
+
+void writeVerification(const std::string& dir, const verification::Campaign& campaign,
+                       const verification::CampaignOutcome& outcome) {
+  // Each scenario's folder on its own (the CSVs' formatting is most of the time), one per core,
+  // as the report's panels are drawn.
+  parallelFor(outcome.scenarios.size(), 0,
+              [&](std::size_t i) { writeScenarioFolder(dir, outcome.scenarios[i]); });
+  writeVerificationSummary(dir, campaign, outcome);
+}
+
+verification::CampaignOutcome runAndWriteVerification(
+    const std::string& dir, const verification::Campaign& campaign, unsigned threads,
+    const std::function<void(const std::string&)>& finished) {
+  const verification::CampaignOutcome outcome = verification::runCampaign(
+      campaign, threads, finished,
+      [&](std::size_t, const verification::ScenarioOutcome& o) { writeScenarioFolder(dir, o); });
+  writeVerificationSummary(dir, campaign, outcome);
+  return outcome;
 }
 
 }  // namespace ecpd::reports

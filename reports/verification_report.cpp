@@ -505,14 +505,26 @@ ScenarioFigures loadFigures(const std::string& dir, const Field& entry) {
   return fig;
 }
 
-// Each scenario's panels as SVG, one gnuplot process per scenario, the scenarios spread over
-// up to `threads` threads; results in their scenario's slot, so the order never depends on
-// timing. The first failure in scenario order is rethrown.
-std::vector<std::vector<std::string>> drawAll(const std::vector<ScenarioFigures>& figures,
+// Each scenario's panels as SVG: every panel of the page in order (moved out of `figures`),
+// drawn by up to `threads` gnuplot processes at once (plotSvgs), then dealt back to its
+// scenario. No SVG depends on the number of threads.
+std::vector<std::vector<std::string>> drawAll(std::vector<ScenarioFigures>& figures,
                                               unsigned threads) {
+  std::vector<Panel> all;
+  std::vector<std::size_t> count;
+  for (ScenarioFigures& f : figures) {
+    count.push_back(f.panels.size());
+    std::move(f.panels.begin(), f.panels.end(), std::back_inserter(all));
+    f.panels.clear();
+  }
+  std::vector<std::string> drawn = plotSvgs(all, threads);
   std::vector<std::vector<std::string>> svg(figures.size());
-  parallelFor(figures.size(), threads,
-              [&](std::size_t k) { svg[k] = plotSvgs(figures[k].panels); });
+  auto next = drawn.begin();
+  for (std::size_t k = 0; k < figures.size(); ++k) {
+    const auto end = next + static_cast<std::ptrdiff_t>(count[k]);
+    svg[k].assign(std::make_move_iterator(next), std::make_move_iterator(end));
+    next = end;
+  }
   return svg;
 }
 
@@ -547,13 +559,17 @@ std::string reportFromDirectory(const std::string& dir, unsigned threads) {
   // Read and check everything before drawing anything: the page itself, then each scenario's files.
   verdictHtml(v, "", file);
   const Field root(&v, "", file);
-  std::vector<ScenarioFigures> figures;
-  for (const Field& entry : root["scenarios"].items()) figures.push_back(loadFigures(dir, entry));
+  // Each scenario's files read and checked on its own thread, into its slot; the first
+  // error in the list's order is the one reported, whatever the threads.
+  const std::vector<Field> entries = root["scenarios"].items();
+  std::vector<ScenarioFigures> figures(entries.size());
+  parallelFor(entries.size(), threads,
+              [&](std::size_t k) { figures[k] = loadFigures(dir, entries[k]); });
   const std::vector<std::vector<std::string>> svg = drawAll(figures, threads);
   std::string panels;
   for (std::size_t k = 0; k < figures.size(); ++k) {
     const ScenarioFigures& f = figures[k];
-    if (f.panels.empty()) {
+    if (svg[k].empty()) {
       panels += "<p>(no trace)</p>";
       continue;
     }
@@ -566,8 +582,7 @@ std::string reportFromDirectory(const std::string& dir, unsigned threads) {
         "href=\"{4}/summary.json\">summary.json</a>.</p>\n"
         "<div class=\"panels\">",
         escapeHtml(f.name), escapeHtml(f.source), escapeHtml(f.joint), kDecimationNote, folder);
-    for (std::size_t i = 0; i < f.panels.size(); ++i)
-      panels += "<div class=\"panel\">" + svg[k][i] + "</div>\n";
+    for (const std::string& one : svg[k]) panels += "<div class=\"panel\">" + one + "</div>\n";
     panels += "</div></section>\n";
   }
   return verdictHtml(v, panels, file);

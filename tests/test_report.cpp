@@ -8,12 +8,14 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <set>
 #include <sstream>
 
 #include "common/errors.h"
+#include "reports/atomic_file.h"
 #include "reports/browser.h"
 #include "reports/html.h"
 #include "reports/numeric_csv.h"
@@ -473,6 +475,197 @@ TEST_F(ReportFromFiles, VerifyShowsProgressOnStderrOnlyAndQuietSilencesIt) {
   EXPECT_NE(out.find("report-probe: requirements "), std::string::npos) << out;
   ASSERT_EQ(verify("--quiet", out, err), 0);
   EXPECT_EQ(err, "");
+}
+
+// Every file of an output folder by its path inside it, with what changes from run to run
+// taken out: the "wall_s" and "date" lines of the JSON files and the date on report.html.
+std::map<std::string, std::string> filesOutsideTimes(const fs::path& dir) {
+  static const std::regex kDate("run [0-9]{4}-[0-9]{2}-[0-9]{2}T[0-9:]{8}Z");
+  std::map<std::string, std::string> out;
+  for (const auto& entry : fs::recursive_directory_iterator(dir)) {
+    if (!entry.is_regular_file()) continue;
+    std::string text = slurp(entry.path());
+    if (entry.path().extension() == ".json") {
+      std::istringstream lines(text);
+      text.clear();
+      for (std::string line; std::getline(lines, line);)
+        if (line.find("\"wall_s\"") == std::string::npos &&
+            line.find("\"date\"") == std::string::npos)
+          text += line + "\n";
+    }
+    if (entry.path().filename() == "report.html")
+      text = std::regex_replace(text, kDate, "run DATE");
+    out[fs::relative(entry.path(), dir).string()] = text;
+  }
+  return out;
+}
+
+// The first file that differs between two output folders ("" when none does), by name.
+std::string firstDifference(const fs::path& a, const fs::path& b) {
+  const auto fa = filesOutsideTimes(a), fb = filesOutsideTimes(b);
+  for (const auto& [name, text] : fa) {
+    const auto other = fb.find(name);
+    if (other == fb.end()) return name + " (only in " + a.string() + ")";
+    if (other->second != text) return name;
+  }
+  for (const auto& [name, text] : fb)
+    if (!fa.count(name)) return name + " (only in " + b.string() + ")";
+  return "";
+}
+
+// `ecpd verify` writes each scenario's folder inside the campaign's pool as its runs end: the
+// output is writeVerification's (every folder written after the whole campaign), byte for
+// byte outside wall times and the date, whether the pool has one thread or two.
+TEST_F(ReportFromFiles, FoldersWrittenInThePoolAreTheSameBytesForOneOrTwoThreads) {
+  for (unsigned threads : {1u, 2u}) {
+    SCOPED_TRACE(threads);
+    const fs::path dir = root_ / fmt::format("pool{}", threads);
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const verification::CampaignOutcome o =
+        runAndWriteVerification(dir.string(), *campaign_, threads);
+    ASSERT_EQ(o.scenarios.size(), campaign_->scenarios.size());
+    EXPECT_TRUE(fs::exists(dir / "adaptive" / "trace.csv"));
+    EXPECT_EQ(firstDifference(dir_, dir), "");
+  }
+  // Negative twin: the same campaign with one push 1 N stronger writes other files, and the
+  // comparison says which.
+  const fs::path twin = root_ / "pool-twin";
+  fs::remove_all(twin);
+  fs::create_directories(twin);
+  std::string text = kCampaign;
+  text.replace(text.find("magnitude: 8"), 12, "magnitude: 9");
+  spit(root_ / "twin.yaml", text);
+  runAndWriteVerification(twin.string(), verification::loadCampaign((root_ / "twin.yaml").string()),
+                          2);
+  const std::string differs = firstDifference(dir_, twin);
+  EXPECT_NE(differs, "");
+  EXPECT_EQ(differs.find("only in"), std::string::npos) << differs;
+}
+
+// The report is the same whatever the number of threads reading the files and of gnuplot
+// processes drawing the panels (the panels are shared among them in contiguous runs).
+TEST_F(ReportFromFiles, TheSameReportForAnyNumberOfThreads) {
+  const std::string one = reportFromDirectory(dir_.string(), 1);
+  EXPECT_TRUE(one == html_);
+  for (unsigned threads : {2u, 3u, 7u})
+    EXPECT_TRUE(reportFromDirectory(dir_.string(), threads) == one) << threads;
+  // Negative twin: one number of the baseline's trace changed (its V, drawn last) changes the
+  // report built on several threads.
+  const fs::path dir = copyOfOutput("threads");
+  const fs::path trace = dir / "pd-baseline" / "trace.csv";
+  std::string text = slurp(trace);
+  const std::string header = text.substr(0, text.find('\n'));
+  const auto column = std::count(header.begin(), header.begin() + header.find(",V,") + 1, ',');
+  std::size_t at = text.find('\n', text.find('\n') + 1) + 1;  // the second data row
+  for (int k = 0; k < column; ++k) at = text.find(',', at) + 1;
+  text.replace(at, text.find(',', at) - at, "0.987654321");
+  spit(trace, text);
+  EXPECT_FALSE(reportFromDirectory(dir.string(), 3) == one);
+}
+
+// A scenario's folder that cannot be written inside the pool (a file is in its way) fails the
+// run with the message naming it, and the output folder keeps its old content whole, with no
+// staging folder left beside it; the twin without the file in the way replaces it.
+TEST_F(ReportFromFiles, AFolderFailingInThePoolLeavesTheOldOutputWhole) {
+  const fs::path out = root_ / "replaced";
+  fs::remove_all(out);
+  auto staged = [&] {
+    std::size_t n = 0;
+    for (const auto& e : fs::directory_iterator(root_))
+      n += e.path().filename().string().rfind(".replaced.ecpd-", 0) == 0;
+    return n;
+  };
+  {  // the twin: nothing in the way, the output goes in place
+    OutputFolder folder(out.string());
+    runAndWriteVerification(folder.staging(), *campaign_, 2);
+    folder.commit();
+  }
+  ASSERT_TRUE(fs::exists(out / "verification.json"));
+  const auto old = filesOutsideTimes(out);
+  const std::string old_json = slurp(out / "verification.json");
+  std::string message;
+  {
+    OutputFolder folder(out.string());
+    std::ofstream(fs::path(folder.staging()) / "pd-baseline") << "in the way\n";
+    try {
+      runAndWriteVerification(folder.staging(), *campaign_, 2);
+      folder.commit();
+    } catch (const InputError& e) {
+      message = e.what();
+    }
+    EXPECT_EQ(staged(), 1u);  // the staging folder, until the OutputFolder goes
+  }
+  EXPECT_NE(message.find("pd-baseline: cannot create the folder"), std::string::npos) << message;
+  EXPECT_EQ(slurp(out / "verification.json"), old_json) << "the old output must stay whole";
+  EXPECT_TRUE(filesOutsideTimes(out) == old);
+  EXPECT_EQ(staged(), 0u);
+}
+
+// Panels drawn by several gnuplot processes are the SVG each gives drawn alone.
+TEST(PlotSvgs, EachPanelIsTheSameWhateverTheNumberOfProcesses) {
+  std::vector<Panel> panels;
+  for (int p = 0; p < 5; ++p) {
+    Panel panel{fmt::format("panel {}", p), "t (s)", "J", {}, {{"y", {}}, {"z", {}}}, {}};
+    if (p == 2) panel.shaded.push_back({0.2, 0.4});
+    for (int i = 0; i <= 200; ++i) {
+      panel.x.push_back(i * 0.005);
+      panel.series[0].y.push_back(std::sin(i * 0.05 * (p + 1)));
+      panel.series[1].y.push_back(0.01 * i * p);
+    }
+    panels.push_back(panel);
+  }
+  std::vector<std::string> alone;
+  for (const Panel& panel : panels) alone.push_back(plotSvg(panel));
+  for (unsigned processes : {1u, 2u, 3u, 9u})
+    EXPECT_TRUE(plotSvgs(panels, processes) == alone) << processes;
+  // Negative twin: the panels in another order are not the SVGs in the first order.
+  std::vector<Panel> swapped = panels;
+  std::swap(swapped[0], swapped[4]);
+  EXPECT_FALSE(plotSvgs(swapped, 2) == alone);
+}
+
+// The CSVs' numbers are printf's %.10g (10 significant digits, correctly rounded), and a NaN
+// "nan": each field of a row of chosen values, against snprintf.
+TEST(TraceCsv, NumbersAreWrittenAsPrintfsTenSignificantDigits) {
+  const std::vector<double> values{0.0,
+                                   -0.0,
+                                   1e-5,
+                                   0.1,
+                                   1.0 / 3.0,
+                                   2.0 / 3.0e-7,
+                                   123456789012.0,
+                                   9999999999.5,
+                                   5e-324,
+                                   2.2250738585072014e-308,
+                                   1.7976931348623157e308,
+                                   -12345.678901234,
+                                   INFINITY,
+                                   -INFINITY,
+                                   0.5e-10,
+                                   1e10};
+  simulation::RunResult run;
+  for (std::size_t j = 0; j < values.size(); ++j) run.joints.push_back(fmt::format("j{}", j));
+  simulation::TraceRow row;
+  row.q =
+      Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
+  row.qd = row.q_ref = row.tau = row.kp = row.kd = Eigen::VectorXd::Zero(row.q.size());
+  run.trace.push_back(row);
+  const std::string csv = traceCsv(run);
+  const std::string data = csv.substr(csv.find('\n') + 1);
+  std::vector<std::string> fields;
+  std::istringstream in(data.substr(0, data.find('\n')));
+  for (std::string f; std::getline(in, f, ',');) fields.push_back(f);
+  ASSERT_GT(fields.size(), values.size());
+  auto printfs = [](double x, const char* format) {
+    char text[64];
+    std::snprintf(text, sizeof text, format, x);
+    return std::string(text);
+  };
+  for (std::size_t j = 0; j < values.size(); ++j)
+    EXPECT_EQ(fields[1 + j], printfs(values[j], "%.10g")) << j;  // field 0 is t
+  // Negative twin: the same numbers at 17 digits are other text for 1/3.
+  EXPECT_NE(fields[5], printfs(values[4], "%.17g"));
 }
 
 // M4 per pixel column: the first, lowest, highest and last sample of each column are drawn.

@@ -227,7 +227,8 @@ bool asExpected(const PropertyResult& property, const simulation::Expect& expect
 }
 
 CampaignOutcome runCampaign(const Campaign& campaign, unsigned threads,
-                            const std::function<void(const std::string&)>& finished) {
+                            const std::function<void(const std::string&)>& finished,
+                            const ScenarioDone& done) {
   double agreement = 1e-4;
   if (auto it = campaign.thresholds.find("integrator_agreement"); it != campaign.thresholds.end())
     if (auto v = it->second.find("tolerance_rad"); v != it->second.end()) agreement = v->second;
@@ -248,7 +249,21 @@ CampaignOutcome runCampaign(const Campaign& campaign, unsigned threads,
                    [&](std::size_t a, std::size_t b) { return cost(a) > cost(b); });
   std::vector<std::atomic<int>> jobs_left(n);
   for (auto& left : jobs_left) left = 2;
-  std::vector<std::exception_ptr> errors(2 * n);
+  // errors[j]: job j's (j < 2n); errors[2n + i]: `done`'s for scenario i.
+  std::vector<std::exception_ptr> errors(3 * n);
+  // Scenario i's outcome made whole from its two runs' slots: integrator_agreement and the
+  // expectations. Only the thread that ended the scenario's second job does it.
+  auto complete = [&](std::size_t i) {
+    ScenarioOutcome& o = outcomes[i];
+    *std::find_if(o.properties.begin(), o.properties.end(), [](const PropertyResult& p) {
+      return p.id == kAgreementId;
+    }) = integratorAgreement(o.scenario, o.run, seconds[i], second_runs[i], agreement);
+    second_runs[i] = {};  // only its agreement is kept
+    for (const auto& p : o.properties) {
+      const auto e = o.scenario.expect.find(p.id);
+      o.expected.push_back(e == o.scenario.expect.end() ? simulation::Expect{} : e->second);
+    }
+  };
   parallelFor(order.size(), threads, [&](std::size_t k) {
     const std::size_t j = order[k], i = j % n;
     try {
@@ -259,22 +274,21 @@ CampaignOutcome runCampaign(const Campaign& campaign, unsigned threads,
     } catch (...) {
       errors[j] = std::current_exception();
     }
-    if (--jobs_left[i] == 0 && finished) finished(campaign.scenarios[i].name);
+    if (--jobs_left[i] != 0) return;  // the scenario's other run is still going
+    if (!errors[i] && !errors[n + i]) {
+      complete(i);
+      try {
+        if (done) done(i, outcomes[i]);
+      } catch (...) {
+        errors[2 * n + i] = std::current_exception();
+      }
+    }
+    if (finished) finished(campaign.scenarios[i].name);
   });
-  // The first failure in the campaign's order (the primary runs', then the second runs'),
-  // whatever order the jobs ran in.
+  // The first failure in the campaign's order (the primary runs', then the second runs', then
+  // `done`'s), whatever order the jobs ran in.
   for (const auto& e : errors)
     if (e) std::rethrow_exception(e);
-  for (std::size_t i = 0; i < n; ++i) {
-    ScenarioOutcome& o = outcomes[i];
-    *std::find_if(o.properties.begin(), o.properties.end(), [](const PropertyResult& p) {
-      return p.id == kAgreementId;
-    }) = integratorAgreement(o.scenario, o.run, seconds[i], second_runs[i], agreement);
-    for (const auto& p : o.properties) {
-      const auto e = o.scenario.expect.find(p.id);
-      o.expected.push_back(e == o.scenario.expect.end() ? simulation::Expect{} : e->second);
-    }
-  }
 
   CampaignOutcome out;
   for (auto& o : outcomes) {

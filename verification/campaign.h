@@ -70,7 +70,14 @@ struct CampaignOutcome {
 // parallel on `threads` threads (0 = one per core), the expected longest first; the outcome is
 // the same whatever the number. `finished`, when given, is called once per scenario as it ends (from
 // the thread that ran it, possibly several at once) with the scenario's name: progress.
+// `done`, when given, is called just before `finished`, inside the pool, with the scenario's
+// index in the campaign and its outcome, complete (both runs, every property, `expected`) and
+// as the returned CampaignOutcome will hold it: the output of a scenario can be written while
+// the other runs go on. When it throws, the campaign throws the first such failure in the
+// campaign's order once the pool is done (after any run's own failure), as for a run.
+using ScenarioDone = std::function<void(std::size_t index, const ScenarioOutcome& outcome)>;
 CampaignOutcome runCampaign(const Campaign& campaign, unsigned threads = 0,
-                            const std::function<void(const std::string&)>& finished = {});
+                            const std::function<void(const std::string&)>& finished = {},
+                            const ScenarioDone& done = {});
 
 }  // namespace ecpd::verification
