@@ -178,10 +178,11 @@ std::tuple<std::string, bool> verify(const std::string& path,
   const ecpd::verification::Campaign campaign = ecpd::verification::loadCampaign(path, overrides);
   std::optional<ecpd::reports::OutputFolder> folder;
   if (out) folder.emplace(*out);
+  // With an output folder, each scenario's folder is written inside the pool as its runs end.
   const ecpd::verification::CampaignOutcome outcome =
-      ecpd::verification::runCampaign(campaign, threads);
-  if (folder)
-    ecpd::reports::writeVerification(folder->staging(), campaign, outcome), folder->commit();
+      folder ? ecpd::reports::runAndWriteVerification(folder->staging(), campaign, threads)
+             : ecpd::verification::runCampaign(campaign, threads);
+  if (folder) folder->commit();
   return {ecpd::reports::verificationJson(campaign, outcome).dump(), outcome.numerical_failure};
 }
 

@@ -252,7 +252,7 @@ CampaignOutcome runCampaign(const Campaign& campaign, unsigned threads,
   // errors[j]: job j's (j < 2n); errors[2n + i]: `done`'s for scenario i.
   std::vector<std::exception_ptr> errors(3 * n);
   // Scenario i's outcome made whole from its two runs' slots: integrator_agreement and the
-  // expectations. Only the thread that ended the scenario's second job does it.
+  // expectations. Only the thread that ended the later of the scenario's two jobs does it.
   auto complete = [&](std::size_t i) {
     ScenarioOutcome& o = outcomes[i];
     *std::find_if(o.properties.begin(), o.properties.end(), [](const PropertyResult& p) {
