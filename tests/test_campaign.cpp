@@ -2,8 +2,12 @@
 // campaign files are refused.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <mutex>
+#include <vector>
 
 #include "common/errors.h"
 #include "verification/campaign.h"
@@ -84,6 +88,50 @@ TEST(Campaign, TheRequirementsVerdictIgnoresWhatIsRecordedAndBaselines) {
   EXPECT_EQ(baseline.requirements, RequirementsVerdict::Held);
   EXPECT_EQ(toString(subject.requirements), std::string("violated"));
   EXPECT_EQ(toString(baseline.requirements), std::string("held"));
+}
+
+// What runCampaign's `done` sees, inside the pool, is each scenario's outcome complete and as
+// the campaign returns it: integrator_agreement computed (not its placeholder), an expectation
+// per property, the primary run's trace; once per scenario, for one thread or two.
+TEST(Campaign, DoneSeesEachScenarioCompleteAsReturned) {
+  std::string stronger = kScenario;
+  stronger.replace(stronger.find("magnitude: 5"), 12, "magnitude: 7");
+  const std::string text = std::string("name: pair\nscenarios:\n  - name: a\n    role: subject") +
+                           kScenario + "  - name: b\n    role: baseline" + stronger;
+  const Campaign c = loadCampaign(writeCampaign("pair.yaml", text));
+  // A scenario's outcome in a form to compare: every property, the expectations, the trace.
+  auto seen = [](const ScenarioOutcome& o) {
+    std::string s = fmt::format("{} rows {} expected {}", o.scenario.name, o.run.trace.size(),
+                                o.expected.size());
+    for (const auto& p : o.properties)
+      s += fmt::format("; {} {} {:.17g} {:.17g} {}", p.id, p.pass, p.value, p.limit, p.detail);
+    if (!o.run.trace.empty()) s += fmt::format("; q {:.17g}", o.run.trace.back().q.sum());
+    return s;
+  };
+  for (unsigned threads : {1u, 2u}) {
+    SCOPED_TRACE(threads);
+    std::mutex m;
+    std::map<std::size_t, std::vector<std::string>> inside;
+    const CampaignOutcome out =
+        runCampaign(c, threads, {}, [&](std::size_t i, const ScenarioOutcome& o) {
+          const std::lock_guard<std::mutex> lock(m);
+          inside[i].push_back(seen(o));
+          const auto agreement =
+              std::find_if(o.properties.begin(), o.properties.end(),
+                           [](const auto& p) { return p.id == "integrator_agreement"; });
+          EXPECT_EQ(agreement->limit, 1e-4) << "integrator_agreement is still its placeholder";
+          EXPECT_NE(agreement->detail, "");
+        });
+    ASSERT_EQ(out.scenarios.size(), 2u);
+    ASSERT_EQ(inside.size(), 2u);
+    for (std::size_t i = 0; i < 2; ++i) {
+      ASSERT_EQ(inside[i].size(), 1u) << "once per scenario";
+      EXPECT_EQ(inside[i][0], seen(out.scenarios[i]));
+      EXPECT_EQ(out.scenarios[i].expected.size(), out.scenarios[i].properties.size());
+    }
+    // Negative twin: the comparison tells the two scenarios apart.
+    EXPECT_NE(inside[0][0], seen(out.scenarios[1]));
+  }
 }
 
 TEST(Campaign, AsExpectedComparesTheOutcomeWithTheRecord) {
