@@ -41,6 +41,7 @@ add_custom_command(
 add_library(ecpd_integrators STATIC
   integrator.cpp
   rk4_integrator.cpp
+  second_order_newton.cpp
   simbody_integrator.cpp
   ${ECPD_SUNDIALS_PRELINKED})
 target_include_directories(ecpd_integrators PUBLIC ${CMAKE_SOURCE_DIR})

@@ -1,6 +1,5 @@
 // SUNDIALS CVODE behind Integrator (integrators/sundials_integrators.h).
 #include <cvode/cvode.h>
-#include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
@@ -50,12 +49,12 @@ class CvodeIntegrator final : public detail::SundialsIntegrator {
     setUp("CVode", CVodeSetUserData, CVodeSStolerances, CVodeSetMaxNumSteps, tol,
           kMaxStepsPerAdvance);
     if (bdf_) {
-      // CVodeInit already attached a Newton solver; it needs the dense linear solver, and the
-      // system's Jacobian where it has one (else CVODE's difference-quotient approximation).
+      // CVodeInit already attached a Newton solver; it needs a linear solver on the dense
+      // matrix, and the system's Jacobian where it has one (else CVODE's difference-quotient
+      // approximation, and the dense LU): makeLinearSolver picks the LU for its structure.
       matrix_ = SUNDenseMatrix(size(), size(), context());
       if (!matrix_) throw IntegrationFailure(name() + ": SUNDenseMatrix failed");
-      linear_solver_ = SUNLinSol_Dense(y(), matrix_, context());
-      if (!linear_solver_) throw IntegrationFailure(name() + ": SUNLinSol_Dense failed");
+      linear_solver_ = detail::makeLinearSolver(y(), matrix_, callbacks(), name());
       detail::check(CVodeSetLinearSolver(mem, linear_solver_, matrix_), "CVodeSetLinearSolver",
                     name());
       if (system.hasJacobian())

@@ -22,6 +22,12 @@ class OdeSystem {
   virtual bool hasJacobian() const { return false; }
   // Into `jacobian`, size()×size() in column-major order, which the caller has zeroed.
   virtual void jacobian(double /*t*/, const double* /*y*/, double* /*jacobian*/) {}
+  // n > 0 where that Jacobian is always J = [[0, I, 0], [X, Y, 0], [0, 0, 0]] for a state
+  // (q, v, w) of n positions q, their velocities v = dq/dt and further components w that no
+  // derivative depends on: the Newton matrices I − γJ are then solved by an n×n LU
+  // (SecondOrderNewtonSolver) instead of a dense size()×size() one. 0 (the default): no such
+  // structure. Only asked when hasJacobian().
+  virtual int secondOrderJacobian() const { return 0; }
 };
 
 // Error control: the local error of each component i is kept below rtol·|y_i| + atol.

@@ -1,10 +1,15 @@
 #include "integrators/sundials_support.h"
 
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+
+#include "integrators/second_order_newton.h"
 
 namespace ecpd::integrators::detail {
 
@@ -70,6 +75,62 @@ void check(int flag, const char* call, const std::string& method_name) {
 }
 
 namespace {
+struct SecondOrderContent {
+  SecondOrderContent(int size, int n, CallbackState* state) : solver(size, n), callbacks(state) {}
+  SecondOrderNewtonSolver solver;
+  CallbackState* callbacks;
+  sunindextype last_flag = 0;
+};
+
+SecondOrderContent& content(SUNLinearSolver ls) {
+  return *static_cast<SecondOrderContent*>(ls->content);
+}
+
+int secondOrderSetup(SUNLinearSolver ls, SUNMatrix A) {
+  SecondOrderContent& c = content(ls);
+  try {
+    c.last_flag = c.solver.factor(SM_DATA_D(A)) ? SUNLS_SUCCESS : SUNLS_LUFACT_FAIL;
+  } catch (...) {
+    c.callbacks->pending = std::current_exception();
+    c.last_flag = SUNLS_PACKAGE_FAIL_UNREC;
+  }
+  return static_cast<int>(c.last_flag);
+}
+
+int secondOrderSolve(SUNLinearSolver ls, SUNMatrix, N_Vector x, N_Vector b, sunrealtype) {
+  N_VScale(1.0, b, x);
+  content(ls).solver.solve(N_VGetArrayPointer(x));
+  return SUNLS_SUCCESS;
+}
+
+int secondOrderFree(SUNLinearSolver ls) {
+  if (!ls) return SUNLS_SUCCESS;
+  delete static_cast<SecondOrderContent*>(ls->content);
+  ls->content = nullptr;
+  SUNLinSolFreeEmpty(ls);
+  return SUNLS_SUCCESS;
+}
+
+SUNLinearSolver makeSecondOrderSolver(int size, int n, SUNContext ctx, CallbackState* callbacks,
+                                      const std::string& method_name) {
+  SUNLinearSolver ls = SUNLinSolNewEmpty(ctx);
+  if (!ls) throw IntegrationFailure(method_name + ": SUNLinSolNewEmpty failed");
+  try {
+    ls->content = new SecondOrderContent(size, n, callbacks);
+  } catch (...) {
+    SUNLinSolFreeEmpty(ls);
+    throw;
+  }
+  ls->ops->gettype = [](SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; };
+  ls->ops->getid = [](SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; };
+  ls->ops->initialize = [](SUNLinearSolver) { return SUNLS_SUCCESS; };
+  ls->ops->setup = secondOrderSetup;
+  ls->ops->solve = secondOrderSolve;
+  ls->ops->lastflag = [](SUNLinearSolver s) { return content(s).last_flag; };
+  ls->ops->free = secondOrderFree;
+  return ls;
+}
+
 // The solvers refuse (…_TOO_CLOSE) a first step over an interval below their time resolution,
 // 2·unit roundoff·max(|t0|, |tout|); a factor 2 margin over theirs. Such an interval (two event
 // times coinciding within roundoff) changes y by |f|·Δt ≈ 1e-16·|t|·|f|: the wrappers restart at
@@ -84,6 +145,17 @@ std::vector<double> copyOut(N_Vector v) {
   return std::vector<double>(data, data + N_VGetLength(v));
 }
 }  // namespace
+
+SUNLinearSolver makeLinearSolver(N_Vector y, SUNMatrix A, CallbackState* callbacks,
+                                 const std::string& method_name) {
+  const OdeSystem& system = *callbacks->system;
+  const int n = system.hasJacobian() ? system.secondOrderJacobian() : 0;
+  SUNLinearSolver ls = n > 0 ? makeSecondOrderSolver(static_cast<int>(N_VGetLength(y)), n,
+                                                     y->sunctx, callbacks, method_name)
+                             : SUNLinSol_Dense(y, A, y->sunctx);
+  if (!ls) throw IntegrationFailure(method_name + ": SUNLinSol_Dense failed");
+  return ls;
+}
 
 SundialsIntegrator::SundialsIntegrator(Method method, OdeSystem& system, const SolverCalls& calls)
     : Integrator(method, system.size()),

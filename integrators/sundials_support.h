@@ -3,6 +3,7 @@
 // only their .cpp files include it; the public headers stay free of SUNDIALS types.
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
+#include <sundials/sundials_linearsolver.h>
 
 #include <exception>
 #include <memory>
@@ -51,6 +52,15 @@ void errorHandler(int error_code, const char* module, const char* function, char
 
 // For set-up calls whose failure is a bug or an allocation failure, not the system's.
 void check(int flag, const char* call, const std::string& method_name);
+
+// The linear solver of the Newton iteration on the dense matrix A: SUNDIALS's dense LU, or,
+// where the system has a Jacobian and declares the second-order structure (OdeSystem::secondOrderJacobian),
+// SecondOrderNewtonSolver on the dense matrix the method forms (a SUNLINEARSOLVER_DIRECT
+// solver, so CVODE and ARKStep form, keep and rescale the matrix as for the dense one). A
+// matrix without that structure fails the setup unrecoverably and the solver's std::logic_error
+// is rethrown (CallbackState::pending). The caller frees it (SUNLinSolFree).
+SUNLinearSolver makeLinearSolver(N_Vector y, SUNMatrix A, CallbackState* callbacks,
+                                 const std::string& method_name);
 
 // What the CVODE and ARKODE wrappers have in common: the solver memory's context, state vector
 // and callbacks, the restart, the advance loop with its root reports and failures, and the

@@ -141,6 +141,9 @@ class ClosedLoopOde : public integrators::OdeSystem {
   // terms (gravity, Coriolis, ∂M⁻¹/∂q) are left out. Measured on hw-adaptive-gradual: 480,666
   // right-hand sides against 897,304 with difference quotients (ARCHITECTURE.md, Performance).
   bool hasJacobian() const override { return controller_.sampled() && sc_.joint_friction; }
+  // Its (q, q̇) blocks only, the budget's quadratures left at 0: the Newton matrices are solved
+  // by the 7×7 velocity block (integrators::SecondOrderNewtonSolver).
+  int secondOrderJacobian() const override { return n_; }
   void jacobian(double, const double* y, double* jac) override {
     const Eigen::Map<const Eigen::VectorXd> q(y, n_);
     const Eigen::MatrixXd W = plant_.massMatrix(q).llt().solve(Eigen::MatrixXd::Identity(n_, n_));

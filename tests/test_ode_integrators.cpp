@@ -8,8 +8,10 @@
 
 #include <dlfcn.h>
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <functional>
 #include <limits>
 #include <stdexcept>
@@ -18,6 +20,7 @@
 
 #include "common/errors.h"
 #include "integrators/integrator.h"
+#include "integrators/second_order_newton.h"
 #include "integrators/simbody_integrator.h"
 #include "model/simbody_guard.h"
 #include "model/urdf_chain.h"
@@ -610,6 +613,147 @@ TEST(BdfJacobian, AJacobianMissingTheStiffTermCostsManyMoreSteps) {
   const StiffRun missing = runStiffBdf(StiffDamper::Jacobian::MissingDamping);
   EXPECT_GT(missing.stats.steps, 5 * exact.stats.steps)
       << missing.stats.steps << " against " << exact.stats.steps;
+}
+
+// ---------------------------------------------------------------------------------------
+// 6c. The second-order Newton solver (integrators/second_order_newton.h)
+
+// A = I − γJ formed as CVODE and ARKStep form it (SUNMatScaleAddI: −γ·J + I), size×size
+// column-major, from J = [[0, I, 0], [W Dq, W Dqd, 0], [0, 0, 0]] with n positions, W symmetric
+// positive definite (an inverse mass matrix), Dq and Dqd diagonal (passive-torque slopes).
+Eigen::MatrixXd newtonMatrix(int size, int n, double gamma, unsigned seed) {
+  std::srand(seed);
+  const Eigen::MatrixXd R = Eigen::MatrixXd::Random(n, n);
+  const Eigen::MatrixXd W = (R * R.transpose() + 0.1 * Eigen::MatrixXd::Identity(n, n)).inverse();
+  const Eigen::VectorXd dq = -50.0 * Eigen::VectorXd::Random(n).cwiseAbs();
+  const Eigen::VectorXd dqd = -100.0 * Eigen::VectorXd::Random(n).cwiseAbs();
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(size, size);
+  J.block(0, n, n, n).setIdentity();
+  J.block(n, 0, n, n) = W * dq.asDiagonal();
+  J.block(n, n, n, n) = W * dqd.asDiagonal();
+  return -gamma * J + Eigen::MatrixXd::Identity(size, size);
+}
+
+double relativeError(const Eigen::VectorXd& x, const Eigen::VectorXd& reference) {
+  return (x - reference).norm() / reference.norm();
+}
+
+// x from the structured solver for A x = b.
+Eigen::VectorXd structuredSolve(const Eigen::MatrixXd& A, int n, const Eigen::VectorXd& b) {
+  SecondOrderNewtonSolver solver(static_cast<int>(A.rows()), n);
+  EXPECT_TRUE(solver.factor(A.data()));
+  Eigen::VectorXd x = b;
+  solver.solve(x.data());
+  return x;
+}
+
+// The closed loop's shape (7 joints, 8 budget quadratures) at γ from a small step to a large
+// one: the same solution as a dense LU of the whole matrix, to rounding.
+TEST(SecondOrderNewton, SolvesAsTheDenseLuOnAMatrixOfThatStructure) {
+  const int n = 7, size = 22;
+  for (const double gamma : {1e-6, 1e-4, 1e-2, 1.0}) {
+    const Eigen::MatrixXd A = newtonMatrix(size, n, gamma, 11);
+    const Eigen::VectorXd b = Eigen::VectorXd::Random(size);
+    const Eigen::VectorXd dense = A.fullPivLu().solve(b);
+    EXPECT_LT(relativeError(structuredSolve(A, n, b), dense), 1e-12) << "gamma " << gamma;
+    EXPECT_LT((A * structuredSolve(A, n, b) - b).norm() / b.norm(), 1e-12) << "gamma " << gamma;
+  }
+}
+
+// The twin: the comparison sees a matrix that differs from the one solved by one velocity-row
+// entry (relative 1e-6), so agreement above is not automatic.
+TEST(SecondOrderNewton, TheDenseComparisonDetectsOneEntryChanged) {
+  const int n = 7, size = 22;
+  const Eigen::MatrixXd A = newtonMatrix(size, n, 1e-2, 11);
+  Eigen::MatrixXd changed = A;
+  changed(n + 2, 3) *= 1.0 + 1e-6;
+  const Eigen::VectorXd b = Eigen::VectorXd::Random(size);
+  EXPECT_GT(relativeError(structuredSolve(changed, n, b), A.fullPivLu().solve(b)), 1e-10);
+}
+
+// A matrix without the structure is refused, naming the entry; the structured one is not.
+TEST(SecondOrderNewton, RefusesAMatrixWithoutTheStructure) {
+  const int n = 7, size = 22;
+  const Eigen::MatrixXd A = newtonMatrix(size, n, 1e-3, 5);
+  SecondOrderNewtonSolver solver(size, n);
+  EXPECT_NO_THROW(solver.factor(A.data()));
+  EXPECT_DOUBLE_EQ(solver.gamma(), 1e-3);
+  const auto refused = [&](int row, int col, double value) {
+    Eigen::MatrixXd broken = A;
+    broken(row, col) = value;
+    try {
+      solver.factor(broken.data());
+    } catch (const std::logic_error& e) {
+      return std::string(e.what()).find("A(" + std::to_string(row) + ", " + std::to_string(col) +
+                                        ")") != std::string::npos;
+    }
+    return false;
+  };
+  EXPECT_TRUE(refused(n + 1, 2 * n + 3, 1e-9));  // a velocity depending on a quadrature
+  EXPECT_TRUE(refused(2 * n + 3, n + 1, 1e-9));  // a quadrature depending on a velocity
+  EXPECT_TRUE(refused(2, 4, 1e-9));              // a position's rate depending on a position
+  EXPECT_TRUE(refused(3, n + 3, -2e-3));         // two different γ on the position rows
+  EXPECT_TRUE(refused(2 * n, 2 * n, 0.5));       // a quadrature's diagonal not 1
+  EXPECT_THROW(SecondOrderNewtonSolver(size, 12), std::logic_error);  // 2n > size
+}
+
+// x'' = −ω² x − c x' (StiffDamper's) with a quadrature w' = x'²: the Jacobian
+// [[0, 1, 0], [−ω², −c, 0], [0, 0, 0]] declared second order (n = 1), or not (the dense LU).
+// `coupled` puts ∂w'/∂x' = 2x' in the Jacobian while still declaring the structure.
+class StiffDamperWithQuadrature : public OdeSystem {
+ public:
+  StiffDamperWithQuadrature(bool declared, bool coupled) : declared_(declared), coupled_(coupled) {}
+  int size() const override { return 3; }
+  void derivative(double, const double* y, double* ydot) override {
+    ydot[0] = y[1];
+    ydot[1] = -kW * kW * y[0] - kC * y[1];
+    ydot[2] = y[1] * y[1];
+  }
+  bool hasJacobian() const override { return true; }
+  int secondOrderJacobian() const override { return declared_ ? 1 : 0; }
+  void jacobian(double, const double* y, double* jac) override {  // column-major 3×3
+    jac[1] = -kW * kW;
+    jac[3] = 1.0;
+    jac[4] = -kC;
+    if (coupled_) jac[5] = 2.0 * y[1];
+  }
+  static constexpr double kW = StiffDamper::kW, kC = StiffDamper::kC;
+
+ private:
+  bool declared_, coupled_;
+};
+
+std::vector<double> runDamperWithQuadrature(bool declared, bool coupled, Statistics* stats) {
+  StiffDamperWithQuadrature system(declared, coupled);
+  auto integ = make(Method::CvodeBdf, system, 1e-8, 1e-10);
+  integ->reset(0.0, {1.0, 0.0, 0.0});
+  std::vector<double> y;
+  for (int k = 1; k <= 10; ++k) y = integ->advanceTo(0.1 * k, nullptr);
+  if (stats) *stats = integ->statistics();
+  return y;
+}
+
+// cvode-bdf with the structured solver takes the steps the dense LU takes, to rounding.
+TEST(SecondOrderNewton, CvodeBdfWithItAgreesWithTheDenseLu) {
+  Statistics structured, dense;
+  const std::vector<double> a = runDamperWithQuadrature(true, false, &structured);
+  const std::vector<double> b = runDamperWithQuadrature(false, false, &dense);
+  EXPECT_LT(maxAbsDiff(a, b), 1e-12);
+  EXPECT_NEAR(a[0], StiffDamper::exactX(1.0), 1e-6);
+  EXPECT_NEAR(static_cast<double>(structured.steps), static_cast<double>(dense.steps),
+              0.02 * dense.steps);
+}
+
+// The twin: a system that declares the structure with a Jacobian that breaks it is refused by
+// a logic error out of the integration, not solved wrongly.
+TEST(SecondOrderNewton, CvodeBdfRefusesAJacobianThatBreaksTheDeclaredStructure) {
+  EXPECT_NO_THROW(runDamperWithQuadrature(false, true, nullptr));  // dense: fine
+  try {
+    runDamperWithQuadrature(true, true, nullptr);
+    ADD_FAILURE() << "no error";
+  } catch (const std::logic_error& e) {
+    EXPECT_NE(std::string(e.what()).find("SecondOrderNewtonSolver"), std::string::npos) << e.what();
+  }
 }
 
 // ---------------------------------------------------------------------------------------
