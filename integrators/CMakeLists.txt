@@ -23,6 +23,7 @@ add_library(ecpd_integrators_sundials OBJECT
   cvode_integrator.cpp
   arkode_integrator.cpp)
 target_include_directories(ecpd_integrators_sundials PRIVATE ${CMAKE_SOURCE_DIR})
+target_link_libraries(ecpd_integrators_sundials PRIVATE Eigen3::Eigen)  # second_order_newton.h
 
 set(ECPD_SUNDIALS_PRELINKED ${CMAKE_CURRENT_BINARY_DIR}/sundials_private.o)
 add_custom_command(

@@ -1,6 +1,5 @@
 // SUNDIALS CVODE behind Integrator (integrators/sundials_integrators.h).
 #include <cvode/cvode.h>
-#include <sunmatrix/sunmatrix_dense.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include <cmath>
@@ -15,21 +14,6 @@ namespace {
 // Per call of CVode (that is, per advance, or per stretch between two located roots). The
 // closed loop advances by a millisecond; this is generous and still ends a runaway.
 constexpr long kMaxStepsPerAdvance = 100000;
-
-// The system's own (approximate) Jacobian, through the callbacks' guard.
-int jacobianCallback(double t, N_Vector y, N_Vector, SUNMatrix jacobian, void* user_data, N_Vector,
-                     N_Vector, N_Vector) {
-  auto* state = static_cast<detail::CallbackState*>(user_data);
-  if (state->pending) return -1;
-  try {
-    SUNMatZero(jacobian);
-    state->system->jacobian(t, N_VGetArrayPointer(y), SM_DATA_D(jacobian));
-    return 0;
-  } catch (...) {
-    state->pending = std::current_exception();
-    return -1;
-  }
-}
 
 class CvodeIntegrator final : public detail::SundialsIntegrator {
  public:
@@ -49,16 +33,14 @@ class CvodeIntegrator final : public detail::SundialsIntegrator {
     setUp("CVode", CVodeSetUserData, CVodeSStolerances, CVodeSetMaxNumSteps, tol,
           kMaxStepsPerAdvance);
     if (bdf_) {
-      // CVodeInit already attached a Newton solver; it needs a linear solver on the dense
-      // matrix, and the system's Jacobian where it has one (else CVODE's difference-quotient
-      // approximation, and the dense LU): makeLinearSolver picks the LU for its structure.
-      matrix_ = SUNDenseMatrix(size(), size(), context());
-      if (!matrix_) throw IntegrationFailure(name() + ": SUNDenseMatrix failed");
-      linear_solver_ = detail::makeLinearSolver(y(), matrix_, callbacks(), name());
-      detail::check(CVodeSetLinearSolver(mem, linear_solver_, matrix_), "CVodeSetLinearSolver",
-                    name());
-      if (system.hasJacobian())
-        detail::check(CVodeSetJacFn(mem, jacobianCallback), "CVodeSetJacFn", name());
+      // CVodeInit already attached a Newton solver; it needs a matrix and a linear solver, and
+      // the system's Jacobian where it has one (else CVODE's difference-quotient
+      // approximation): NewtonLinearAlgebra picks them for the Jacobian's structure.
+      newton_ = std::make_unique<detail::NewtonLinearAlgebra>(y(), callbacks(), name());
+      detail::check(CVodeSetLinearSolver(mem, newton_->solver, newton_->matrix),
+                    "CVodeSetLinearSolver", name());
+      if (newton_->jacobian)
+        detail::check(CVodeSetJacFn(mem, newton_->jacobian), "CVodeSetJacFn", name());
     } else {
       // Adams for non-stiff systems: functional iteration, no Jacobian (m = 0: no Anderson
       // acceleration).
@@ -73,8 +55,7 @@ class CvodeIntegrator final : public detail::SundialsIntegrator {
   ~CvodeIntegrator() override {
     void* mem = this->mem();
     CVodeFree(&mem);
-    if (linear_solver_) SUNLinSolFree(linear_solver_);
-    if (matrix_) SUNMatDestroy(matrix_);
+    newton_.reset();
     if (nonlinear_solver_) SUNNonlinSolFree(nonlinear_solver_);
   }
 
@@ -103,8 +84,7 @@ class CvodeIntegrator final : public detail::SundialsIntegrator {
   }
 
   bool bdf_;
-  SUNMatrix matrix_ = nullptr;
-  SUNLinearSolver linear_solver_ = nullptr;
+  std::unique_ptr<detail::NewtonLinearAlgebra> newton_;
   SUNNonlinearSolver nonlinear_solver_ = nullptr;
 };
 

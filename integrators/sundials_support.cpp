@@ -75,21 +75,126 @@ void check(int flag, const char* call, const std::string& method_name) {
 }
 
 namespace {
-struct SecondOrderContent {
-  SecondOrderContent(int size, int n, CallbackState* state) : solver(size, n), callbacks(state) {}
+// The SUNMatrix around a SecondOrderMatrix. The SUNDIALS operations CVODE's and ARKStep's
+// matrix-based linear solver interfaces call on it: clone (their saved Jacobian), destroy,
+// zero, copy, and scale-add-identity (A = I − γJ); the Jacobian callback fills it.
+struct SecondOrderMatrixContent {
+  SecondOrderMatrixContent(int size, int n) : matrix(size, n) {}
+  SecondOrderMatrix matrix;
+  std::vector<double> dense_jacobian;  // the system's dense J, before it is taken apart
+};
+
+SecondOrderMatrixContent* matrixContent(SUNMatrix A) {
+  return static_cast<SecondOrderMatrixContent*>(A->content);
+}
+
+SUNMatrix makeSecondOrderMatrix(int size, int n, SUNContext ctx);
+
+int secondOrderMatrixZero(SUNMatrix A) {
+  matrixContent(A)->matrix.setZero();
+  return 0;
+}
+
+bool isSecondOrderMatrix(SUNMatrix A) {
+  return A && A->ops && A->ops->zero == secondOrderMatrixZero;
+}
+
+SUNMatrix secondOrderMatrixClone(SUNMatrix A) {
+  const SecondOrderMatrix& m = matrixContent(A)->matrix;
+  try {
+    return makeSecondOrderMatrix(m.size(), m.positions(), A->sunctx);
+  } catch (...) {
+    return nullptr;  // SUNDIALS reports a failed clone as a memory failure
+  }
+}
+
+void secondOrderMatrixDestroy(SUNMatrix A) {
+  if (!A) return;
+  delete matrixContent(A);
+  A->content = nullptr;
+  SUNMatFreeEmpty(A);
+}
+
+int secondOrderMatrixCopy(SUNMatrix from, SUNMatrix to) {
+  if (!isSecondOrderMatrix(to)) return SUNMAT_ILL_INPUT;
+  matrixContent(to)->matrix = matrixContent(from)->matrix;
+  return 0;
+}
+
+int secondOrderMatrixScaleAddI(sunrealtype c, SUNMatrix A) {
+  matrixContent(A)->matrix.scaleAddIdentity(c);
+  return 0;
+}
+
+SUNMatrix makeSecondOrderMatrix(int size, int n, SUNContext ctx) {
+  SUNMatrix A = SUNMatNewEmpty(ctx);
+  if (!A) return nullptr;
+  try {
+    A->content = new SecondOrderMatrixContent(size, n);
+  } catch (...) {
+    SUNMatFreeEmpty(A);
+    throw;
+  }
+  A->ops->getid = [](SUNMatrix) { return SUNMATRIX_CUSTOM; };
+  A->ops->clone = secondOrderMatrixClone;
+  A->ops->destroy = secondOrderMatrixDestroy;
+  A->ops->zero = secondOrderMatrixZero;
+  A->ops->copy = secondOrderMatrixCopy;
+  A->ops->scaleaddi = secondOrderMatrixScaleAddI;
+  return A;
+}
+
+// The system's Jacobian, dense, into the matrix's blocks (assignJacobian refuses one outside
+// the structure: a std::logic_error, kept for the wrapper to rethrow).
+int secondOrderJacobianCallback(double t, N_Vector y, N_Vector, SUNMatrix jacobian, void* user_data,
+                                N_Vector, N_Vector, N_Vector) {
+  auto* state = static_cast<CallbackState*>(user_data);
+  if (state->pending) return -1;
+  try {
+    SecondOrderMatrixContent& c = *matrixContent(jacobian);
+    const auto n = static_cast<std::size_t>(c.matrix.size());
+    c.dense_jacobian.assign(n * n, 0.0);
+    state->system->jacobian(t, N_VGetArrayPointer(y), c.dense_jacobian.data());
+    c.matrix.assignJacobian(c.dense_jacobian.data());
+    return 0;
+  } catch (...) {
+    state->pending = std::current_exception();
+    return -1;
+  }
+}
+
+int denseJacobianCallback(double t, N_Vector y, N_Vector, SUNMatrix jacobian, void* user_data,
+                          N_Vector, N_Vector, N_Vector) {
+  auto* state = static_cast<CallbackState*>(user_data);
+  if (state->pending) return -1;
+  try {
+    SUNMatZero(jacobian);
+    state->system->jacobian(t, N_VGetArrayPointer(y), SM_DATA_D(jacobian));
+    return 0;
+  } catch (...) {
+    state->pending = std::current_exception();
+    return -1;
+  }
+}
+
+struct SecondOrderSolverContent {
+  SecondOrderSolverContent(int n, CallbackState* state) : solver(n), callbacks(state) {}
   SecondOrderNewtonSolver solver;
   CallbackState* callbacks;
   sunindextype last_flag = 0;
 };
 
-SecondOrderContent& content(SUNLinearSolver ls) {
-  return *static_cast<SecondOrderContent*>(ls->content);
+SecondOrderSolverContent& solverContent(SUNLinearSolver ls) {
+  return *static_cast<SecondOrderSolverContent*>(ls->content);
 }
 
 int secondOrderSetup(SUNLinearSolver ls, SUNMatrix A) {
-  SecondOrderContent& c = content(ls);
+  SecondOrderSolverContent& c = solverContent(ls);
   try {
-    c.last_flag = c.solver.factor(SM_DATA_D(A)) ? SUNLS_SUCCESS : SUNLS_LUFACT_FAIL;
+    if (!isSecondOrderMatrix(A))
+      throw std::logic_error(
+          "SecondOrderNewtonSolver: given a matrix that is not a SecondOrderMatrix");
+    c.last_flag = c.solver.factor(matrixContent(A)->matrix) ? SUNLS_SUCCESS : SUNLS_LUFACT_FAIL;
   } catch (...) {
     c.callbacks->pending = std::current_exception();
     c.last_flag = SUNLS_PACKAGE_FAIL_UNREC;
@@ -99,24 +204,23 @@ int secondOrderSetup(SUNLinearSolver ls, SUNMatrix A) {
 
 int secondOrderSolve(SUNLinearSolver ls, SUNMatrix, N_Vector x, N_Vector b, sunrealtype) {
   N_VScale(1.0, b, x);
-  content(ls).solver.solve(N_VGetArrayPointer(x));
+  solverContent(ls).solver.solve(N_VGetArrayPointer(x));
   return SUNLS_SUCCESS;
 }
 
 int secondOrderFree(SUNLinearSolver ls) {
   if (!ls) return SUNLS_SUCCESS;
-  delete static_cast<SecondOrderContent*>(ls->content);
+  delete static_cast<SecondOrderSolverContent*>(ls->content);
   ls->content = nullptr;
   SUNLinSolFreeEmpty(ls);
   return SUNLS_SUCCESS;
 }
 
-SUNLinearSolver makeSecondOrderSolver(int size, int n, SUNContext ctx, CallbackState* callbacks,
-                                      const std::string& method_name) {
+SUNLinearSolver makeSecondOrderSolver(int n, SUNContext ctx, CallbackState* callbacks) {
   SUNLinearSolver ls = SUNLinSolNewEmpty(ctx);
-  if (!ls) throw IntegrationFailure(method_name + ": SUNLinSolNewEmpty failed");
+  if (!ls) return nullptr;
   try {
-    ls->content = new SecondOrderContent(size, n, callbacks);
+    ls->content = new SecondOrderSolverContent(n, callbacks);
   } catch (...) {
     SUNLinSolFreeEmpty(ls);
     throw;
@@ -126,7 +230,7 @@ SUNLinearSolver makeSecondOrderSolver(int size, int n, SUNContext ctx, CallbackS
   ls->ops->initialize = [](SUNLinearSolver) { return SUNLS_SUCCESS; };
   ls->ops->setup = secondOrderSetup;
   ls->ops->solve = secondOrderSolve;
-  ls->ops->lastflag = [](SUNLinearSolver s) { return content(s).last_flag; };
+  ls->ops->lastflag = [](SUNLinearSolver s) { return solverContent(s).last_flag; };
   ls->ops->free = secondOrderFree;
   return ls;
 }
@@ -146,15 +250,29 @@ std::vector<double> copyOut(N_Vector v) {
 }
 }  // namespace
 
-SUNLinearSolver makeLinearSolver(N_Vector y, SUNMatrix A, CallbackState* callbacks,
-                                 const std::string& method_name) {
+NewtonLinearAlgebra::NewtonLinearAlgebra(N_Vector y, CallbackState* callbacks,
+                                         const std::string& method_name) {
   const OdeSystem& system = *callbacks->system;
+  const int size = static_cast<int>(N_VGetLength(y));
   const int n = system.hasJacobian() ? system.secondOrderJacobian() : 0;
-  SUNLinearSolver ls = n > 0 ? makeSecondOrderSolver(static_cast<int>(N_VGetLength(y)), n,
-                                                     y->sunctx, callbacks, method_name)
-                             : SUNLinSol_Dense(y, A, y->sunctx);
-  if (!ls) throw IntegrationFailure(method_name + ": SUNLinSol_Dense failed");
-  return ls;
+  if (n > 0) {
+    matrix = makeSecondOrderMatrix(size, n, y->sunctx);
+    if (matrix) solver = makeSecondOrderSolver(n, y->sunctx, callbacks);
+    jacobian = secondOrderJacobianCallback;
+  } else {
+    matrix = SUNDenseMatrix(size, size, y->sunctx);
+    if (matrix) solver = SUNLinSol_Dense(y, matrix, y->sunctx);
+    if (system.hasJacobian()) jacobian = denseJacobianCallback;
+  }
+  if (!matrix || !solver) {
+    if (matrix) SUNMatDestroy(matrix);
+    throw IntegrationFailure(method_name + ": the linear solver's set-up failed");
+  }
+}
+
+NewtonLinearAlgebra::~NewtonLinearAlgebra() {
+  SUNLinSolFree(solver);
+  SUNMatDestroy(matrix);
 }
 
 SundialsIntegrator::SundialsIntegrator(Method method, OdeSystem& system, const SolverCalls& calls)

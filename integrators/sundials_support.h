@@ -4,6 +4,7 @@
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 #include <sundials/sundials_linearsolver.h>
+#include <sundials/sundials_matrix.h>
 
 #include <exception>
 #include <memory>
@@ -53,14 +54,25 @@ void errorHandler(int error_code, const char* module, const char* function, char
 // For set-up calls whose failure is a bug or an allocation failure, not the system's.
 void check(int flag, const char* call, const std::string& method_name);
 
-// The linear solver of the Newton iteration on the dense matrix A: SUNDIALS's dense LU, or,
-// where the system has a Jacobian and declares the second-order structure (OdeSystem::secondOrderJacobian),
-// SecondOrderNewtonSolver on the dense matrix the method forms (a SUNLINEARSOLVER_DIRECT
-// solver, so CVODE and ARKStep form, keep and rescale the matrix as for the dense one). A
-// matrix without that structure fails the setup unrecoverably and the solver's std::logic_error
-// is rethrown (CallbackState::pending). The caller frees it (SUNLinSolFree).
-SUNLinearSolver makeLinearSolver(N_Vector y, SUNMatrix A, CallbackState* callbacks,
-                                 const std::string& method_name);
+// The matrix, linear solver and Jacobian callback of an implicit method's Newton iteration
+// (CVODE's BDF, ARKStep): SUNDIALS's dense matrix and LU with the system's dense Jacobian (or
+// none: difference quotients); or, where the system has a Jacobian and declares the
+// second-order structure (OdeSystem::secondOrderJacobian), a SUNMatrix holding a
+// SecondOrderMatrix and a SUNLINEARSOLVER_DIRECT solver on it (SecondOrderNewtonSolver), so
+// the method forms, keeps and rescales its matrices by their blocks. A Jacobian outside the
+// structure, or another matrix given to that solver, fails unrecoverably with a
+// std::logic_error that the wrapper rethrows (CallbackState::pending).
+using JacobianFn = int (*)(sunrealtype, N_Vector, N_Vector, SUNMatrix, void*, N_Vector, N_Vector,
+                           N_Vector);
+struct NewtonLinearAlgebra {
+  NewtonLinearAlgebra(N_Vector y, CallbackState* callbacks, const std::string& method_name);
+  ~NewtonLinearAlgebra();
+  NewtonLinearAlgebra(const NewtonLinearAlgebra&) = delete;
+  NewtonLinearAlgebra& operator=(const NewtonLinearAlgebra&) = delete;
+  SUNMatrix matrix = nullptr;
+  SUNLinearSolver solver = nullptr;
+  JacobianFn jacobian = nullptr;  // null: the method's difference quotients
+};
 
 // What the CVODE and ARKODE wrappers have in common: the solver memory's context, state vector
 // and callbacks, the restart, the advance loop with its root reports and failures, and the

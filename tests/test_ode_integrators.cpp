@@ -618,10 +618,10 @@ TEST(BdfJacobian, AJacobianMissingTheStiffTermCostsManyMoreSteps) {
 // ---------------------------------------------------------------------------------------
 // 6c. The second-order Newton solver (integrators/second_order_newton.h)
 
-// A = I − γJ formed as CVODE and ARKStep form it (SUNMatScaleAddI: −γ·J + I), size×size
-// column-major, from J = [[0, I, 0], [W Dq, W Dqd, 0], [0, 0, 0]] with n positions, W symmetric
-// positive definite (an inverse mass matrix), Dq and Dqd diagonal (passive-torque slopes).
-Eigen::MatrixXd newtonMatrix(int size, int n, double gamma, unsigned seed) {
+// J = [[0, I, 0], [W Dq, W Dqd, 0], [0, 0, 0]], size×size column-major, with n positions, W
+// symmetric positive definite (an inverse mass matrix), Dq and Dqd diagonal (passive-torque
+// slopes): the closed loop's friction Jacobian.
+Eigen::MatrixXd secondOrderJacobian(int size, int n, unsigned seed) {
   std::srand(seed);
   const Eigen::MatrixXd R = Eigen::MatrixXd::Random(n, n);
   const Eigen::MatrixXd W = (R * R.transpose() + 0.1 * Eigen::MatrixXd::Identity(n, n)).inverse();
@@ -631,7 +631,16 @@ Eigen::MatrixXd newtonMatrix(int size, int n, double gamma, unsigned seed) {
   J.block(0, n, n, n).setIdentity();
   J.block(n, 0, n, n) = W * dq.asDiagonal();
   J.block(n, n, n, n) = W * dqd.asDiagonal();
-  return -gamma * J + Eigen::MatrixXd::Identity(size, size);
+  return J;
+}
+
+// The Newton matrix A = I − γJ as CVODE and ARKStep form it: the Jacobian, then A ← −γA + I.
+SecondOrderMatrix newtonMatrix(const Eigen::MatrixXd& J, int n, double gamma) {
+  SecondOrderMatrix A(static_cast<int>(J.rows()), n);
+  A.setZero();
+  A.assignJacobian(J.data());
+  A.scaleAddIdentity(-gamma);
+  return A;
 }
 
 double relativeError(const Eigen::VectorXd& x, const Eigen::VectorXd& reference) {
@@ -639,52 +648,65 @@ double relativeError(const Eigen::VectorXd& x, const Eigen::VectorXd& reference)
 }
 
 // x from the structured solver for A x = b.
-Eigen::VectorXd structuredSolve(const Eigen::MatrixXd& A, int n, const Eigen::VectorXd& b) {
-  SecondOrderNewtonSolver solver(static_cast<int>(A.rows()), n);
-  EXPECT_TRUE(solver.factor(A.data()));
+Eigen::VectorXd structuredSolve(const SecondOrderMatrix& A, const Eigen::VectorXd& b) {
+  SecondOrderNewtonSolver solver(A.positions());
+  EXPECT_TRUE(solver.factor(A));
   Eigen::VectorXd x = b;
   solver.solve(x.data());
   return x;
 }
 
 // The closed loop's shape (7 joints, 8 budget quadratures) at γ from a small step to a large
-// one: the same solution as a dense LU of the whole matrix, to rounding.
+// one: the blocks form I − γJ, and the solution is a dense LU's of I − γJ, to rounding.
 TEST(SecondOrderNewton, SolvesAsTheDenseLuOnAMatrixOfThatStructure) {
   const int n = 7, size = 22;
+  const Eigen::MatrixXd J = secondOrderJacobian(size, n, 11);
   for (const double gamma : {1e-6, 1e-4, 1e-2, 1.0}) {
-    const Eigen::MatrixXd A = newtonMatrix(size, n, gamma, 11);
+    const Eigen::MatrixXd dense = Eigen::MatrixXd::Identity(size, size) - gamma * J;
+    const SecondOrderMatrix A = newtonMatrix(J, n, gamma);
+    EXPECT_LT((A.dense() - dense).cwiseAbs().maxCoeff(), 1e-15 * (1.0 + gamma * 1e4));
     const Eigen::VectorXd b = Eigen::VectorXd::Random(size);
-    const Eigen::VectorXd dense = A.fullPivLu().solve(b);
-    EXPECT_LT(relativeError(structuredSolve(A, n, b), dense), 1e-12) << "gamma " << gamma;
-    EXPECT_LT((A * structuredSolve(A, n, b) - b).norm() / b.norm(), 1e-12) << "gamma " << gamma;
+    const Eigen::VectorXd x = structuredSolve(A, b);
+    EXPECT_LT(relativeError(x, dense.fullPivLu().solve(b)), 1e-12) << "gamma " << gamma;
+    EXPECT_LT((dense * x - b).norm() / b.norm(), 1e-12) << "gamma " << gamma;
   }
-}
-
-// The twin: the comparison sees a matrix that differs from the one solved by one velocity-row
-// entry (relative 1e-6), so agreement above is not automatic.
-TEST(SecondOrderNewton, TheDenseComparisonDetectsOneEntryChanged) {
-  const int n = 7, size = 22;
-  const Eigen::MatrixXd A = newtonMatrix(size, n, 1e-2, 11);
-  Eigen::MatrixXd changed = A;
-  changed(n + 2, 3) *= 1.0 + 1e-6;
+  // A copy rescaled again (CVODE's saved Jacobian at a new γ) is the matrix of the new γ.
+  SecondOrderMatrix A(size, n);
+  A.setZero();
+  A.assignJacobian(J.data());
+  SecondOrderMatrix saved = A;
+  saved.scaleAddIdentity(-0.3);
   const Eigen::VectorXd b = Eigen::VectorXd::Random(size);
-  EXPECT_GT(relativeError(structuredSolve(changed, n, b), A.fullPivLu().solve(b)), 1e-10);
+  EXPECT_LT(relativeError(structuredSolve(saved, b),
+                          (Eigen::MatrixXd::Identity(size, size) - 0.3 * J).fullPivLu().solve(b)),
+            1e-12);
 }
 
-// A matrix without the structure is refused, naming the entry; the structured one is not.
-TEST(SecondOrderNewton, RefusesAMatrixWithoutTheStructure) {
+// The twin: a solution for another γ (the matrix a step later) is far from the dense LU's, so
+// agreement above is not automatic.
+TEST(SecondOrderNewton, TheDenseComparisonDetectsAnotherGamma) {
   const int n = 7, size = 22;
-  const Eigen::MatrixXd A = newtonMatrix(size, n, 1e-3, 5);
-  SecondOrderNewtonSolver solver(size, n);
-  EXPECT_NO_THROW(solver.factor(A.data()));
-  EXPECT_DOUBLE_EQ(solver.gamma(), 1e-3);
+  const Eigen::MatrixXd J = secondOrderJacobian(size, n, 11);
+  const Eigen::MatrixXd dense = Eigen::MatrixXd::Identity(size, size) - 1e-2 * J;
+  const Eigen::VectorXd b = Eigen::VectorXd::Random(size);
+  EXPECT_GT(
+      relativeError(structuredSolve(newtonMatrix(J, n, 1.0001e-2), b), dense.fullPivLu().solve(b)),
+      1e-8);
+}
+
+// A Jacobian without the structure is refused, naming the entry; the structured one is not.
+TEST(SecondOrderNewton, RefusesAJacobianWithoutTheStructure) {
+  const int n = 7, size = 22;
+  const Eigen::MatrixXd J = secondOrderJacobian(size, n, 5);
+  SecondOrderMatrix A(size, n);
+  EXPECT_NO_THROW(A.assignJacobian(J.data()));
   const auto refused = [&](int row, int col, double value) {
-    Eigen::MatrixXd broken = A;
+    Eigen::MatrixXd broken = J;
     broken(row, col) = value;
     try {
-      solver.factor(broken.data());
+      A.assignJacobian(broken.data());
     } catch (const std::logic_error& e) {
-      return std::string(e.what()).find("A(" + std::to_string(row) + ", " + std::to_string(col) +
+      return std::string(e.what()).find("J(" + std::to_string(row) + ", " + std::to_string(col) +
                                         ")") != std::string::npos;
     }
     return false;
@@ -692,9 +714,10 @@ TEST(SecondOrderNewton, RefusesAMatrixWithoutTheStructure) {
   EXPECT_TRUE(refused(n + 1, 2 * n + 3, 1e-9));  // a velocity depending on a quadrature
   EXPECT_TRUE(refused(2 * n + 3, n + 1, 1e-9));  // a quadrature depending on a velocity
   EXPECT_TRUE(refused(2, 4, 1e-9));              // a position's rate depending on a position
-  EXPECT_TRUE(refused(3, n + 3, -2e-3));         // two different γ on the position rows
-  EXPECT_TRUE(refused(2 * n, 2 * n, 0.5));       // a quadrature's diagonal not 1
-  EXPECT_THROW(SecondOrderNewtonSolver(size, 12), std::logic_error);  // 2n > size
+  EXPECT_TRUE(refused(3, n + 3, 0.5));           // dq/dt = v not the identity
+  EXPECT_TRUE(refused(3, n + 4, 1e-9));
+  EXPECT_THROW(SecondOrderMatrix(size, 12), std::logic_error);           // 2n > size
+  EXPECT_THROW(SecondOrderNewtonSolver(6).factor(A), std::logic_error);  // another n
 }
 
 // x'' = −ω² x − c x' (StiffDamper's) with a quadrature w' = x'²: the Jacobian
@@ -752,7 +775,9 @@ TEST(SecondOrderNewton, CvodeBdfRefusesAJacobianThatBreaksTheDeclaredStructure) 
     runDamperWithQuadrature(true, true, nullptr);
     ADD_FAILURE() << "no error";
   } catch (const std::logic_error& e) {
-    EXPECT_NE(std::string(e.what()).find("SecondOrderNewtonSolver"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("SecondOrderMatrix: the Jacobian is not"),
+              std::string::npos)
+        << e.what();
   }
 }
 
