@@ -7,8 +7,10 @@
 
 namespace ecpd::integrators {
 
-// CVODE: BDF with Newton iteration and a dense direct linear solver (the system's Jacobian
-// where it has one, OdeSystem::hasJacobian; else difference quotients), or
+// CVODE: BDF with Newton iteration and a direct linear solver (the system's Jacobian where it
+// has one, OdeSystem::hasJacobian; else difference quotients): dense LU, or the n×n block
+// solve where the system declares a second-order Jacobian (OdeSystem::secondOrderJacobian,
+// integrators/second_order_newton.h), or
 // Adams–Moulton with fixed-point iteration (no matrix). Both multistep: every restart, after a
 // jump included, is a CVodeReInit (history and step size discarded).
 // method: CvodeBdf or CvodeAdams. Keeps a reference to `system`, which must outlive it.

@@ -26,4 +26,4 @@ disturbances:
      magnitude: -30, start: 2.8, end: 3.2, profile: step, rise: 0.05}
 duration: 12.0
 settle: {joint: arm_right_1_joint, band: 0.05, relative_to: reference}
-integrator: {method: arkode-erk, rtol: 1.0e-8, atol: 1.0e-10}
+integrator: {method: cvode-bdf, rtol: 1.0e-8, atol: 1.0e-10}
