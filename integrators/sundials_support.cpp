@@ -116,7 +116,7 @@ void secondOrderMatrixDestroy(SUNMatrix A) {
 }
 
 int secondOrderMatrixCopy(SUNMatrix from, SUNMatrix to) {
-  if (!isSecondOrderMatrix(to)) return SUNMAT_ILL_INPUT;
+  if (!isSecondOrderMatrix(from) || !isSecondOrderMatrix(to)) return SUNMAT_ILL_INPUT;
   matrixContent(to)->matrix = matrixContent(from)->matrix;
   return 0;
 }
