@@ -8,8 +8,10 @@
 
 #include <dlfcn.h>
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <functional>
 #include <limits>
 #include <stdexcept>
@@ -18,6 +20,7 @@
 
 #include "common/errors.h"
 #include "integrators/integrator.h"
+#include "integrators/second_order_newton.h"
 #include "integrators/simbody_integrator.h"
 #include "model/simbody_guard.h"
 #include "model/urdf_chain.h"
@@ -655,6 +658,172 @@ TEST(BdfJacobian, AJacobianMissingTheStiffTermCostsManyMoreSteps) {
   const StiffRun missing = runStiffBdf(StiffDamper::Jacobian::MissingDamping);
   EXPECT_GT(missing.stats.steps, 5 * exact.stats.steps)
       << missing.stats.steps << " against " << exact.stats.steps;
+}
+
+// ---------------------------------------------------------------------------------------
+// 6c. The second-order Newton solver (integrators/second_order_newton.h)
+
+// J = [[0, I, 0], [W Dq, W Dqd, 0], [0, 0, 0]], size×size column-major, with n positions, W
+// symmetric positive definite (an inverse mass matrix), Dq and Dqd diagonal (passive-torque
+// slopes): the closed loop's friction Jacobian.
+Eigen::MatrixXd secondOrderJacobian(int size, int n, unsigned seed) {
+  std::srand(seed);
+  const Eigen::MatrixXd R = Eigen::MatrixXd::Random(n, n);
+  const Eigen::MatrixXd W = (R * R.transpose() + 0.1 * Eigen::MatrixXd::Identity(n, n)).inverse();
+  const Eigen::VectorXd dq = -50.0 * Eigen::VectorXd::Random(n).cwiseAbs();
+  const Eigen::VectorXd dqd = -100.0 * Eigen::VectorXd::Random(n).cwiseAbs();
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(size, size);
+  J.block(0, n, n, n).setIdentity();
+  J.block(n, 0, n, n) = W * dq.asDiagonal();
+  J.block(n, n, n, n) = W * dqd.asDiagonal();
+  return J;
+}
+
+// The Newton matrix A = I − γJ as CVODE and ARKStep form it: the Jacobian, then A ← −γA + I.
+SecondOrderMatrix newtonMatrix(const Eigen::MatrixXd& J, int n, double gamma) {
+  SecondOrderMatrix A(static_cast<int>(J.rows()), n);
+  A.setZero();
+  A.assignJacobian(J.data());
+  A.scaleAddIdentity(-gamma);
+  return A;
+}
+
+double relativeError(const Eigen::VectorXd& x, const Eigen::VectorXd& reference) {
+  return (x - reference).norm() / reference.norm();
+}
+
+// x from the structured solver for A x = b.
+Eigen::VectorXd structuredSolve(const SecondOrderMatrix& A, const Eigen::VectorXd& b) {
+  SecondOrderNewtonSolver solver(A.positions());
+  EXPECT_TRUE(solver.factor(A));
+  Eigen::VectorXd x = b;
+  solver.solve(x.data());
+  return x;
+}
+
+// The closed loop's shape (7 joints, 8 budget quadratures) at γ from a small step to a large
+// one: the blocks form I − γJ, and the solution is a dense LU's of I − γJ, to rounding.
+TEST(SecondOrderNewton, SolvesAsTheDenseLuOnAMatrixOfThatStructure) {
+  const int n = 7, size = 22;
+  const Eigen::MatrixXd J = secondOrderJacobian(size, n, 11);
+  for (const double gamma : {1e-6, 1e-4, 1e-2, 1.0}) {
+    const Eigen::MatrixXd dense = Eigen::MatrixXd::Identity(size, size) - gamma * J;
+    const SecondOrderMatrix A = newtonMatrix(J, n, gamma);
+    EXPECT_LT((A.dense() - dense).cwiseAbs().maxCoeff(), 1e-15 * (1.0 + gamma * 1e4));
+    const Eigen::VectorXd b = Eigen::VectorXd::Random(size);
+    const Eigen::VectorXd x = structuredSolve(A, b);
+    EXPECT_LT(relativeError(x, dense.fullPivLu().solve(b)), 1e-12) << "gamma " << gamma;
+    EXPECT_LT((dense * x - b).norm() / b.norm(), 1e-12) << "gamma " << gamma;
+  }
+  // A copy rescaled again (CVODE's saved Jacobian at a new γ) is the matrix of the new γ.
+  SecondOrderMatrix A(size, n);
+  A.setZero();
+  A.assignJacobian(J.data());
+  SecondOrderMatrix saved = A;
+  saved.scaleAddIdentity(-0.3);
+  const Eigen::VectorXd b = Eigen::VectorXd::Random(size);
+  EXPECT_LT(relativeError(structuredSolve(saved, b),
+                          (Eigen::MatrixXd::Identity(size, size) - 0.3 * J).fullPivLu().solve(b)),
+            1e-12);
+}
+
+// The twin: a solution for another γ (the matrix a step later) is far from the dense LU's, so
+// agreement above is not automatic.
+TEST(SecondOrderNewton, TheDenseComparisonDetectsAnotherGamma) {
+  const int n = 7, size = 22;
+  const Eigen::MatrixXd J = secondOrderJacobian(size, n, 11);
+  const Eigen::MatrixXd dense = Eigen::MatrixXd::Identity(size, size) - 1e-2 * J;
+  const Eigen::VectorXd b = Eigen::VectorXd::Random(size);
+  EXPECT_GT(
+      relativeError(structuredSolve(newtonMatrix(J, n, 1.0001e-2), b), dense.fullPivLu().solve(b)),
+      1e-8);
+}
+
+// A Jacobian without the structure is refused, naming the entry; the structured one is not.
+TEST(SecondOrderNewton, RefusesAJacobianWithoutTheStructure) {
+  const int n = 7, size = 22;
+  const Eigen::MatrixXd J = secondOrderJacobian(size, n, 5);
+  SecondOrderMatrix A(size, n);
+  EXPECT_NO_THROW(A.assignJacobian(J.data()));
+  const auto refused = [&](int row, int col, double value) {
+    Eigen::MatrixXd broken = J;
+    broken(row, col) = value;
+    try {
+      A.assignJacobian(broken.data());
+    } catch (const std::logic_error& e) {
+      return std::string(e.what()).find("J(" + std::to_string(row) + ", " + std::to_string(col) +
+                                        ")") != std::string::npos;
+    }
+    return false;
+  };
+  EXPECT_TRUE(refused(n + 1, 2 * n + 3, 1e-9));  // a velocity depending on a quadrature
+  EXPECT_TRUE(refused(2 * n + 3, n + 1, 1e-9));  // a quadrature depending on a velocity
+  EXPECT_TRUE(refused(2, 4, 1e-9));              // a position's rate depending on a position
+  EXPECT_TRUE(refused(3, n + 3, 0.5));           // dq/dt = v not the identity
+  EXPECT_TRUE(refused(3, n + 4, 1e-9));
+  EXPECT_THROW(SecondOrderMatrix(size, 12), std::logic_error);           // 2n > size
+  EXPECT_THROW(SecondOrderNewtonSolver(6).factor(A), std::logic_error);  // another n
+}
+
+// x'' = −ω² x − c x' (StiffDamper's) with a quadrature w' = x'²: the Jacobian
+// [[0, 1, 0], [−ω², −c, 0], [0, 0, 0]] declared second order (n = 1), or not (the dense LU).
+// `coupled` puts ∂w'/∂x' = 2x' in the Jacobian while still declaring the structure.
+class StiffDamperWithQuadrature : public OdeSystem {
+ public:
+  StiffDamperWithQuadrature(bool declared, bool coupled) : declared_(declared), coupled_(coupled) {}
+  int size() const override { return 3; }
+  void derivative(double, const double* y, double* ydot) override {
+    ydot[0] = y[1];
+    ydot[1] = -kW * kW * y[0] - kC * y[1];
+    ydot[2] = y[1] * y[1];
+  }
+  bool hasJacobian() const override { return true; }
+  int secondOrderJacobian() const override { return declared_ ? 1 : 0; }
+  void jacobian(double, const double* y, double* jac) override {  // column-major 3×3
+    jac[1] = -kW * kW;
+    jac[3] = 1.0;
+    jac[4] = -kC;
+    if (coupled_) jac[5] = 2.0 * y[1];
+  }
+  static constexpr double kW = StiffDamper::kW, kC = StiffDamper::kC;
+
+ private:
+  bool declared_, coupled_;
+};
+
+std::vector<double> runDamperWithQuadrature(bool declared, bool coupled, Statistics* stats) {
+  StiffDamperWithQuadrature system(declared, coupled);
+  auto integ = make(Method::CvodeBdf, system, 1e-8, 1e-10);
+  integ->reset(0.0, {1.0, 0.0, 0.0});
+  std::vector<double> y;
+  for (int k = 1; k <= 10; ++k) y = integ->advanceTo(0.1 * k, nullptr);
+  if (stats) *stats = integ->statistics();
+  return y;
+}
+
+// cvode-bdf with the structured solver takes the steps the dense LU takes, to rounding.
+TEST(SecondOrderNewton, CvodeBdfWithItAgreesWithTheDenseLu) {
+  Statistics structured, dense;
+  const std::vector<double> a = runDamperWithQuadrature(true, false, &structured);
+  const std::vector<double> b = runDamperWithQuadrature(false, false, &dense);
+  EXPECT_LT(maxAbsDiff(a, b), 1e-12);
+  EXPECT_NEAR(a[0], StiffDamper::exactX(1.0), 1e-6);
+  EXPECT_NEAR(static_cast<double>(structured.steps), static_cast<double>(dense.steps),
+              0.02 * dense.steps);
+}
+
+// The twin: a system that declares the structure with a Jacobian that breaks it is refused by
+// a logic error out of the integration, not solved wrongly.
+TEST(SecondOrderNewton, CvodeBdfRefusesAJacobianThatBreaksTheDeclaredStructure) {
+  EXPECT_NO_THROW(runDamperWithQuadrature(false, true, nullptr));  // dense: fine
+  try {
+    runDamperWithQuadrature(true, true, nullptr);
+    ADD_FAILURE() << "no error";
+  } catch (const std::logic_error& e) {
+    EXPECT_NE(std::string(e.what()).find("SecondOrderMatrix: the Jacobian is not"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 // ---------------------------------------------------------------------------------------
