@@ -325,6 +325,12 @@ void RobotWorkspace::gravityAndKineticEnergy(const Eigen::VectorXd& q, const Eig
   model_.tree().gravityAndKineticEnergy(q.data(), qd.data(), tree_ws_, G.data(), &T);
 }
 
+void RobotWorkspace::gravityInto(const Eigen::VectorXd& q, Eigen::VectorXd& G) {
+  model_.checkState(q, "q");
+  G.resize(dof());
+  model_.tree().gravityAndKineticEnergy(q.data(), nullptr, tree_ws_, G.data(), nullptr);
+}
+
 Eigen::VectorXd RobotWorkspace::coriolis(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
   model_.checkState(q, "q");
   model_.checkState(qd, "qd");

@@ -89,6 +89,9 @@ class RobotWorkspace : public Dynamics {
   // v_b = Σ_{k≤b} S_k q̇_k, and G by Newton–Euler at q̇ = 0.
   void gravityAndKineticEnergy(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                                Eigen::VectorXd& G, double& T) override;
+  // G alone into G, the same bits as gravityAndKineticEnergy's (the power budget at every
+  // right-hand side needs no T).
+  void gravityInto(const Eigen::VectorXd& q, Eigen::VectorXd& G);
 
   // --- the rest of the rigid-body dynamics ------------------------------------------------
   // c(q, q̇) = C(q, q̇) q̇: Coriolis and centrifugal torques, from Simbody's inverse dynamics.

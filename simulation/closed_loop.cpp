@@ -45,7 +45,7 @@ class ClosedLoopOde : public integrators::OdeSystem {
       a.direction = d.world_direction;
       applied_.push_back(a);
     }
-    q_ref_held_ = sc.q_ref;
+    holdReference(sc.q_ref);
     tau_held_ = Eigen::VectorXd::Zero(n_);
     kp_held_ = Eigen::VectorXd::Zero(n_);
     kd_held_ = Eigen::VectorXd::Zero(n_);
@@ -75,11 +75,10 @@ class ClosedLoopOde : public integrators::OdeSystem {
   void powers(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd,
               const std::vector<model::PointForce>& forces, const controller::ControlUpdate& law,
               double* P) {
-    double T = 0.0;
-    controller_model_.gravityAndKineticEnergy(q, qd, G_ctrl_, T);
+    controller_model_.gravityInto(q, G_ctrl_);
     const bool same_model = &plant_ == &controller_model_;
-    if (!same_model) plant_.gravityAndKineticEnergy(q, qd, G_plant_, T);
-    qe_ = controller_.positionError(q, q_ref_held_);
+    if (!same_model) plant_.gravityInto(q, G_plant_);
+    controller::wrappedError(q, q_ref_clamped_, controller_.config().wraps, qe_);  // positionError
     P[kGravity] = same_model ? 0.0 : qd.dot(G_ctrl_ - G_plant_);
     P[kExternal] = forces.empty() ? 0.0 : qd.dot(plant_.generalizedForce(q, forces));
     P[kFriction] = 0.0;
@@ -174,7 +173,10 @@ class ClosedLoopOde : public integrators::OdeSystem {
   // The reference over the segment about to be integrated: constant between switches, and
   // held up to the segment's end even when a step falls exactly there (that step belongs to
   // the next segment, as the next tick's gain change does).
-  void holdReference(const Eigen::VectorXd& q_ref) { q_ref_held_ = q_ref; }
+  void holdReference(const Eigen::VectorXd& q_ref) {
+    q_ref_held_ = q_ref;
+    q_ref_clamped_ = controller_.clampReference(q_ref);
+  }
   // L with the held gains against a given reference (a tick's end sees the reference it held).
   double energyAgainst(const Eigen::VectorXd& q_ref, const Eigen::VectorXd& q,
                        const Eigen::VectorXd& qd) {
@@ -299,6 +301,7 @@ class ClosedLoopOde : public integrators::OdeSystem {
   bool locate_crossings_;
   std::vector<Applied> applied_;
   Eigen::VectorXd tau_held_, tau_cmd_held_, kp_held_, kd_held_, q_ref_held_;
+  Eigen::VectorXd q_ref_clamped_;  // q_ref_held_ clamped to the joint limits, as the law does
   // Scratch of derivative() and powers() (sized once, reused).
   Eigen::VectorXd q_, qd_, tau_, qdd_, G_ctrl_, G_plant_, qe_;
   std::vector<model::PointForce> forces_;

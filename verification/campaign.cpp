@@ -26,8 +26,10 @@ namespace {
 constexpr const char* kAgreementId = "integrator_agreement";
 
 // The second, independent integration for integrator_agreement: rk4 at the control rate for
-// sampled control, cvode-adams for the continuous-time law, arkode-erk when the run itself is
-// rk4. It integrates the motion without the power budget: only q is compared, and the budget's
+// sampled control, arkode-erk for the continuous-time law (cvode-adams when the run itself is
+// arkode-erk: measured on sim-adaptive-30N's continuous-time law, closed_loop_bench
+// ContinuousLaw, arkode-erk takes 0.44× cvode-adams's CPU, whose fixed-point iteration the
+// wrist's stiff mode slows), arkode-erk when the run itself is rk4. It integrates the motion without the power budget: only q is compared, and the budget's
 // quadratures would only ride along (on the continuous-time law they cost two more evaluations
 // of the law per right-hand side).
 simulation::Scenario secondRunOf(const simulation::Scenario& sc) {
@@ -36,8 +38,10 @@ simulation::Scenario secondRunOf(const simulation::Scenario& sc) {
     second.method = integrators::Method::ArkodeErk;
   else if (sc.controller.rate_hz > 0.0)
     second.method = integrators::Method::Rk4;
-  else
+  else if (sc.method == integrators::Method::ArkodeErk)
     second.method = integrators::Method::CvodeAdams;
+  else
+    second.method = integrators::Method::ArkodeErk;
   return second;
 }
 constexpr bool kSecondRunBudget = false;
@@ -240,13 +244,19 @@ CampaignOutcome runCampaign(const Campaign& campaign, unsigned threads,
   std::vector<simulation::Scenario> seconds;
   for (const auto& sc : campaign.scenarios) seconds.push_back(secondRunOf(sc));
   std::vector<simulation::RunResult> second_runs(n);
-  std::vector<std::size_t> order(2 * n);  // job j < n: scenario j's primary; j ≥ n: its second
-  for (std::size_t j = 0; j < order.size(); ++j) order[j] = j;
-  const auto cost = [&](std::size_t j) {
-    return expectedCost(j < n ? campaign.scenarios[j] : seconds[j - n]);
+  // Job j < n: scenario j's primary; j ≥ n: its second run. The scenarios go in the order of
+  // their two runs' expected cost, the longest first, each scenario's two jobs one after the
+  // other: the threads end together, and each scenario is complete (and its folder written by
+  // `done`) soon after its own runs rather than all at the end behind the cheap second runs.
+  std::vector<std::size_t> by_cost(n);
+  for (std::size_t i = 0; i < n; ++i) by_cost[i] = i;
+  const auto cost = [&](std::size_t i) {
+    return expectedCost(campaign.scenarios[i]) + expectedCost(seconds[i]);
   };
-  std::stable_sort(order.begin(), order.end(),
+  std::stable_sort(by_cost.begin(), by_cost.end(),
                    [&](std::size_t a, std::size_t b) { return cost(a) > cost(b); });
+  std::vector<std::size_t> order;
+  for (std::size_t i : by_cost) order.insert(order.end(), {i, n + i});
   std::vector<std::atomic<int>> jobs_left(n);
   for (auto& left : jobs_left) left = 2;
   // errors[j]: job j's (j < 2n); errors[2n + i]: `done`'s for scenario i.
