@@ -414,7 +414,8 @@ TEST_F(Hardening, EveryMessageIsOneLine) {
 // --- The output set -------------------------------------------------------------------------
 
 TEST_F(Hardening, ASignalLeavesTheOldOutputWholeAndNoTemporaries) {
-  const std::string s = write("s.yaml", "name: s\ncontroller: {type: adaptive}\nduration: 8\n");
+  // Long enough (≈ 4 s of computing) that every signal below comes while it runs.
+  const std::string s = write("s.yaml", "name: s\ncontroller: {type: adaptive}\nduration: 60\n");
   const fs::path out = dir_ / "out";
   ASSERT_EQ(ecpd("simulate " + s + " --out " + out.string() + " --set duration=0.01").exit_code, 0);
   const std::string before = slurp(out / "trace.csv");
