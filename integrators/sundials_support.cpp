@@ -8,6 +8,7 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "integrators/second_order_newton.h"
 
@@ -126,15 +127,24 @@ int secondOrderMatrixScaleAddI(sunrealtype c, SUNMatrix A) {
   return 0;
 }
 
-SUNMatrix makeSecondOrderMatrix(int size, int n, SUNContext ctx) {
-  SUNMatrix A = SUNMatNewEmpty(ctx);
-  if (!A) return nullptr;
+// An empty SUNDIALS object (a SUNMatrix, a SUNLinearSolver) given its own content, or freed
+// with `free_empty` if the content cannot be made; null stays null.
+template <class Content, class Object, class... Args>
+Object withContent(Object empty, void (*free_empty)(Object), Args&&... args) {
+  if (!empty) return nullptr;
   try {
-    A->content = new SecondOrderMatrixContent(size, n);
+    empty->content = new Content(std::forward<Args>(args)...);
   } catch (...) {
-    SUNMatFreeEmpty(A);
+    free_empty(empty);
     throw;
   }
+  return empty;
+}
+
+SUNMatrix makeSecondOrderMatrix(int size, int n, SUNContext ctx) {
+  SUNMatrix A =
+      withContent<SecondOrderMatrixContent>(SUNMatNewEmpty(ctx), SUNMatFreeEmpty, size, n);
+  if (!A) return nullptr;
   A->ops->getid = [](SUNMatrix) { return SUNMATRIX_CUSTOM; };
   A->ops->clone = secondOrderMatrixClone;
   A->ops->destroy = secondOrderMatrixDestroy;
@@ -217,14 +227,9 @@ int secondOrderFree(SUNLinearSolver ls) {
 }
 
 SUNLinearSolver makeSecondOrderSolver(int n, SUNContext ctx, CallbackState* callbacks) {
-  SUNLinearSolver ls = SUNLinSolNewEmpty(ctx);
+  SUNLinearSolver ls = withContent<SecondOrderSolverContent>(SUNLinSolNewEmpty(ctx),
+                                                             SUNLinSolFreeEmpty, n, callbacks);
   if (!ls) return nullptr;
-  try {
-    ls->content = new SecondOrderSolverContent(n, callbacks);
-  } catch (...) {
-    SUNLinSolFreeEmpty(ls);
-    throw;
-  }
   ls->ops->gettype = [](SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; };
   ls->ops->getid = [](SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; };
   ls->ops->initialize = [](SUNLinearSolver) { return SUNLS_SUCCESS; };
