@@ -29,33 +29,36 @@ NVectorPtr makeSerialVector(int n, SUNContext ctx, const std::string& method_nam
   return v;
 }
 
-int rhsCallback(double t, N_Vector y, N_Vector ydot, void* user_data) {
-  auto* state = static_cast<CallbackState*>(user_data);
-  // Once the system has thrown, fail every call without calling it again. Needed: measured
-  // with SUNDIALS 6.4, CVODE's fixed-point (Adams) iteration treats a failing f as a
-  // convergence failure and retries with a smaller step, indefinitely if f fails only beyond
-  // some time (100000 tiny steps up to it, 83000 throws); failing every retry ends the step
-  // after the maximum number of convergence failures.
-  if (state->pending) return -1;
-  try {
-    state->system->derivative(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
-    return 0;
-  } catch (...) {
-    state->pending = std::current_exception();
-    return -1;  // negative: unrecoverable, the solver stops and returns
-  }
-}
-
-int rootCallback(double t, N_Vector y, double* g, void* user_data) {
+namespace {
+// What every C callback does around its call of the system: an exception is kept for the
+// wrapper to rethrow and reported as an unrecoverable failure (−1: the solver stops and
+// returns); once the system has thrown, every later call fails without calling it again.
+// Needed: measured with SUNDIALS 6.4, CVODE's fixed-point (Adams) iteration treats a failing f
+// as a convergence failure and retries with a smaller step, indefinitely if f fails only beyond
+// some time (100000 tiny steps up to it, 83000 throws); failing every retry ends the step after
+// the maximum number of convergence failures.
+template <class Call>
+int guarded(void* user_data, Call&& call) {
   auto* state = static_cast<CallbackState*>(user_data);
   if (state->pending) return -1;
   try {
-    state->system->events(t, N_VGetArrayPointer(y), g);
+    call(*state->system);
     return 0;
   } catch (...) {
     state->pending = std::current_exception();
     return -1;
   }
+}
+}  // namespace
+
+int rhsCallback(double t, N_Vector y, N_Vector ydot, void* user_data) {
+  return guarded(user_data, [&](OdeSystem& system) {
+    system.derivative(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+  });
+}
+
+int rootCallback(double t, N_Vector y, double* g, void* user_data) {
+  return guarded(user_data, [&](OdeSystem& system) { system.events(t, N_VGetArrayPointer(y), g); });
 }
 
 void errorHandler(int error_code, const char* module, const char* function, char* msg,
@@ -158,33 +161,21 @@ SUNMatrix makeSecondOrderMatrix(int size, int n, SUNContext ctx) {
 // the structure: a std::logic_error, kept for the wrapper to rethrow).
 int secondOrderJacobianCallback(double t, N_Vector y, N_Vector, SUNMatrix jacobian, void* user_data,
                                 N_Vector, N_Vector, N_Vector) {
-  auto* state = static_cast<CallbackState*>(user_data);
-  if (state->pending) return -1;
-  try {
+  return guarded(user_data, [&](OdeSystem& system) {
     SecondOrderMatrixContent& c = *matrixContent(jacobian);
     const auto n = static_cast<std::size_t>(c.matrix.size());
     c.dense_jacobian.assign(n * n, 0.0);
-    state->system->jacobian(t, N_VGetArrayPointer(y), c.dense_jacobian.data());
+    system.jacobian(t, N_VGetArrayPointer(y), c.dense_jacobian.data());
     c.matrix.assignJacobian(c.dense_jacobian.data());
-    return 0;
-  } catch (...) {
-    state->pending = std::current_exception();
-    return -1;
-  }
+  });
 }
 
 int denseJacobianCallback(double t, N_Vector y, N_Vector, SUNMatrix jacobian, void* user_data,
                           N_Vector, N_Vector, N_Vector) {
-  auto* state = static_cast<CallbackState*>(user_data);
-  if (state->pending) return -1;
-  try {
+  return guarded(user_data, [&](OdeSystem& system) {
     SUNMatZero(jacobian);
-    state->system->jacobian(t, N_VGetArrayPointer(y), SM_DATA_D(jacobian));
-    return 0;
-  } catch (...) {
-    state->pending = std::current_exception();
-    return -1;
-  }
+    system.jacobian(t, N_VGetArrayPointer(y), SM_DATA_D(jacobian));
+  });
 }
 
 struct SecondOrderSolverContent {

@@ -55,8 +55,8 @@ void errorHandler(int error_code, const char* module, const char* function, char
 void check(int flag, const char* call, const std::string& method_name);
 
 // The matrix, linear solver and Jacobian callback of an implicit method's Newton iteration
-// (CVODE's BDF, ARKStep): SUNDIALS's dense matrix and LU with the system's dense Jacobian (or
-// none: difference quotients); or, where the system has a Jacobian and declares the
+// (CVODE's BDF; ARKStep's implicit stages would take the same): SUNDIALS's dense matrix and LU
+// with the system's dense Jacobian (or none: difference quotients); or, where the system has a Jacobian and declares the
 // second-order structure (OdeSystem::secondOrderJacobian), a SUNMatrix holding a
 // SecondOrderMatrix and a SUNLINEARSOLVER_DIRECT solver on it (SecondOrderNewtonSolver), so
 // the method forms, keeps and rescales its matrices by their blocks. A Jacobian outside the
@@ -74,9 +74,6 @@ struct NewtonLinearAlgebra {
   JacobianFn jacobian = nullptr;  // null: the method's difference quotients
 };
 
-// What the CVODE and ARKODE wrappers have in common: the solver memory's context, state vector
-// and callbacks, the restart, the advance loop with its root reports and failures, and the
-// counters summed over re-initialisations. A wrapper supplies its solver's calls.
 // The solver's calls the advance loop makes: CVODE's and ERKStep's have the same signatures.
 struct SolverCalls {
   int (*set_stop_time)(void* mem, sunrealtype t_stop);
@@ -87,6 +84,9 @@ struct SolverCalls {
   int root_return;  // CV_ROOT_RETURN, ARK_ROOT_RETURN: evolve stopped at a root
 };
 
+// What the CVODE and ARKODE wrappers have in common: the solver memory's context, state vector
+// and callbacks, the restart, the advance loop with its root reports and failures, and the
+// counters summed over re-initialisations. A wrapper supplies its solver's calls.
 class SundialsIntegrator : public Integrator {
  protected:
   SundialsIntegrator(Method method, OdeSystem& system, const SolverCalls& calls);

@@ -175,7 +175,7 @@ class ClosedLoopOde : public integrators::OdeSystem {
   // the next segment, as the next tick's gain change does).
   void holdReference(const Eigen::VectorXd& q_ref) {
     q_ref_held_ = q_ref;
-    q_ref_clamped_ = controller_.clampReference(q_ref);
+    controller_.clampReference(q_ref, q_ref_clamped_);  // in place: at every tick
   }
   // L with the held gains against a given reference (a tick's end sees the reference it held).
   double energyAgainst(const Eigen::VectorXd& q_ref, const Eigen::VectorXd& q,
@@ -593,7 +593,6 @@ RunResult runScenario(const Scenario& sc, const StopModel& stops, bool power_bud
   run.trace.seal();
   summarize(sc, nominal.chain(), run, started_above);
   if (!locate_crossings) {  // the crossings at the ticks alone would give a wrong time over the limit
-    run.summary.crossings_located = false;
     run.summary.limit_crossings_s.clear();
     run.summary.time_over_limit_s = std::numeric_limits<double>::quiet_NaN();
     run.summary.first_limit_crossing_s.reset();

@@ -52,10 +52,11 @@ struct TraceRow {
 
 struct RunSummary {
   double peak_energy_J = 0, peak_kinetic_J = 0, peak_potential_J = 0;
-  double time_over_limit_s = 0;  // NaN when the crossings were not located
+  // NaN when the crossings were not located (runScenario's locate_crossings off); the two
+  // below are then empty.
+  double time_over_limit_s = 0;
   std::optional<double> first_limit_crossing_s;
   std::vector<double> limit_crossings_s;  // every crossing of L = L_lim, up or down
-  bool crossings_located = true;          // false: the three above are not known
   Eigen::VectorXd max_abs_error_rad, peak_torque_Nm;
   std::optional<double> settle_time_s;  // from the end of the last disturbance
   double peak_stop_energy_J = 0;
@@ -88,7 +89,7 @@ controller::ControllerConfig controllerConfig(const Scenario& sc, const model::C
 // the continuous-time law runs 1.7× faster (the tuner's simulations). `locate_crossings`: find
 // the instants where L crosses L_lim (an event function evaluated at every step, which costs a
 // law evaluation there); off, the summary's time over the limit is NaN and its crossings are
-// unknown (crossings_located false), and nothing else changes: the steps are the same.
+// left empty, and nothing else changes: the steps are the same.
 RunResult runScenario(const Scenario& scenario, const StopModel& stops = {},
                       bool power_budget = true, bool locate_crossings = true);
 

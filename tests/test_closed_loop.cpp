@@ -119,10 +119,9 @@ TEST(ClosedLoop, WithoutLocatedCrossingsTheRowsAreTheSameAndTheTimeOverTheLimitI
     ASSERT_EQ(located.trace[i].L, unlocated.trace[i].L) << "row " << i;
   }
   EXPECT_EQ(located.summary.integrator.steps, unlocated.summary.integrator.steps);
-  EXPECT_TRUE(located.summary.crossings_located);
+  EXPECT_FALSE(std::isnan(located.summary.time_over_limit_s));
   EXPECT_FALSE(located.summary.limit_crossings_s.empty());
   EXPECT_GT(located.summary.time_over_limit_s, 0.0);
-  EXPECT_FALSE(unlocated.summary.crossings_located);
   EXPECT_TRUE(unlocated.summary.limit_crossings_s.empty());
   EXPECT_TRUE(std::isnan(unlocated.summary.time_over_limit_s));
   EXPECT_FALSE(unlocated.summary.first_limit_crossing_s.has_value());

@@ -29,9 +29,10 @@ constexpr const char* kAgreementId = "integrator_agreement";
 // sampled control, arkode-erk for the continuous-time law (cvode-adams when the run itself is
 // arkode-erk: measured on sim-adaptive-30N's continuous-time law, closed_loop_bench
 // ContinuousLaw, arkode-erk takes 0.44× cvode-adams's CPU, whose fixed-point iteration the
-// wrist's stiff mode slows), arkode-erk when the run itself is rk4. It integrates the motion without the power budget: only q is compared, and the budget's
-// quadratures would only ride along (on the continuous-time law they cost two more evaluations
-// of the law per right-hand side).
+// wrist's stiff mode slows), arkode-erk when the run itself is rk4. It integrates the motion
+// without the power budget: only q is compared, and the budget's quadratures would only ride
+// along (on the continuous-time law they cost two more evaluations of the law per right-hand
+// side).
 simulation::Scenario secondRunOf(const simulation::Scenario& sc) {
   simulation::Scenario second = sc;
   if (sc.method == integrators::Method::Rk4)
@@ -67,8 +68,8 @@ PropertyResult integratorAgreement(const simulation::Scenario& sc, const simulat
   return p;
 }
 
-// A run's expected CPU cost, relative: the pool takes the longest jobs first so that its
-// threads end together (only the order of the jobs depends on it, never a result). Per
+// A run's expected CPU cost, relative: the pool takes the scenarios whose runs cost most first
+// so that its threads end together (only the order of the jobs depends on it, never a result). Per
 // simulated second, measured on the bundled campaign (thread CPU time, 2 cores): about 0.05 s
 // for an error-controlled method on the 1 kHz loop, 0.03 s on the continuous-time law, 0.02 s
 // for rk4 at the control rate, and 3–5 times more with the URDF's smoothed Coulomb friction,
@@ -91,9 +92,9 @@ namespace {
 std::map<std::string, std::map<std::string, double>> parseThresholds(const YAML::Node& t,
                                                                      const Reader& r) {
   static const std::map<std::string, std::set<std::string>> known{
-      {"integrator_agreement", {"tolerance_rad"}}};
+      {kAgreementId, {"tolerance_rad"}}};
   std::map<std::string, std::map<std::string, double>> out;
-  r.onlyKeys(t, "thresholds", {"integrator_agreement"});
+  r.onlyKeys(t, "thresholds", {kAgreementId});
   for (const auto& prop : t) {
     const std::string id = prop.first.Scalar();
     const std::string field = "thresholds." + id;
@@ -234,10 +235,10 @@ CampaignOutcome runCampaign(const Campaign& campaign, unsigned threads,
                             const std::function<void(const std::string&)>& finished,
                             const ScenarioDone& done) {
   double agreement = 1e-4;
-  if (auto it = campaign.thresholds.find("integrator_agreement"); it != campaign.thresholds.end())
+  if (auto it = campaign.thresholds.find(kAgreementId); it != campaign.thresholds.end())
     if (auto v = it->second.find("tolerance_rad"); v != it->second.end()) agreement = v->second;
   // Scenarios are independent (each builds its own model, controller and integrator), and so
-  // are a scenario's two runs: 2n jobs on a small pool, the expected longest first. Every result
+  // are a scenario's two runs: 2n jobs on a small pool, in the order below. Every result
   // lands in its own slot, so the outcome does not depend on the scheduling.
   const std::size_t n = campaign.scenarios.size();
   std::vector<ScenarioOutcome> outcomes(n);

@@ -65,9 +65,11 @@ struct CampaignOutcome {
 
 // Runs every scenario and computes every property (ids in CONTRACT.md), with a second,
 // independent integration for integrator_agreement (rk4 at the control rate for sampled
-// control, cvode-adams for the continuous-time law, arkode-erk when the run itself is rk4;
-// without the power budget, which only the primary run's properties use). The runs go in
-// parallel on `threads` threads (0 = one per core), the expected longest first; the outcome is
+// control, arkode-erk for the continuous-time law or cvode-adams if the run itself is
+// arkode-erk, arkode-erk when the run itself is rk4; without the power budget, which only the
+// primary run's properties use). The runs go in parallel on `threads` threads (0 = one per
+// core), the scenarios with the longest expected runs first, each scenario's two runs one
+// after the other; the outcome is
 // the same whatever the number. `finished`, when given, is called once per scenario as it ends (from
 // the thread that ran it, possibly several at once) with the scenario's name: progress.
 // `done`, when given, is called just before `finished`, inside the pool, with the scenario's
